@@ -1,0 +1,14 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""vgcm — flexible Laguerre particles for rock fracture (VGCM2D family), a YADE plugin.
+
+    import vgcm
+    a = vgcm.generate()                  # 80 x 160 mm, D 2-4 mm, seed 1
+    a.plot("specimen.png"); a.to_vtk("specimen.vtk"); a.save("specimen.npz")
+
+The C++ classes (Vgcm...) live in yade.wrapper.
+"""
+from .params import GenerationParams
+from .assembly import Assembly, generate
+from . import lobatto
+
+__all__ = ["Assembly", "GenerationParams", "generate", "lobatto"]

@@ -1,0 +1,127 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""`vgcm.Assembly`: a Laguerre-cell specimen with its inner meshes and contacts.
+
+Arrays (numpy; structured dtypes in `vgcm.mesh`):
+
+  cells      (Nc,)   CELL_DTYPE: circle centre and radius, area, centroid,
+                     inner node, where its nodes and triangles start
+  nodes      (Nn, 2) node coordinates; a cell's vertices (CCW) then its inner
+                     node; vertices are never shared between cells
+  node_cell  (Nn,)   owning cell of each node
+  triangles  (Nt, 3) node indices, CCW; triangle first_triangle + k of a cell
+                     is owned by its edge k
+  edges      (Ne,)   EDGE_DTYPE: one per shared Laguerre edge (= contact)
+  boundary   (Nb,)   BOUNDARY_DTYPE: cell edges on the specimen outline
+  outline    (M, 2)  the specimen outline polygon (CCW)
+  circles    (N, 3)  all packed circles (x, y, R), including hidden ones
+
+  params     dict    the GenerationParams used
+  info       dict    hidden seeds, inner nodes moved, relaxation steps, ...
+"""
+import json
+import numpy as np
+
+from .mesh import CELL_DTYPE, EDGE_DTYPE, BOUNDARY_DTYPE
+
+_ARRAYS = {"cells": CELL_DTYPE, "nodes": None, "node_cell": None, "triangles": None,
+           "edges": EDGE_DTYPE, "boundary": BOUNDARY_DTYPE, "outline": None, "circles": None}
+
+
+class Assembly:
+    """A generated specimen; see the module docstring for the arrays."""
+
+    def __init__(self, params, info, **arrays):
+        missing = set(_ARRAYS) - set(arrays)
+        if missing:
+            raise ValueError(f"Assembly needs arrays {sorted(missing)}")
+        for name, dtype in _ARRAYS.items():
+            a = np.asarray(arrays[name])
+            if dtype is not None and a.dtype != dtype:
+                raise ValueError(f"Assembly.{name} must have dtype vgcm.mesh.{name.upper()}_DTYPE")
+            setattr(self, name, a)
+        self.params = dict(params)
+        self.info = dict(info)
+
+    # sizes and sums ---------------------------------------------------------
+    def area(self):
+        """Summed cell area [m^2]."""
+        return float(self.cells["area"].sum())
+
+    def outline_area(self):
+        """Area of the outline polygon (equals area() up to round-off)."""
+        x, y = self.outline[:, 0], self.outline[:, 1]
+        return float(0.5 * (x * np.roll(y, -1) - np.roll(x, -1) * y).sum())
+
+    def cell_vertices(self, c):
+        """(k, 2) vertex coordinates of cell c, CCW."""
+        f, k = self.cells["first_node"][c], self.cells["n_vertices"][c]
+        return self.nodes[f:f + k]
+
+    def __repr__(self):
+        return (f"<vgcm.Assembly {self.params.get('shape')}: {len(self.cells)} cells, {len(self.nodes)} nodes, "
+                f"{len(self.triangles)} triangles, {len(self.edges)} contacts>")
+
+    # files --------------------------------------------------------------------
+    def save(self, path):
+        """Write to a numpy .npz file (no pickles; portable)."""
+        meta = json.dumps({"format": "vgcm.Assembly", "version": 1, "params": self.params, "info": self.info})
+        with open(path, "wb") as f:
+            np.savez_compressed(f, meta=np.array(meta), **{n: getattr(self, n) for n in _ARRAYS})
+
+    @classmethod
+    def load(cls, path):
+        """Read a file written by `save`."""
+        with np.load(path, allow_pickle=False) as z:
+            meta = json.loads(str(z["meta"]))
+            if meta.get("format") != "vgcm.Assembly":
+                raise ValueError(f"{path} is not a vgcm.Assembly file")
+            return cls(meta["params"], meta["info"], **{n: z[n] for n in _ARRAYS})
+
+    def plot(self, png_path, **kw):
+        """PNG of the Laguerre cells and their inner triangles (see vgcm.output.plot)."""
+        from .output import plot
+        return plot(self, png_path, **kw)
+
+    def to_vtk(self, path):
+        """Legacy VTK unstructured grid (see vgcm.output.to_vtk)."""
+        from .output import to_vtk
+        return to_vtk(self, path)
+
+
+def generate(shape="rectangle", width=0.08, height=0.16, dmin=0.002, dmax=0.004, porosity=0.10, seed=1,
+             diameter=0.08, **options):
+    """Generate a specimen (formulation §2): pack, relax in YADE, tessellate, mesh.
+
+    generate(shape='rectangle', width=0.08, height=0.16, dmin=0.002, dmax=0.004, porosity=0.10, seed=1)
+    generate(shape='disc', diameter=0.08, ...)
+
+    Further keywords (thickness, segments, unbalanced, max_steps, inner_margin,
+    snap) are the fields of `vgcm.GenerationParams`.  All parameters are checked
+    before any work; bad ones raise ValueError naming them.  Must run inside
+    YADE (`yade -x script.py`, or `import yadeimport`)."""
+    import time
+    from .params import GenerationParams, outline
+    from . import packing, mesh
+    known = set(GenerationParams.__dataclass_fields__)
+    unknown = set(options) - known
+    if unknown:
+        raise ValueError(f"unknown parameter(s) {sorted(unknown)}; allowed: {sorted(known)}")
+    p = GenerationParams(shape=shape, width=width, height=height, diameter=diameter, dmin=dmin, dmax=dmax,
+                         porosity=porosity, seed=seed, **options)
+    t0 = time.perf_counter()
+    pk = packing.pack(p)
+    t1 = time.perf_counter()
+    ol = np.array(outline(p), float)
+    verts, labels, hidden, n_hidden_points = mesh.tessellate(pk.centers, pk.radii, ol, p.snap * p.dmin)
+    t2 = time.perf_counter()
+    cells, nodes, node_cell, tris, edges, boundary = mesh.build(pk.centers, pk.radii, verts, labels,
+                                                                p.thickness, p.inner_margin)
+    t3 = time.perf_counter()
+    info = {"n_circles": int(len(pk.radii)), "hidden": [int(h) for h in hidden],
+            "hidden_points": n_hidden_points, "inner_moved": int(cells["inner_moved"].sum()),
+            "relax_steps": int(pk.steps), "relax_unbalanced": pk.unbalanced,
+            "time_packing": t1 - t0, "time_tessellation": t2 - t1, "time_mesh": t3 - t2,
+            "min_edge": float(edges["length"].min()) if len(edges) else 0.0}
+    circles = np.column_stack([pk.centers, pk.radii])
+    return Assembly(p.as_dict(), info, cells=cells, nodes=nodes, node_cell=node_cell, triangles=tris,
+                    edges=edges, boundary=boundary, outline=ol, circles=circles)

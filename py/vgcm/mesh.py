@@ -1,0 +1,150 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""From circles to an assembly (formulation §2, steps 4-6).
+
+* Laguerre cells: `VgcmLaguerre.tessellate` (C++, CGAL Regular_triangulation_2,
+  weights R^2), clipped to the specimen outline.  Seeds with an empty cell
+  (hidden weighted points) are dropped and reported.
+* Per cell: nodes at its vertices (never shared between cells) and one inner
+  node; fan triangles (v_k, v_k+1, inner); triangle k is owned by edge k.
+  Inner node rule: the circle centre if its distance to every edge line is at
+  least inner_margin * sqrt(area), otherwise the area centroid (counted in
+  Assembly.info['inner_moved']).
+* Per shared edge (contact): end points, length W, thickness t, normal n from
+  a to b, reference point x0 on the edge, d_v (F9) and Lobatto offsets (F10).
+"""
+import numpy as np
+
+from . import lobatto
+
+CELL_DTYPE = np.dtype([
+    ("center", "f8", 2),        # generating circle centre (the weighted seed)
+    ("radius", "f8"),           # generating circle radius R
+    ("area", "f8"),
+    ("centroid", "f8", 2),      # area centroid
+    ("inner", "f8", 2),         # inner node position
+    ("inner_moved", "?"),       # inner node moved from the seed to the centroid
+    ("seed", "i8"),             # index of the circle in Assembly.circles
+    ("first_node", "i8"),       # nodes first_node .. +n_vertices-1 are the vertices (CCW), then the inner node
+    ("n_vertices", "i8"),
+    ("first_triangle", "i8"),   # triangle first_triangle + k is owned by edge k (vertex k -> k+1)
+])
+
+EDGE_DTYPE = np.dtype([
+    ("a", "i8"), ("b", "i8"),               # cells, a < b
+    ("tri_a", "i8"), ("tri_b", "i8"),       # the triangles the edge owns in a and in b
+    ("nodes_a", "i8", 2), ("nodes_b", "i8", 2),   # nodes at p1, p2 in a's and in b's mesh
+    ("p1", "f8", 2), ("p2", "f8", 2),       # end points, CCW as seen from a
+    ("length", "f8"),                       # W (contact length)
+    ("thickness", "f8"),                    # t; A_c = length * thickness
+    ("normal", "f8", 2),                    # n = (x_b - x_a)/d    (F7)
+    ("tangent", "f8", 2),                   # t = n rotated by +90 degrees
+    ("x0", "f8", 2),                        # reference point: centre line meets the edge line (F9)
+    ("overlap", "f8"),                      # U^n = R_a + R_b - d  (F8)
+    ("dv", "f8"),                           # d_v: mid-overlap plane -> Laguerre edge, along n (F9)
+    ("w1", "f8", 1), ("w2", "f8", 2), ("w3", "f8", 3), ("w5", "f8", 5),   # Lobatto offsets W^[J] (F10)
+])
+
+BOUNDARY_DTYPE = np.dtype([
+    ("cell", "i8"), ("tri", "i8"), ("nodes", "i8", 2),
+    ("p1", "f8", 2), ("p2", "f8", 2), ("length", "f8"),
+    ("side", "i8"),                         # outline side index (rectangle: 0 bottom, 1 right, 2 top, 3 left)
+])
+
+
+def _polygon_area_centroid(v):
+    x, y = v[:, 0], v[:, 1]
+    xn, yn = np.roll(x, -1), np.roll(y, -1)
+    cross = x * yn - xn * y
+    a = 0.5 * cross.sum()
+    c = np.array([((x + xn) * cross).sum(), ((y + yn) * cross).sum()]) / (6 * a)
+    return a, c
+
+
+def _edge_distances(v, q):
+    """Signed distances from point q to the lines of the CCW polygon's edges (> 0 inside)."""
+    d = np.roll(v, -1, axis=0) - v
+    cross = d[:, 0] * (q[1] - v[:, 1]) - d[:, 1] * (q[0] - v[:, 0])
+    return cross / np.hypot(d[:, 0], d[:, 1])
+
+
+def tessellate(centers, radii, outline_pts, snap):
+    """Raw power cells from the C++ side: (list of (k,2) arrays, list of label arrays, hidden)."""
+    from yade.wrapper import VgcmLaguerre
+    ol = np.asarray(outline_pts, float)
+    raw = VgcmLaguerre.tessellate(centers[:, 0].tolist(), centers[:, 1].tolist(), np.asarray(radii).tolist(),
+                                  ol[:, 0].tolist(), ol[:, 1].tolist(), float(snap))
+    verts = [np.array(v, float).reshape(-1, 2) for v in raw["vertices"]]
+    labels = [np.array(l, np.int64) for l in raw["neighbours"]]
+    return verts, labels, list(raw["hidden"]), int(raw["nHiddenPoints"])
+
+
+def build(centers, radii, verts, labels, thickness, inner_margin):
+    """Cells, nodes, triangles, contact edges and boundary edges from power cells."""
+    keep = [i for i, v in enumerate(verts) if len(v) >= 3]
+    cell_of_seed = -np.ones(len(verts), np.int64)
+    cell_of_seed[keep] = np.arange(len(keep))
+    cells = np.zeros(len(keep), CELL_DTYPE)
+    nodes, node_cell, tris = [], [], []
+    nn = nt = 0
+    for c, i in enumerate(keep):
+        v = verts[i]
+        a, cen = _polygon_area_centroid(v)
+        seed = centers[i]
+        moved = _edge_distances(v, seed).min() < inner_margin * np.sqrt(a)
+        inner = cen if moved else seed
+        k = len(v)
+        cells[c] = (seed, radii[i], a, cen, inner, moved, i, nn, k, nt)
+        nodes.append(np.vstack([v, inner]))
+        node_cell.append(np.full(k + 1, c))
+        ring = np.arange(k)
+        tris.append(np.column_stack([nn + ring, nn + (ring + 1) % k, np.full(k, nn + k)]))
+        nn += k + 1
+        nt += k
+    nodes = np.vstack(nodes)
+    triangles = np.vstack(tris).astype(np.int64)
+
+    # edges: pair each labelled edge of a with the matching one of b
+    owner = {}
+    bnd = []
+    for c, i in enumerate(keep):
+        cl, k = cells[c], cells[c]["n_vertices"]
+        for e, lab in enumerate(labels[i]):
+            n1, n2 = cl["first_node"] + e, cl["first_node"] + (e + 1) % k
+            if lab < 0:
+                bnd.append((c, cl["first_triangle"] + e, (n1, n2), nodes[n1], nodes[n2],
+                            np.linalg.norm(nodes[n2] - nodes[n1]), -lab - 1))
+                continue
+            other = cell_of_seed[lab]
+            if other < 0:
+                raise RuntimeError(f"vgcm: cell of seed {i} borders the empty cell of seed {lab}")
+            owner.setdefault((min(c, other), max(c, other)), {})[c] = (cl["first_triangle"] + e, n1, n2)
+    pairs = sorted(owner)
+    rows = []
+    for a, b in pairs:
+        sides = owner[(a, b)]
+        if len(sides) != 2:
+            raise RuntimeError(f"vgcm: the edge between cells {a} and {b} is seen from one side only")
+        rows.append((a, b) + sides[a] + sides[b])
+    rows = np.array(rows, np.int64).reshape(-1, 8)
+    edges = np.zeros(len(rows), EDGE_DTYPE)
+    a, b = rows[:, 0], rows[:, 1]
+    edges["a"], edges["b"], edges["tri_a"], edges["tri_b"] = a, b, rows[:, 2], rows[:, 5]
+    edges["nodes_a"] = rows[:, 3:5]
+    edges["nodes_b"] = rows[:, [7, 6]]          # b runs p2 -> p1 (CCW in b)
+    p1, p2 = nodes[rows[:, 3]], nodes[rows[:, 4]]
+    xa, xb = cells["center"][a], cells["center"][b]
+    ra, rb = cells["radius"][a], cells["radius"][b]
+    d = np.linalg.norm(xb - xa, axis=1)
+    n = (xb - xa) / d[:, None]                              # (F7)
+    t = np.column_stack([-n[:, 1], n[:, 0]])
+    s = (d * d + ra * ra - rb * rb) / (2 * d)                # power line: distance from x_a along n
+    x0 = xa + s[:, None] * n
+    un = ra + rb - d                                         # (F8)
+    w1, w2 = ((p1 - x0) * t).sum(1), ((p2 - x0) * t).sum(1)
+    edges["p1"], edges["p2"], edges["length"], edges["thickness"] = p1, p2, np.linalg.norm(p2 - p1, axis=1), thickness
+    edges["normal"], edges["tangent"], edges["x0"], edges["overlap"] = n, t, x0, un
+    edges["dv"] = ra - 0.5 * un - s                          # (F9) x0 = x_a + (R_a - U/2 - d_v) n
+    for k in lobatto.COUNTS:                                 # (F10) offsets of the Lobatto points
+        edges[f"w{k}"] = lobatto.offsets(w1, w2, k)
+    boundary = np.array(bnd, BOUNDARY_DTYPE) if bnd else np.zeros(0, BOUNDARY_DTYPE)
+    return cells, nodes, np.concatenate(node_cell), triangles, edges, boundary

@@ -1,0 +1,159 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""Packing of the generating circles (formulation §2, steps 1-3).
+
+1. radii uniform on [dmin/2, dmax/2], count from area and porosity
+   (`GenerationParams.particle_count`);
+2. random sequential insertion at *half* radius, no overlap, inside the outline;
+3. the radii are restored in stages and a cohesionless, frictionless DEM
+   relaxation in YADE (spheres in the z = 0 plane, z and rotations blocked,
+   fixed facets along the outline, local damping) runs until YADE's unbalanced
+   force is below `GenerationParams.unbalanced`.
+"""
+from dataclasses import dataclass
+import math
+import numpy as np
+
+from .params import outline
+
+
+@dataclass
+class Packing:
+    """Circles after relaxation: centres (N, 2), radii (N,), and how it went."""
+    centers: np.ndarray
+    radii: np.ndarray
+    steps: int
+    unbalanced: float
+
+
+def sample_radii(p, rng):
+    """(1) N radii, uniform on [dmin/2, dmax/2]."""
+    return rng.uniform(0.5 * p.dmin, 0.5 * p.dmax, p.particle_count())
+
+
+def _inside(p, x, y, r):
+    """Circle (x, y, r) inside the outline polygon (inscribed for the disc)."""
+    if p.shape == "rectangle":
+        return r <= x <= p.width - r and r <= y <= p.height - r
+    apothem = 0.5 * p.diameter * math.cos(math.pi / p.disc_segments())
+    return math.hypot(x, y) <= apothem - r
+
+
+def insert_half_radius(p, radii, rng, attempts=20000):
+    """(2) random non-overlapping positions for circles of radius radii/2."""
+    half = 0.5 * radii
+    cell = 2 * half.max()
+    if p.shape == "rectangle":
+        lo, hi = np.array([0.0, 0.0]), np.array([p.width, p.height])
+    else:
+        lo, hi = np.full(2, -0.5 * p.diameter), np.full(2, 0.5 * p.diameter)
+    grid = {}
+    centers = np.empty((len(radii), 2))
+    for i, r in enumerate(half):
+        for _ in range(attempts):
+            x, y = rng.uniform(lo + r, hi - r)
+            if not _inside(p, x, y, r):
+                continue
+            gx, gy = int((x - lo[0]) // cell), int((y - lo[1]) // cell)
+            ok = True
+            for ix in (gx - 1, gx, gx + 1):
+                for iy in (gy - 1, gy, gy + 1):
+                    for j in grid.get((ix, iy), ()):
+                        if (centers[j, 0] - x) ** 2 + (centers[j, 1] - y) ** 2 < (half[j] + r) ** 2:
+                            ok = False
+                            break
+                    if not ok:
+                        break
+                if not ok:
+                    break
+            if ok:
+                centers[i] = x, y
+                grid.setdefault((gx, gy), []).append(i)
+                break
+        else:
+            raise RuntimeError(f"vgcm: could not place circle {i} of {len(radii)} at half radius "
+                               f"after {attempts} attempts; lower 1 - porosity or widen the specimen")
+    return centers
+
+
+def _boundary_facets(p, material):
+    """Fixed facets along the outline sides: vertical triangles whose z = 0
+    section covers the side (with a quarter-side overhang at each end)."""
+    from yade import utils
+    pts = outline(p)
+    h = 2 * p.dmax
+    facets = []
+    for k, a in enumerate(pts):
+        b = pts[(k + 1) % len(pts)]
+        a, b = np.array(a), np.array(b)
+        v1, v2, v3 = 2 * a - b, 2 * b - a, 0.5 * (a + b)
+        facets.append(utils.facet([(v1[0], v1[1], -h), (v2[0], v2[1], -h), (v3[0], v3[1], h)],
+                                  fixed=True, material=material))
+    return facets
+
+
+_SCENE = None   # the scene the relaxations run in, created once per process
+
+
+def relax(p, centers, radii, stages=8, stage_steps=200, check_every=200):
+    """(3) restore the radii in `stages` steps and relax in YADE until at rest.
+
+    Runs in a scene of its own; the caller's current scene is left as it was."""
+    from yade.wrapper import (Omega, FrictMat, ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb,
+                              Bo1_Facet_Aabb, InteractionLoop, Ig2_Sphere_Sphere_ScGeom,
+                              Ig2_Facet_Sphere_ScGeom, Ip2_FrictMat_FrictMat_FrictPhys,
+                              Law2_ScGeom_FrictPhys_CundallStrack, NewtonIntegrator)
+    from yade import utils
+    global _SCENE
+    O = Omega()
+    caller = O.thisScene
+    if _SCENE is None or _SCENE == caller:
+        _SCENE = O.addScene()
+    O.switchToScene(_SCENE)
+    try:
+        O.resetThisScene()
+        mat = O.materials.append(FrictMat(young=1e9, poisson=0.3, frictionAngle=0.0, density=2600.0))
+        O.bodies.append(_boundary_facets(p, mat))
+        ids = []
+        for (x, y), r in zip(centers, radii):
+            b = utils.sphere((float(x), float(y), 0.0), float(r), material=mat)
+            b.state.blockedDOFs = "zXYZ"
+            ids.append(O.bodies.append(b))
+        O.engines = [
+            ForceResetter(),
+            InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Facet_Aabb()]),
+            InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Facet_Sphere_ScGeom()],
+                            [Ip2_FrictMat_FrictMat_FrictPhys()],
+                            [Law2_ScGeom_FrictPhys_CundallStrack()]),
+            NewtonIntegrator(damping=0.7, gravity=(0, 0, 0)),
+        ]
+        O.dt = 0.5 * utils.PWaveTimeStep()
+        bodies = [O.bodies[i] for i in ids]
+        for s in range(1, stages + 1):          # grow from 1/2 to the full radius
+            f = 0.5 + 0.5 * s / stages
+            for b, r in zip(bodies, radii):
+                b.shape.radius = float(f * r)
+            O.run(stage_steps, True)
+        unb = utils.unbalancedForce()
+        while unb > p.unbalanced:
+            if O.iter >= p.max_steps:
+                raise RuntimeError(f"vgcm: packing relaxation did not reach unbalanced force "
+                                   f"{p.unbalanced} within max_steps={p.max_steps} (now {unb:.3g})")
+            O.run(check_every, True)
+            unb = utils.unbalancedForce()
+        out = np.array([[b.state.pos[0], b.state.pos[1]] for b in bodies])
+        steps = O.iter
+    finally:
+        O.resetThisScene()
+        O.switchToScene(caller)
+    for i, (x, y) in enumerate(out):
+        if not _inside(p, x, y, 0.0):
+            raise RuntimeError(f"vgcm: circle {i} left the specimen during relaxation at ({x:.4g}, {y:.4g})")
+    return Packing(out, np.asarray(radii, float), steps, float(unb))
+
+
+def pack(p):
+    """Steps 1-3 for parameters p (deterministic for a given p.seed)."""
+    rng = np.random.default_rng(p.seed)
+    radii = sample_radii(p, rng)
+    centers = insert_half_radius(p, radii, rng)
+    return relax(p, centers, radii)

@@ -1,0 +1,109 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""Generation parameters (formulation §2) and their validation.
+
+Every check runs before any work and raises ``ValueError`` naming the
+parameter and the allowed range.
+"""
+from dataclasses import dataclass, asdict
+import math
+
+SHAPES = ("rectangle", "disc")
+
+
+@dataclass(frozen=True)
+class GenerationParams:
+    """What `vgcm.generate` builds. Lengths in metres.
+
+    shape        'rectangle' (width x height, corner at the origin) or
+                 'disc' (diameter, centred at the origin)
+    dmin, dmax   grain diameters: radii uniform on [dmin/2, dmax/2]
+    porosity     generation porosity n in (0, 1): the particle count is
+                 N = round((1 - n) A / (pi r_mean^2)), r_mean = (dmin + dmax)/4
+    seed         integer >= 0; same seed -> identical assembly
+    thickness    out-of-plane thickness t (contact area A_c = W t)
+    segments     disc only: polygon sides of the outline (default: sides no
+                 longer than dmin/4); the relative area error of the outline
+                 against the circle is ~ (2 pi/segments)^2 / 6
+    unbalanced   relaxation stops when YADE's unbalanced force falls below it
+    max_steps    relaxation step budget; exceeding it is an error
+    inner_margin inner node = circle centre if its distance to every cell
+                 edge is >= inner_margin * sqrt(cell area), else the cell's
+                 area centroid
+    snap         power vertices closer than snap * dmin are merged
+    """
+    shape: str = "rectangle"
+    width: float = 0.08
+    height: float = 0.16
+    diameter: float = 0.08
+    dmin: float = 0.002
+    dmax: float = 0.004
+    porosity: float = 0.10
+    seed: int = 1
+    thickness: float = 0.08
+    segments: int = 0
+    unbalanced: float = 0.01
+    max_steps: int = 200000
+    inner_margin: float = 0.05
+    snap: float = 1e-9
+
+    def __post_init__(self):
+        _check(self)
+
+    def as_dict(self):
+        return asdict(self)
+
+    # derived quantities ---------------------------------------------------
+    def specimen_area(self):
+        """Area of the exact specimen (rectangle, or circle for the disc)."""
+        if self.shape == "rectangle":
+            return self.width * self.height
+        return math.pi * self.diameter ** 2 / 4
+
+    def particle_count(self):
+        rmean = 0.25 * (self.dmin + self.dmax)
+        return max(1, int(round((1 - self.porosity) * self.specimen_area() / (math.pi * rmean ** 2))))
+
+    def disc_segments(self):
+        if self.segments:
+            return self.segments
+        return max(64, int(math.ceil(math.pi * self.diameter / (0.25 * self.dmin))))
+
+
+def _positive(name, value):
+    if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value) or value <= 0:
+        raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
+
+
+def _check(p):
+    if p.shape not in SHAPES:
+        raise ValueError(f"shape must be one of {SHAPES}, got {p.shape!r}")
+    names = ("width", "height") if p.shape == "rectangle" else ("diameter",)
+    for name in names + ("dmin", "dmax", "thickness", "unbalanced", "inner_margin"):
+        _positive(name, getattr(p, name))
+    if p.dmin > p.dmax:
+        raise ValueError(f"dmin must be <= dmax, got dmin={p.dmin!r} > dmax={p.dmax!r}")
+    if not isinstance(p.porosity, (int, float)) or not 0 < p.porosity < 1:
+        raise ValueError(f"porosity must lie in (0, 1), got {p.porosity!r}")
+    if not isinstance(p.seed, int) or isinstance(p.seed, bool) or p.seed < 0:
+        raise ValueError(f"seed must be an integer >= 0, got {p.seed!r}")
+    for name in names:
+        if getattr(p, name) < p.dmax:
+            raise ValueError(f"{name} must be >= dmax (the specimen must hold a grain), "
+                             f"got {name}={getattr(p, name)!r} < dmax={p.dmax!r}")
+    if p.shape == "disc" and p.segments and (not isinstance(p.segments, int) or p.segments < 16):
+        raise ValueError(f"segments must be an integer >= 16 (or 0 for automatic), got {p.segments!r}")
+    if not isinstance(p.max_steps, int) or p.max_steps < 1:
+        raise ValueError(f"max_steps must be an integer >= 1, got {p.max_steps!r}")
+    if not 0 <= p.snap < 0.01:
+        raise ValueError(f"snap must lie in [0, 0.01) (a fraction of dmin), got {p.snap!r}")
+    if p.inner_margin >= 0.5:
+        raise ValueError(f"inner_margin must lie in (0, 0.5), got {p.inner_margin!r}")
+
+
+def outline(p):
+    """The specimen outline as a convex CCW polygon, (M, 2) list of points."""
+    if p.shape == "rectangle":
+        w, h = p.width, p.height
+        return [(0.0, 0.0), (w, 0.0), (w, h), (0.0, h)]
+    m, r = p.disc_segments(), 0.5 * p.diameter
+    return [(r * math.cos(2 * math.pi * k / m), r * math.sin(2 * math.pi * k / m)) for k in range(m)]

@@ -1,0 +1,259 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""Laguerre assembly generator (issue 2, formulation §2)."""
+import math
+
+import numpy as np
+import pytest
+
+import vgcm
+
+
+def cell_polys(a):
+    return [a.cell_vertices(c) for c in range(len(a.cells))]
+
+
+# --- areas ---------------------------------------------------------------------
+
+def test_rectangle_cell_areas_sum_to_specimen_area(rect):
+    assert rect.area() == pytest.approx(0.08 * 0.16, rel=1e-9)
+    assert rect.outline_area() == pytest.approx(0.08 * 0.16, rel=1e-12)
+
+
+def test_disc_cell_areas_sum_to_outline_and_circle(disc):
+    # the cells tile the outline polygon exactly ...
+    assert disc.area() == pytest.approx(disc.outline_area(), rel=1e-9)
+    # ... and the inscribed M-gon differs from the circle by ~ (2 pi / M)^2 / 6
+    m = len(disc.outline)
+    circle = math.pi * 0.04 ** 2
+    expected = 1 - m / (2 * math.pi) * math.sin(2 * math.pi / m)
+    assert (circle - disc.area()) / circle == pytest.approx(expected, rel=1e-6)
+    assert expected < 1e-4
+
+
+def test_cell_area_field_matches_polygons(rect):
+    for c in (0, len(rect.cells) // 2, len(rect.cells) - 1):
+        v = rect.cell_vertices(c)
+        x, y = v[:, 0], v[:, 1]
+        assert rect.cells["area"][c] == pytest.approx(0.5 * (x * np.roll(y, -1) - np.roll(x, -1) * y).sum(), rel=1e-12)
+
+
+# --- topology ------------------------------------------------------------------
+
+@pytest.mark.parametrize("name", ["rect", "disc"])
+def test_interior_edges_shared_by_exactly_two_cells(name, request):
+    a = request.getfixturevalue(name)
+    seen = {}
+    for c, v in enumerate(cell_polys(a)):
+        for k in range(len(v)):
+            key = tuple(sorted([tuple(v[k]), tuple(v[(k + 1) % len(v)])]))
+            seen.setdefault(key, []).append(c)
+    counts = np.array([len(cs) for cs in seen.values()])
+    assert set(counts) <= {1, 2}
+    assert (counts == 2).sum() == len(a.edges)
+    assert (counts == 1).sum() == len(a.boundary)
+    # the edge table points at the same end points from both sides
+    n = a.nodes
+    np.testing.assert_array_equal(n[a.edges["nodes_a"][:, 0]], a.edges["p1"])
+    np.testing.assert_array_equal(n[a.edges["nodes_a"][:, 1]], a.edges["p2"])
+    np.testing.assert_array_equal(n[a.edges["nodes_b"][:, 0]], a.edges["p1"])
+    np.testing.assert_array_equal(n[a.edges["nodes_b"][:, 1]], a.edges["p2"])
+    assert np.all(a.node_cell[a.edges["nodes_a"]] == a.edges["a"][:, None])
+    assert np.all(a.node_cell[a.edges["nodes_b"]] == a.edges["b"][:, None])
+    assert np.all(a.edges["a"] < a.edges["b"])
+
+
+@pytest.mark.parametrize("name", ["rect", "disc"])
+def test_boundary_edges_lie_on_the_outline(name, request):
+    a = request.getfixturevalue(name)
+    ol = a.outline
+    s = a.boundary["side"]
+    p, q = ol[s], ol[(s + 1) % len(ol)]
+    d = q - p
+    for end in ("p1", "p2"):
+        x = a.boundary[end]
+        dist = (d[:, 0] * (x[:, 1] - p[:, 1]) - d[:, 1] * (x[:, 0] - p[:, 0])) / np.hypot(d[:, 0], d[:, 1])
+        assert np.abs(dist).max() < 1e-12
+    assert a.boundary["length"].sum() == pytest.approx(np.linalg.norm(np.roll(ol, -1, 0) - ol, axis=1).sum(), rel=1e-9)
+
+
+@pytest.mark.parametrize("name", ["rect", "disc"])
+def test_cells_convex_ccw_and_triangles_positive(name, request):
+    a = request.getfixturevalue(name)
+    for v in cell_polys(a):
+        e = np.roll(v, -1, 0) - v
+        cross = e[:, 0] * np.roll(e[:, 1], -1) - e[:, 1] * np.roll(e[:, 0], -1)
+        assert np.all(cross > -1e-14)          # convex (collinear at worst)
+        assert cross.sum() > 0                  # counter-clockwise
+    t = a.triangles
+    x = a.nodes
+    area = 0.5 * np.cross(x[t[:, 1]] - x[t[:, 0]], x[t[:, 2]] - x[t[:, 0]])
+    assert np.all(area > 0)
+    # the fan triangles of each cell tile it
+    per_cell = np.bincount(a.node_cell[t[:, 0]], weights=area, minlength=len(a.cells))
+    np.testing.assert_allclose(per_cell, a.cells["area"], rtol=1e-10)
+    assert np.all(a.node_cell[t] == a.node_cell[t[:, :1]])
+
+
+def test_each_edge_owns_its_triangle(rect):
+    a = rect
+    for side in ("a", "b"):
+        tri = a.triangles[a.edges["tri_" + side]]
+        nodes = a.edges["nodes_" + side]
+        # triangle (v_k, v_k+1, inner) holds both edge end nodes and the cell's inner node
+        assert np.all(np.sort(tri[:, :2], axis=1) == np.sort(nodes, axis=1))
+        inner = a.cells["first_node"][a.edges[side]] + a.cells["n_vertices"][a.edges[side]]
+        assert np.all(tri[:, 2] == inner)
+
+
+def test_inner_node_rule(rect):
+    c = rect.cells
+    moved = c["inner_moved"]
+    np.testing.assert_array_equal(c["inner"][~moved], c["center"][~moved])
+    np.testing.assert_array_equal(c["inner"][moved], c["centroid"][moved])
+    assert rect.info["inner_moved"] == int(moved.sum())
+    assert moved.sum() < 0.05 * len(c)       # a rare repair, not the rule
+
+
+# --- the power-distance property ---------------------------------------------------
+
+@pytest.mark.parametrize("name", ["rect", "disc"])
+def test_power_distance_property(name, request):
+    a = request.getfixturevalue(name)
+    rng = np.random.default_rng(3)
+    xy, r = a.circles[:, :2], a.circles[:, 2]
+    probes, owner = [], []
+    for c in range(len(a.cells)):
+        v = a.cell_vertices(c)
+        w = rng.dirichlet(np.ones(len(v)), size=3)     # random points inside the convex cell
+        probes.append(w @ v)
+        owner += [a.cells["seed"][c]] * 3
+    probes = np.vstack(probes)
+    power = ((probes[:, None, :] - xy[None, :, :]) ** 2).sum(-1) - r[None, :] ** 2
+    own = power[np.arange(len(probes)), owner]
+    scale = a.params["dmax"] ** 2
+    assert np.all(own <= power.min(axis=1) + 1e-12 * scale)
+    assert np.all(np.argmin(power, axis=1) == np.array(owner))
+
+
+# --- counts --------------------------------------------------------------------
+
+def test_default_rectangle_has_about_1630_cells(rect):
+    assert 0.9 * 1630 <= len(rect.cells) <= 1.1 * 1630
+    assert rect.info["n_circles"] == 1630          # N = (1 - n) A / (pi r_mean^2)
+    assert len(rect.cells) == rect.info["n_circles"] - len(rect.info["hidden"])
+
+
+def test_disc_has_about_640_cells(disc):
+    assert 0.9 * 640 <= len(disc.cells) <= 1.1 * 640
+    assert disc.info["n_circles"] == 640
+
+
+def test_packing_relaxed_and_inside(rect):
+    assert rect.info["relax_unbalanced"] <= rect.params["unbalanced"]
+    xy, r = rect.circles[:, :2], rect.circles[:, 2]
+    assert np.all((xy > 0) & (xy < [0.08, 0.16]))
+    assert r.min() >= 0.001 and r.max() <= 0.002
+
+
+# --- contact edge geometry (formulation §3) ---------------------------------------
+
+def test_edge_geometry(rect):
+    e, c = rect.edges, rect.cells
+    xa, xb = c["center"][e["a"]], c["center"][e["b"]]
+    ra, rb = c["radius"][e["a"]], c["radius"][e["b"]]
+    d = np.linalg.norm(xb - xa, axis=1)
+    n = e["normal"]
+    np.testing.assert_allclose(n, (xb - xa) / d[:, None], atol=1e-15)
+    np.testing.assert_allclose(e["overlap"], ra + rb - d, atol=1e-15)                      # (F8)
+    # the Laguerre edge is perpendicular to the centre line and passes through x0
+    chord = e["p2"] - e["p1"]
+    assert np.abs((chord * n).sum(1)).max() < 1e-9 * e["length"].max()
+    assert np.abs(((e["p1"] - e["x0"]) * n).sum(1)).max() < 1e-12
+    # (F9): x0 = x_a + (R_a - U/2 - d_v) n
+    np.testing.assert_allclose(e["x0"], xa + (ra - e["overlap"] / 2 - e["dv"])[:, None] * n, atol=1e-15)
+    # power equality on the edge: |x0 - x_a|^2 - R_a^2 = |x0 - x_b|^2 - R_b^2
+    pa = ((e["x0"] - xa) ** 2).sum(1) - ra ** 2
+    pb = ((e["x0"] - xb) ** 2).sum(1) - rb ** 2
+    assert np.abs(pa - pb).max() < 1e-12
+    np.testing.assert_allclose(e["length"], np.linalg.norm(chord, axis=1), rtol=1e-12)
+    np.testing.assert_array_equal(e["thickness"], 0.08)
+
+
+def test_lobatto_offsets_on_the_edge(rect):
+    e = rect.edges
+    w = e["w5"]
+    np.testing.assert_allclose(np.abs(w[:, -1] - w[:, 0]), e["length"], rtol=1e-9)
+    np.testing.assert_allclose(e["w3"][:, 1], 0.5 * (e["w3"][:, 0] + e["w3"][:, 2]), atol=1e-16)
+    np.testing.assert_array_equal(e["w2"], e["w3"][:, [0, 2]])
+    np.testing.assert_array_equal(e["w1"], 0.0)
+    # the end offsets put the points on the end nodes: x0 + W t = p
+    np.testing.assert_allclose(e["x0"] + e["w3"][:, :1] * e["tangent"], e["p1"], atol=1e-15)
+    np.testing.assert_allclose(e["x0"] + e["w3"][:, 2:] * e["tangent"], e["p2"], atol=1e-15)
+
+
+@pytest.mark.parametrize("npts, factor", [(1, 0.0), (2, 1 / 4), (3, 1 / 12), (5, 1 / 12)])
+def test_lobatto_rotational_stiffness(npts, factor):
+    """Sum_J a_J w_J^2 = A_c W^2 * factor (the parallel-bond value for >= 3 points)."""
+    wbar = 0.0031
+    off = vgcm.lobatto.offsets([0.2 * wbar], [1.2 * wbar], npts)[0]
+    a = vgcm.lobatto.WEIGHTS[npts]
+    assert a.sum() == pytest.approx(1.0, rel=1e-15)
+    centre = (a * off).sum() if npts > 1 else 0.0
+    assert (a * (off - centre) ** 2).sum() == pytest.approx(factor * wbar ** 2, rel=1e-12, abs=1e-30)
+
+
+# --- hidden points, determinism, files --------------------------------------------
+
+def test_hidden_point_is_reported_and_dropped():
+    from yade.wrapper import VgcmLaguerre
+    x, y, r = [0.3, 0.7, 0.5], [0.5, 0.5, 0.5], [0.4, 0.4, 0.01]
+    out = VgcmLaguerre.tessellate(x, y, r, [0, 1, 1, 0], [0, 0, 1, 1], 0.0)
+    assert list(out["hidden"]) == [2]
+    assert out["nHiddenPoints"] == 1
+    assert len(out["vertices"][2]) == 0
+    areas = []
+    for v in out["vertices"][:2]:
+        v = np.array(v)
+        areas.append(0.5 * (v[:, 0] * np.roll(v[:, 1], -1) - np.roll(v[:, 0], -1) * v[:, 1]).sum())
+    assert areas == pytest.approx([0.5, 0.5], rel=1e-12)   # equal weights: the bisector x = 0.5
+
+
+def test_unequal_weights_shift_the_edge():
+    from yade.wrapper import VgcmLaguerre
+    # power line between (0.25, R=0.2) and (0.75, R=0.1): x = 0.5 + (0.2^2 - 0.1^2) / (2 * 0.5) = 0.53
+    out = VgcmLaguerre.tessellate([0.25, 0.75], [0.5, 0.5], [0.2, 0.1], [0, 1, 1, 0], [0, 0, 1, 1], 0.0)
+    xs = sorted({round(p[0], 12) for p in out["vertices"][0]})
+    assert xs == [0.0, 0.53]
+    assert list(out["neighbours"][0]).count(1) == 1
+
+
+def test_same_seed_identical_different_seed_different(small):
+    again = vgcm.generate(width=0.02, height=0.03, seed=7)
+    for name in ("cells", "nodes", "triangles", "edges", "boundary", "circles"):
+        np.testing.assert_array_equal(getattr(small, name), getattr(again, name))
+    other = vgcm.generate(width=0.02, height=0.03, seed=8)
+    assert other.circles.shape != small.circles.shape or not np.array_equal(other.circles, small.circles)
+    assert not np.array_equal(other.nodes[:10], small.nodes[:10])
+
+
+def test_save_load_roundtrip(small, tmp_path):
+    path = tmp_path / "a.npz"
+    small.save(path)
+    b = vgcm.Assembly.load(path)
+    for name in ("cells", "nodes", "node_cell", "triangles", "edges", "boundary", "outline", "circles"):
+        np.testing.assert_array_equal(getattr(small, name), getattr(b, name))
+    assert b.params == small.params
+    assert b.area() == small.area()
+    assert len(b.cells) == len(small.cells)
+
+
+def test_plot_and_vtk(small, tmp_path):
+    png = small.plot(tmp_path / "a.png")
+    with open(png, "rb") as f:
+        assert f.read(8) == b"\x89PNG\r\n\x1a\n"
+    vtk = small.to_vtk(tmp_path / "a.vtk")
+    text = open(vtk).read().split("\n")
+    npts = int(next(l for l in text if l.startswith("POINTS")).split()[1])
+    ncells = int(next(l for l in text if l.startswith("CELLS")).split()[1])
+    assert npts == len(small.nodes)
+    assert ncells == len(small.cells) + len(small.triangles)

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-2.0-or-later
+# vgcm — install the Debian packages needed to build YADE 2025.2.0 + the vgcm
+# plugin and to run the tests. Idempotent; needs root (or sudo) on Debian 12.
+set -euo pipefail
+SUDO=""; [ "$(id -u)" = 0 ] || SUDO=sudo
+PKGS=(
+  build-essential cmake ninja-build ccache pkg-config git bzip2 dpkg-dev
+  libboost-all-dev libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev
+  libbz2-dev zlib1g-dev libloki-dev libsqlite3-dev
+  python3-dev python3-numpy python3-ipython python3-matplotlib
+  python3-pygraphviz python3-xlib python3-sphinx python3-tk python3-mpi4py
+  python3-mpmath python3-pytest python3-scipy python3-pil
+)
+missing=()
+for p in "${PKGS[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "install-deps: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+else
+  echo "install-deps: all ${#PKGS[@]} packages present"
+fi
