@@ -2,10 +2,15 @@
 """Generate a specimen and write its picture, VTK and data file.
 
     yade -n -x scripts/specimen.py [shape=rectangle] [seed=1] [out=out/specimen] ...
+    yade-batch table.txt scripts/specimen.py      # columns: any of the names below
 
 Any `key=value` argument overrides a `vgcm.generate` parameter (numbers are
-parsed); from a yade-batch table the same names are read from the table."""
+parsed); under yade-batch the same names come from the parameter table."""
+import dataclasses
+import os
 import sys
+
+from yade import utils
 import vgcm
 
 
@@ -23,11 +28,13 @@ def parse(argv):
     return kw
 
 
-params = dict(shape="rectangle", out="out/specimen")
+defaults = {f.name: f.default for f in dataclasses.fields(vgcm.GenerationParams)}
+defaults["out"] = "out/specimen"
+utils.readParamsFromTable(noTableOk=True, **defaults)     # yade-batch table line, if any
+from yade.params import table
+params = {k: getattr(table, k) for k in defaults}
 params.update(parse(sys.argv[1:]))
 out = params.pop("out")
-
-import os
 os.makedirs(os.path.dirname(out) or ".", exist_ok=True)
 asm = vgcm.generate(**params)
 asm.plot(out + ".png")

@@ -17,7 +17,7 @@ exec 9>"$bin.lock"
 flock 9
 
 ln -sfn "$repo/pkg/vgcm" "$src/pkg/vgcm"
-stamp="repo=$repo prefix=$prefix opts=$* files=$(cd "$repo/pkg/vgcm" && find . -maxdepth 1 -name "*.[ch]pp" | sort | tr "\n" " ")"
+stamp="repo=$repo prefix=$prefix opts=$* hooks=$(cat "$repo"/cmake/* | sha1sum | cut -c1-12) files=$(cd "$repo/pkg/vgcm" && find . -maxdepth 1 -name "*.[ch]pp" | sort | tr "\n" " ")"
 if [ "$(cat "$bin/.vgcm-stamp" 2>/dev/null)" != "$stamp" ] || [ ! -f "$bin/Makefile" ]; then
   if ! grep -qs "repo=$repo " "$bin/.vgcm-stamp"; then rm -rf "$bin/CMakeFiles/pkg_vgcm.dir"; fi
   cmake -S "$src" -B "$bin" -DCMAKE_INSTALL_PREFIX="$prefix" "$@"

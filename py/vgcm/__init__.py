@@ -9,6 +9,7 @@ The C++ classes (Vgcm...) live in yade.wrapper.
 """
 from .params import GenerationParams
 from .assembly import Assembly, generate
+from .material import material, TABLE1
 from . import lobatto
 
-__all__ = ["Assembly", "GenerationParams", "generate", "lobatto"]
+__all__ = ["Assembly", "GenerationParams", "generate", "lobatto", "material", "TABLE1"]

@@ -41,7 +41,7 @@ EDGE_DTYPE = np.dtype([
     ("x0", "f8", 2),                        # reference point: centre line meets the edge line (F9)
     ("overlap", "f8"),                      # U^n = R_a + R_b - d  (F8)
     ("dv", "f8"),                           # d_v: mid-overlap plane -> Laguerre edge, along n (F9)
-    ("w1", "f8", 1), ("w2", "f8", 2), ("w3", "f8", 3), ("w5", "f8", 5),   # Lobatto offsets W^[J] (F10)
+    ("w1", "f8", (1,)), ("w2", "f8", (2,)), ("w3", "f8", (3,)), ("w5", "f8", (5,)),   # Lobatto offsets W^[J] (F10)
 ])
 
 BOUNDARY_DTYPE = np.dtype([

@@ -1,0 +1,57 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""VGCM2D materials (formulation §9): `material()` builds a validated
+`yade.wrapper.VgcmMat`; `TABLE1` holds the parameter sets of the source."""
+
+KPA = 1e3
+
+#: Table 1 of the source.  K_n in Pa/m (211.56e8 kPa/m = 2.1156e13 Pa/m).
+TABLE1 = {
+    "flexible-brittle": dict(kn=211.56e8 * KPA, eta=0.285, mu=0.40, sigma_t=13.7e6, tau=48.8e6, law="brittle"),
+    "flexible-bilinear": dict(kn=211.56e8 * KPA, eta=0.285, mu=0.50, sigma_t=11.5e6, tau=33.25e6,
+                              gfn=66.1, gfs=2078.7, law="bilinear"),
+    "rigid-brittle": dict(kn=109.83e8 * KPA, eta=0.285, mu=0.40, sigma_t=13.7e6, tau=48.8e6, law="brittle"),
+    "rigid-bilinear": dict(kn=109.83e8 * KPA, eta=0.285, mu=0.50, sigma_t=11.5e6, tau=33.25e6,
+                           gfn=66.1, gfs=2078.7, law="bilinear"),
+}
+#: inner mesh of the flexible model (plane stress)
+FE_DEFAULTS = dict(fe_young=51.6e9, fe_poisson=0.23, density=2650.0, thickness=0.08)
+
+
+def material(kn=TABLE1["flexible-brittle"]["kn"], eta=0.285, mu=0.40, sigma_t=13.7e6, tau=48.8e6,
+             gfn=None, gfs=None, law="brittle", fe_young=51.6e9, fe_poisson=0.23, density=2650.0,
+             thickness=0.08, label=""):
+    """A validated VgcmMat (defaults: the flexible-brittle set of Table 1).
+
+    kn [Pa/m]        normal stiffness per unit contact area, k_n = K_n A_c (F27)
+    eta [-]          k_s / k_n (F28)
+    mu [-]           contact friction coefficient mu_c (F30)
+    sigma_t [Pa]     tensile strength sigma_n,t (F29)
+    tau [Pa]         cohesion (F30)
+    gfn, gfs [N/m]   fracture energies; required with law='bilinear', refused with 'brittle'
+    law              'brittle' (Mohr-Coulomb + tension cut-off) or 'bilinear' (softening)
+    fe_young [Pa], fe_poisson [-]   inner constant-strain triangles (plane stress)
+    density [kg/m^3], thickness [m]
+
+    Raises ValueError naming the parameter and its allowed range.
+    Table 1 sets: material(**vgcm.TABLE1['rigid-bilinear'])."""
+    from yade.wrapper import VgcmMat
+    if law not in ("brittle", "bilinear"):
+        raise ValueError(f"law must be 'brittle' or 'bilinear', got {law!r}")
+    if law == "bilinear":
+        for name, value in (("gfn", gfn), ("gfs", gfs)):
+            if value is None:
+                raise ValueError(f"{name} (fracture energy, N/m) is required with law='bilinear'")
+    else:
+        for name, value in (("gfn", gfn), ("gfs", gfs)):
+            if value is not None:
+                raise ValueError(f"{name} applies to law='bilinear' only; brittle contacts carry no softening")
+    m = VgcmMat(kn=kn, eta=eta, mu=mu, sigmaT=sigma_t, tau=tau, gfn=gfn or 0.0, gfs=gfs or 0.0, law=law,
+                feYoung=fe_young, fePoisson=fe_poisson, density=density, thickness=thickness, label=label)
+    try:
+        m.validate()
+    except (ValueError, RuntimeError) as e:          # name the Python keyword, not only the C++ attribute
+        msg = str(e)
+        for cpp, py in (("sigmaT", "sigma_t"), ("feYoung", "fe_young"), ("fePoisson", "fe_poisson")):
+            msg = msg.replace(f"VgcmMat.{cpp} ", f"{py} (VgcmMat.{cpp}) ")
+        raise ValueError(msg) from None
+    return m
