@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// vgcm — a Laguerre cell as a YADE shape, rigid or flexible (formulation §1, §2, §6).
+//
+// Rigid: the body's State is the cell (x, y, theta); `vertices` are in the body
+// frame.  Flexible: the cell owns its nodes (vertices, then the inner node),
+// integrated by VgcmIntegrator; triangle k is the fan triangle
+// (node k, node k+1, inner node), owned by edge k.  The body's State follows the
+// generating circle, which moves rigidly with the inner node (formulation §1).
+// A rigid cell allocates no node data.
+#pragma once
+#include "VgcmCst.hpp"
+#include <core/Shape.hpp>
+#include <core/Aabb.hpp>
+#include <core/Dispatching.hpp>
+
+namespace yade {
+
+class VgcmCell : public Shape {
+public:
+	//! number of cell vertices (= triangles of a flexible cell)
+	int nVertices() const { return int(vertices.size()); }
+	int innerNode() const { return nVertices(); }
+	//! the three nodes of triangle k
+	void triangleNodes(int k, int& a, int& b, int& c) const
+	{
+		a = k;
+		b = (k + 1) % nVertices();
+		c = nVertices();
+	}
+	//! reference data of the triangles (derived from refNodes; rebuilt after load)
+	const std::vector<vgcm::CstRef>& triangleRefs();
+	//! circle centre of a flexible cell: inner node + centerOffset
+	Vector2r circleCenter() const { return nodes[innerNode()] + centerOffset; }
+	//! checks sizes and geometry; throws std::invalid_argument naming the problem
+	void check() const;
+	void postLoad(VgcmCell&) { refs.clear(); }
+
+	// clang-format off
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(VgcmCell, Shape,
+		"A Laguerre cell of a VGCM2D assembly (formulation §2): rigid (the body's state is the cell) or flexible "
+		"(an inner mesh of constant-strain triangles whose nodes the cell owns). Made by ``vgcm.build`` from a "
+		"``vgcm.Assembly``.",
+		((Real,radius,0,,"$R$: radius of the generating circle, used for contact detection and the contact geometry (formulation §1, §3) [m]."))
+		((bool,flexible,false,,"True: the cell carries an inner mesh (VGCM2D-Flexible); False: rigid cell (VGCM2D-Rigid)."))
+		((vector<Vector2r>,vertices,,,"Cell vertices, counter-clockwise. Rigid: in the body frame (relative to the circle centre, at zero rotation). Flexible: reference (initial) positions."))
+		((vector<int>,neighbours,,,"For edge k (vertex k to k+1): id of the body across it in the Laguerre tessellation, -1 on the specimen boundary."))
+		((vector<Vector2r>,refNodes,,,"Flexible: reference positions of the nodes (the vertices, then the inner node) [m]."))
+		((vector<Vector2r>,nodes,,,"Flexible: current node positions [m]."))
+		((vector<Vector2r>,nodeVel,,,"Flexible: node velocities at the last half step [m/s]."))
+		((vector<Real>,nodeMass,,,"Flexible: node masses used by the integrator (lumped, or scaled) [kg]; set by :yref:`VgcmIntegrator`."))
+		((vector<Vector2r>,nodeForce,,,"Flexible: total undamped node forces of the last step (internal + contact + external) [N]."))
+		((vector<Vector2r>,nodeExtForce,,,"Flexible: constant external node forces (e.g. an edge pressure) [N]; empty = none."))
+		((vector<int>,nodeBlocked,,,"Flexible: per node, bit 0 blocks x and bit 1 blocks y: a blocked velocity component keeps its prescribed value. Empty = all free."))
+		((Vector2r,centerOffset,Vector2r::Zero(),,"Flexible: circle centre minus inner node, fixed at creation [m]."))
+		((vector<Vector3r>,stress,,,"Flexible: per triangle (sxx, syy, sxy) in the triangle's co-rotated frame, from the last step [Pa]."))
+		((vector<Real>,triangleAngle,,,"Flexible: per triangle, the rotation of its co-rotated frame [rad]."))
+		((Real,elasticEnergy,0,Attr::readonly,"Flexible: elastic energy of the inner mesh at the last step [J]."))
+		((Real,kineticEnergy,0,Attr::readonly,"Kinetic energy at the last step, with the half-step velocities [J]."))
+		,
+		/* ctor */ createIndex();
+		,
+		.def("check", &VgcmCell::check, "Check sizes and geometry; raises ValueError naming the problem.")
+	);
+	// clang-format on
+	REGISTER_CLASS_INDEX(VgcmCell, Shape);
+
+private:
+	std::vector<vgcm::CstRef> refs; // not serialized: derived from refNodes
+};
+REGISTER_SERIALIZABLE(VgcmCell);
+
+//! Axis-aligned box of the generating circle (contacts are detected as circles, formulation §1).
+class Bo1_VgcmCell_Aabb : public BoundFunctor {
+public:
+	void go(const shared_ptr<Shape>& cm, shared_ptr<Bound>& bv, const Se3r&, const Body*) override;
+	FUNCTOR1D(VgcmCell);
+	// clang-format off
+	YADE_CLASS_BASE_DOC_ATTRS(Bo1_VgcmCell_Aabb, BoundFunctor,
+		"Functor creating :yref:`Aabb` from :yref:`VgcmCell`: the box of its generating circle (z extent = radius).",
+		((Real,aabbEnlargeFactor,((void)"deactivated",-1),,"Relative enlargement of the box; deactivated if negative."))
+	);
+	// clang-format on
+};
+REGISTER_SERIALIZABLE(Bo1_VgcmCell_Aabb);
+
+} // namespace yade

@@ -1,0 +1,58 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// vgcm — explicit integration of VGCM2D cells (formulation §6, §7): the inner
+// mesh forces of flexible cells, local non-viscous damping (F3-F5), centred
+// differences, and Gershgorin mass scaling (F25, F26) or real masses with a
+// checked critical step.
+#pragma once
+#include "VgcmCell.hpp"
+#include <core/GlobalEngine.hpp>
+
+namespace yade {
+
+class VgcmIntegrator : public GlobalEngine {
+public:
+	void action() override;
+	//! recompute node masses (scaled or real) and the critical step; throws if O.dt is above it
+	void refreshMasses();
+
+	// clang-format off
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(VgcmIntegrator, GlobalEngine,
+		"Moves VGCM2D cells (:yref:`VgcmCell`), in place of :yref:`NewtonIntegrator`: for flexible cells the "
+		"co-rotational constant-strain triangles of the inner mesh (plane stress, :yref:`VgcmMat`), for rigid cells "
+		"the forces and torques in ``O.forces``; then local non-viscous damping and explicit centred differences.\n\n"
+		"Damping (F3-F5): $F^d = -\\alpha |F| \\operatorname{sign}(v)$ per component, with $v$ the velocity at the "
+		"current time, predicted as $v^{n-1/2} + F\\Delta t/2m$ (as YADE's :yref:`NewtonIntegrator`). Using the stored "
+		"half-step velocity $v^{n-1/2}$ instead destabilises the modes near the stability limit, whose velocity "
+		"changes sign every step: a free flexible cell at $\\Delta t = 1$ with scaled masses diverged after 504 steps "
+		"that way (measured with $s = 1$, no $(1+\\alpha)$ factor; see below).\n\n"
+		"Mass scaling (F25, F26): node mass $m = 0.25 (1+\\alpha) K_t (\\Delta t/s)^2$, $K_t$ the Gershgorin row sum of "
+		"the node's stiffness (inner elements, and contacts once they act on the node), $s$ = "
+		":yref:`massSafety<VgcmIntegrator.massSafety>`. With $\\Delta t = 1$, $s = 1$ and $\\alpha = 0$ this is the "
+		"source's $m = 0.25 K_t$. Two corrections, both measured on one free flexible cell at $\\Delta t = 1$: "
+		"(i) $s < 1$: at $s = 1$ the highest mode sits on the stability limit $\\omega\\Delta t = 2$ when the "
+		"Gershgorin bound is attained (undamped energy +2 % in 20 000 steps); (ii) $(1+\\alpha)$: the local damping "
+		"force adds up to $\\alpha|F|$ to a decelerating force, an effective stiffness $(1+\\alpha)K$ "
+		"(with $\\alpha = 0.7$ and no such factor the cell diverged after 3 814 steps). Without mass scaling the "
+		"masses are real (lumped $\\rho t A/3$) and :yref:`criticalDt<VgcmIntegrator.criticalDt>` "
+		"$= \\min 2\\sqrt{m/((1+\\alpha)K_t)}$; a step above :yref:`dtSafety<VgcmIntegrator.dtSafety>` times it "
+		"stops the run with an error.",
+		((Real,damping,0.7,,"$\\alpha$: local non-viscous damping coefficient (F3), in [0, 1)."))
+		((bool,massScaling,true,,"Gershgorin mass scaling for quasi-static runs (formulation §7); False: real masses and a checked time step."))
+		((Real,massSafety,0.9,,"Mass scaling: $\\Delta t$ as a fraction $s$ of the Gershgorin critical step, in (0, 1]; $m = 0.25 (1+\\alpha) K_t (\\Delta t/s)^2$."))
+		((Real,dtSafety,0.8,,"Without mass scaling: the largest admissible O.dt as a fraction of :yref:`criticalDt<VgcmIntegrator.criticalDt>`, in (0, 1]."))
+		((Real,criticalDt,0,Attr::readonly,"Critical time step $\\min_i 2\\sqrt{m_i/((1+\\alpha)K_{t,i})}$ of the current masses [s]."))
+		((Real,kinetic,0,Attr::readonly,"Kinetic energy $\\sum \\tfrac12 m\\, v^{n-1/2}\\cdot v^{n+1/2}$ after the last step (with the integrator's masses) [J]; with :yref:`elastic<VgcmIntegrator.elastic>` exactly conserved by the scheme for a linear undamped system."))
+		((Real,elastic,0,Attr::readonly,"Elastic energy of the inner meshes at the start of the last step [J]."))
+		((Real,dampingWork,0,Attr::readonly,"Work done by the damping forces since the start [J] (<= 0)."))
+		((Real,massDt,-1,Attr::readonly,"The O.dt the masses were computed for (internal)."))
+		((long,nCells,-1,Attr::readonly,"Number of cells the masses were computed for (internal)."))
+		,
+		/* ctor */,
+		.def("refreshMasses", &VgcmIntegrator::refreshMasses, "Recompute the node masses (scaled or real) and :yref:`criticalDt<VgcmIntegrator.criticalDt>` now.")
+	);
+	// clang-format on
+	DECLARE_LOGGER;
+};
+REGISTER_SERIALIZABLE(VgcmIntegrator);
+
+} // namespace yade
