@@ -1,7 +1,11 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // vgcm — VgcmIntegrator.
 #include "VgcmIntegrator.hpp"
+#include "VgcmLaw.hpp"
 #include "VgcmMat.hpp"
+#include <core/Interaction.hpp>
+#include <core/InteractionContainer.hpp>
+#include <core/InteractionLoop.hpp>
 #include <core/Scene.hpp>
 #include <atomic>
 #include <cmath>
@@ -57,7 +61,30 @@ void VgcmIntegrator::refreshMasses()
 		VgcmCell& c = *cr.cell;
 		cr.mat->validate();
 		c.check();
-		if (!c.flexible) continue; // rigid cells: the body's own mass (scaling comes with the contacts)
+		if (!c.flexible) { // rigid cells: translational and rotational Gershgorin sums of the contacts
+			Real kt = 0, kr = 0;
+			for (const auto& kv : cr.body->intrs) {
+				const Interaction* I = kv.second.get();
+				const auto*        g = dynamic_cast<const VgcmGeom*>(I->geom.get());
+				const auto*        p = dynamic_cast<const VgcmPhys*>(I->phys.get());
+				if (!I->isReal() || !g || !p) continue;
+				for (size_t j = 0; j < p->kn.size(); j++) {
+					const Real kj = 2 * (1 + p->eta) * p->kn[j];
+					kt += kj;
+					kr += kj * (g->points[j] - Vector2r(cr.body->state->pos[0], cr.body->state->pos[1])).squaredNorm();
+				}
+			}
+			if (kt > 0 && cr.body->isDynamic()) {
+				const Real f = 0.25 * (1 + damping) * (dt / massSafety) * (dt / massSafety);
+				if (massScaling) {
+					cr.body->state->mass       = f * kt;
+					cr.body->state->inertia[2] = f * kr;
+				}
+				dtMin = std::min(dtMin, 2 * std::sqrt(cr.body->state->mass / ((1 + damping) * kt)));
+				if (kr > 0) dtMin = std::min(dtMin, 2 * std::sqrt(cr.body->state->inertia[2] / ((1 + damping) * kr)));
+			}
+			continue;
+		}
 		const int nn = c.nVertices() + 1;
 		std::vector<Real> m(nn, 0), k(nn, 0);
 		const auto&       refs = c.triangleRefs();
@@ -70,6 +97,19 @@ void VgcmIntegrator::refreshMasses()
 				m[n[i]] += cr.mat->density * cr.mat->thickness * refs[t].area / 3; // lumped
 				k[n[i]] += rows[i];                                              // (F26) Gershgorin row sum
 			}
+		}
+		// (F26) contacts: 2 (sum_J k_n^J + k_s^J) |N_i^J| on the nodes of the triangle holding the points
+		for (const auto& kv : cr.body->intrs) {
+			const Interaction* I = kv.second.get();
+			const auto*        g = dynamic_cast<const VgcmGeom*>(I->geom.get());
+			const auto*        p = dynamic_cast<const VgcmPhys*>(I->phys.get());
+			if (!I->isReal() || !g || !p) continue;
+			const bool isA = I->getId1() == cr.body->id;
+			int        n[3];
+			c.triangleNodes(isA ? g->triA : g->triB, n[0], n[1], n[2]);
+			for (size_t j = 0; j < p->kn.size(); j++)
+				for (int a = 0; a < 3; a++)
+					k[n[a]] += 2 * (1 + p->eta) * p->kn[j] * std::abs((isA ? g->shapeA : g->shapeB)[j][a]);
 		}
 		Real total = 0;
 		for (int i = 0; i < nn; i++) {
@@ -98,9 +138,17 @@ void VgcmIntegrator::refreshMasses()
 
 void VgcmIntegrator::action()
 {
-	if (massDt != scene->dt || nCells < 0) refreshMasses();
+	// masses follow the stiffness: recompute when contacts are created, erased or broken
+	long changes = long(scene->interactions->size());
+	for (const auto& e : scene->engines)
+		if (auto* loop = dynamic_cast<InteractionLoop*>(e.get()))
+			for (const auto& f : loop->lawDispatcher->functors)
+				if (auto* law = dynamic_cast<Law2_VgcmGeom_VgcmPhys_Vgcm*>(f.get())) changes += 1000003L * law->stiffnessChanges.get();
 	const auto cells = cellsOf(scene);
-	if (long(cells.size()) != nCells) refreshMasses();
+	if (massDt != scene->dt || nCells != long(cells.size()) || changes != stiffnessSignature) {
+		refreshMasses();
+		stiffnessSignature = changes;
+	}
 	scene->forces.sync();
 	const Real        dt = scene->dt, alpha = damping;
 	std::vector<Real> ek(cells.size(), 0), ee(cells.size(), 0), wd(cells.size(), 0);
@@ -134,6 +182,21 @@ void VgcmIntegrator::action()
 		const auto& refs = c.triangleRefs();
 		for (int i = 0; i < nn; i++)
 			c.nodeForce[i] = c.nodeExtForce.empty() ? Vector2r::Zero() : c.nodeExtForce[i];
+		for (const auto& kv : cr.body->intrs) { // (F23, F24) contact point forces onto the triangle nodes
+			const Interaction* I = kv.second.get();
+			const auto*        g = dynamic_cast<const VgcmGeom*>(I->geom.get());
+			const auto*        p = dynamic_cast<const VgcmPhys*>(I->phys.get());
+			if (!I->isReal() || !g || !p) continue;
+			const bool isA = I->getId1() == cr.body->id;
+			int        n[3];
+			c.triangleNodes(isA ? g->triA : g->triB, n[0], n[1], n[2]);
+			const auto& N = isA ? g->shapeA : g->shapeB;
+			for (size_t j = 0; j < p->pointForce.size(); j++) {
+				const Vector2r F = isA ? Vector2r(-p->pointForce[j]) : p->pointForce[j];
+				for (int a = 0; a < 3; a++)
+					c.nodeForce[n[a]] += N[j][a] * F;
+			}
+		}
 		for (int t = 0; t < nv; t++) {
 			int a, b, d;
 			c.triangleNodes(t, a, b, d);

@@ -46,6 +46,7 @@ public:
 		((Real,dampingWork,0,Attr::readonly,"Work done by the damping forces since the start [J] (<= 0)."))
 		((Real,massDt,-1,Attr::readonly,"The O.dt the masses were computed for (internal)."))
 		((long,nCells,-1,Attr::readonly,"Number of cells the masses were computed for (internal)."))
+		((long,stiffnessSignature,-1,Attr::readonly,"Contacts and broken points the masses were computed for (internal)."))
 		,
 		/* ctor */,
 		.def("refreshMasses", &VgcmIntegrator::refreshMasses, "Recompute the node masses (scaled or real) and :yref:`criticalDt<VgcmIntegrator.criticalDt>` now.")

@@ -8,8 +8,9 @@
 The C++ classes (Vgcm...) live in yade.wrapper.
 """
 from .params import GenerationParams
-from .assembly import Assembly, generate
+from .assembly import Assembly, from_circles, generate
 from .material import material, TABLE1
+from .scene import build, MODELS
 from . import lobatto
 
-__all__ = ["Assembly", "GenerationParams", "generate", "lobatto", "material", "TABLE1"]
+__all__ = ["Assembly", "from_circles", "GenerationParams", "MODELS", "build", "generate", "lobatto", "material", "TABLE1"]

@@ -101,7 +101,7 @@ def generate(shape="rectangle", width=0.08, height=0.16, dmin=0.002, dmax=0.004,
     YADE (`yade -x script.py`, or `import yadeimport`)."""
     import time
     from .params import GenerationParams, outline
-    from . import packing, mesh
+    from . import packing
     known = set(GenerationParams.__dataclass_fields__)
     unknown = set(options) - known
     if unknown:
@@ -111,17 +111,28 @@ def generate(shape="rectangle", width=0.08, height=0.16, dmin=0.002, dmax=0.004,
     t0 = time.perf_counter()
     pk = packing.pack(p)
     t1 = time.perf_counter()
-    ol = np.array(outline(p), float)
-    verts, labels, hidden, n_hidden_points = mesh.tessellate(pk.centers, pk.radii, ol, p.snap * p.dmin)
+    asm = from_circles(pk.centers, pk.radii, outline(p), thickness=p.thickness, inner_margin=p.inner_margin,
+                       snap=p.snap * p.dmin, params=p.as_dict())
+    asm.info.update({"relax_steps": int(pk.steps), "relax_unbalanced": pk.unbalanced, "time_packing": t1 - t0})
+    return asm
+
+
+def from_circles(centers, radii, outline_pts, thickness=0.08, inner_margin=0.05, snap=0.0, params=None):
+    """An Assembly from given circles (centres (N, 2), radii (N,)) and a convex CCW outline:
+    Laguerre tessellation, cell meshes and contacts (formulation §2, steps 4-6)."""
+    import time
+    from . import mesh
+    centers, radii = np.asarray(centers, float).reshape(-1, 2), np.asarray(radii, float)
+    ol = np.array(outline_pts, float)
+    t1 = time.perf_counter()
+    verts, labels, hidden, n_hidden_points = mesh.tessellate(centers, radii, ol, snap)
     t2 = time.perf_counter()
-    cells, nodes, node_cell, tris, edges, boundary = mesh.build(pk.centers, pk.radii, verts, labels,
-                                                                p.thickness, p.inner_margin)
+    cells, nodes, node_cell, tris, edges, boundary = mesh.build(centers, radii, verts, labels, thickness, inner_margin)
     t3 = time.perf_counter()
-    info = {"n_circles": int(len(pk.radii)), "hidden": [int(h) for h in hidden],
+    info = {"n_circles": int(len(radii)), "hidden": [int(h) for h in hidden],
             "hidden_points": n_hidden_points, "inner_moved": int(cells["inner_moved"].sum()),
-            "relax_steps": int(pk.steps), "relax_unbalanced": pk.unbalanced,
-            "time_packing": t1 - t0, "time_tessellation": t2 - t1, "time_mesh": t3 - t2,
+            "time_tessellation": t2 - t1, "time_mesh": t3 - t2,
             "min_edge": float(edges["length"].min()) if len(edges) else 0.0}
-    circles = np.column_stack([pk.centers, pk.radii])
-    return Assembly(p.as_dict(), info, cells=cells, nodes=nodes, node_cell=node_cell, triangles=tris,
-                    edges=edges, boundary=boundary, outline=ol, circles=circles)
+    params = dict(params or {"shape": "custom", "thickness": thickness})
+    return Assembly(params, info, cells=cells, nodes=nodes, node_cell=node_cell, triangles=tris,
+                    edges=edges, boundary=boundary, outline=ol, circles=np.column_stack([centers, radii]))

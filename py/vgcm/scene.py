@@ -66,3 +66,67 @@ def cell_body(asm, c, material, flexible=True, body_ids=None):
         b.state.blockedDOFs = "zXY"
     shape.check()
     return b
+
+
+MODELS = {  # model -> (flexible cells, Lobatto points forced)
+    "flexible": (True, None),
+    "rigid": (False, None),
+    "pcm-flexible": (True, 1),
+    "pcm-rigid": (False, 1),
+}
+
+
+def build(asm, material=None, model="flexible", points=3, threads=1, damping=0.7, mass_scaling=True,
+          new_contacts=True):
+    """Turn an Assembly into a running YADE scene (the current scene is reset).
+
+    asm           a vgcm.Assembly (vgcm.generate)
+    material      a VgcmMat (vgcm.material); default: the flexible-brittle set of Table 1
+    model         'flexible' | 'rigid' | 'pcm-flexible' | 'pcm-rigid' (formulation §1)
+    points        Lobatto points per Laguerre edge: 1, 2, 3 or 5 (PCM models: 1)
+    threads       OpenMP threads; must equal the count yade runs with (yade -j N)
+    damping       local non-viscous damping alpha (F3), in [0, 1)
+    mass_scaling  True: Gershgorin mass scaling and O.dt = 1 (quasi-static); False: real masses and
+                  O.dt = 0.8 x the critical step
+    new_contacts  detect contacts between cells that were not Laguerre neighbours (collider); False
+                  runs no collider at all
+
+    Body id = cell index.  Returns a dict of the engines: 'law', 'integrator', 'loop'."""
+    from yade.wrapper import (Omega, ForceResetter, InsertionSortCollider, InteractionLoop,
+                              Ig2_VgcmCell_VgcmCell_VgcmGeom, Ip2_VgcmMat_VgcmMat_VgcmPhys,
+                              Law2_VgcmGeom_VgcmPhys_Vgcm, VgcmIntegrator, Bo1_VgcmCell_Aabb)
+    from yade import utils
+    from .material import material as make_material
+    if model not in MODELS:
+        raise ValueError(f"model must be one of {sorted(MODELS)}, got {model!r}")
+    flexible, forced = MODELS[model]
+    if points not in (1, 2, 3, 5):
+        raise ValueError(f"points must be 1, 2, 3 or 5, got {points!r}")
+    if forced is not None and points not in (forced, 3):
+        raise ValueError(f"points must be {forced} for model={model!r} (point contact), got {points!r}")
+    points = forced or points
+    if not 0 <= damping < 1:
+        raise ValueError(f"damping must lie in [0, 1), got {damping!r}")
+    O = Omega()
+    if threads != O.numThreads:
+        raise ValueError(f"threads={threads!r} but yade runs {O.numThreads} OpenMP thread(s): start it as yade -j {threads}")
+    mat = material if material is not None else make_material()
+    mat.validate()
+    O.resetThisScene()
+    O.materials.append(mat)
+    O.bodies.append([cell_body(asm, c, mat, flexible=flexible) for c in range(len(asm.cells))])
+    law = Law2_VgcmGeom_VgcmPhys_Vgcm(label="vgcmLaw")
+    loop = InteractionLoop([Ig2_VgcmCell_VgcmCell_VgcmGeom(points=points)], [Ip2_VgcmMat_VgcmMat_VgcmPhys()], [law])
+    integrator = VgcmIntegrator(damping=damping, massScaling=mass_scaling, label="vgcmIntegrator")
+    engines = [ForceResetter()]
+    if new_contacts:
+        engines.append(InsertionSortCollider([Bo1_VgcmCell_Aabb()]))
+    O.engines = engines + [loop, integrator]
+    for a, b in zip(asm.edges["a"], asm.edges["b"]):            # the Laguerre contacts, bonded
+        utils.createInteraction(int(a), int(b))
+    O.dt = 1.0 if mass_scaling else 1e-30
+    integrator.refreshMasses()
+    if not mass_scaling:
+        O.dt = 0.8 * integrator.criticalDt
+        integrator.refreshMasses()
+    return {"law": law, "integrator": integrator, "loop": loop}

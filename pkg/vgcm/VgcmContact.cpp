@@ -1,0 +1,165 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// vgcm — contact geometry (formulation §3) and springs (F27-F30).
+#include "VgcmContact.hpp"
+#include <core/Interaction.hpp>
+#include <core/Scene.hpp>
+#include <cmath>
+#include <stdexcept>
+
+namespace yade {
+YADE_PLUGIN((VgcmGeom)(VgcmPhys)(Ig2_VgcmCell_VgcmCell_VgcmGeom)(Ip2_VgcmMat_VgcmMat_VgcmPhys));
+
+namespace {
+	// Gauss-Lobatto points on [-1, 1] and their weights as fractions of the edge (formulation §4)
+	void lobatto(int n, std::vector<Real>& xi, std::vector<Real>& w)
+	{
+		const Real s = std::sqrt(Real(3) / 7);
+		switch (n) {
+			case 1: xi = { 0 }; w = { 1 }; break;
+			case 2: xi = { -1, 1 }; w = { 0.5, 0.5 }; break;
+			case 3: xi = { -1, 0, 1 }; w = { Real(1) / 6, Real(2) / 3, Real(1) / 6 }; break;
+			case 5: xi = { -1, -s, 0, s, 1 }; w = { Real(1) / 20, Real(49) / 180, Real(16) / 45, Real(49) / 180, Real(1) / 20 }; break;
+			default: throw std::invalid_argument("Ig2_VgcmCell_VgcmCell_VgcmGeom.points must be 1, 2, 3 or 5, got " + std::to_string(n));
+		}
+	}
+	int edgeTo(const VgcmCell& c, Body::id_t other)
+	{
+		for (size_t k = 0; k < c.neighbours.size(); k++)
+			if (c.neighbours[k] == other) return int(k);
+		return -1;
+	}
+	// the triangle of a flexible cell holding x (or, outside the cell, the one it is least outside of)
+	int holdingTriangle(const VgcmCell& c, const Vector2r& x)
+	{
+		int  best  = 0;
+		Real worst = -1e300;
+		for (int k = 0; k < c.nVertices(); k++) {
+			int a, b, d;
+			c.triangleNodes(k, a, b, d);
+			const Real m = vgcm::shapeFunctions(c.nodes[a], c.nodes[b], c.nodes[d], x).minCoeff();
+			if (m > worst) {
+				worst = m;
+				best  = k;
+			}
+		}
+		return best;
+	}
+	Real thicknessOf(Scene* scene, Body::id_t id)
+	{
+		const auto* m = dynamic_cast<const VgcmMat*>(Body::byId(id, scene)->material.get());
+		if (!m) throw std::invalid_argument("Ig2_VgcmCell_VgcmCell_VgcmGeom: body " + std::to_string(id) + " has no VgcmMat material");
+		return m->thickness;
+	}
+}
+
+bool Ig2_VgcmCell_VgcmCell_VgcmGeom::go(
+        const shared_ptr<Shape>& s1,
+        const shared_ptr<Shape>& s2,
+        const State&             st1,
+        const State&             st2,
+        const Vector3r&,
+        const bool&                    force,
+        const shared_ptr<Interaction>& I)
+{
+	const VgcmCell& A = *static_cast<const VgcmCell*>(s1.get());
+	const VgcmCell& B = *static_cast<const VgcmCell*>(s2.get());
+	const Vector2r  xa = vgcm::cellCenter(A, st1), xb = vgcm::cellCenter(B, st2);
+	const Real      d  = (xb - xa).norm();
+	const Vector2r  n  = (xb - xa) / d;                  // (F7)
+	const Real      un = A.radius + B.radius - d;         // (F8)
+	const Vector2r  t(-n[1], n[0]);
+	VgcmGeom*       g  = static_cast<VgcmGeom*>(I->geom.get());
+	if (!g) {
+		const int kA = edgeTo(A, I->getId2()), kB = edgeTo(B, I->getId1());
+		auto      geom = shared_ptr<VgcmGeom>(new VgcmGeom);
+		const Real th  = thicknessOf(scene, I->getId1());
+		std::vector<Real> xi, w;
+		if (kA >= 0 && kB >= 0) { // a shared Laguerre edge: cohesive contact
+			lobatto(points, xi, w);
+			const Vector2r p1 = vgcm::vertexPosition(A, st1, kA), p2 = vgcm::vertexPosition(A, st1, (kA + 1) % A.nVertices());
+			const Real     s  = (0.5 * (p1 + p2) - xa).dot(n);  // Laguerre edge: distance from x^A along n
+			geom->laguerre    = true;
+			geom->width       = (p2 - p1).norm();
+			geom->dv          = points == 1 ? Real(0) : A.radius - 0.5 * un - s; // (F9) fixed at creation
+			const Vector2r x0 = xa + (A.radius - 0.5 * un - geom->dv) * n;
+			const Real     w1 = (p1 - x0).dot(t), w2 = (p2 - x0).dot(t);
+			for (size_t j = 0; j < xi.size(); j++) {
+				geom->offsets.push_back(points == 1 ? Real(0) : 0.5 * (w1 + w2) + 0.5 * (w2 - w1) * xi[j]); // (F10)
+				geom->areas.push_back(w[j] * geom->width * th);
+			}
+			geom->triA = A.flexible ? kA : -1;
+			geom->triB = B.flexible ? kB : -1;
+		} else if (un > 0 || force) { // circles meeting later: cohesionless PCM
+			geom->laguerre    = false;
+			geom->width       = 2 * std::min(A.radius, B.radius);
+			geom->dv          = 0;
+			const Vector2r x0 = xa + (A.radius - 0.5 * un) * n;
+			geom->offsets     = { 0 };
+			geom->areas       = { geom->width * th };
+			geom->triA        = A.flexible ? holdingTriangle(A, x0) : -1;
+			geom->triB        = B.flexible ? holdingTriangle(B, x0) : -1;
+		} else
+			return false;
+		geom->points.resize(geom->offsets.size());
+		geom->shapeA.assign(geom->offsets.size(), Vector3r::Zero());
+		geom->shapeB.assign(geom->offsets.size(), Vector3r::Zero());
+		I->geom = geom;
+		g       = geom.get();
+	} else if (!g->laguerre && un < 0 && !force)
+		return false; // a cohesionless circle contact ends when the circles part
+	g->normal   = n;
+	g->overlap  = un;
+	g->refPoint = xa + (A.radius - 0.5 * un - g->dv) * n; // (F9)
+	for (size_t j = 0; j < g->offsets.size(); j++) {
+		const Vector2r x = g->refPoint + g->offsets[j] * t; // (F10)
+		g->points[j]     = x;
+		int a, b, c;
+		if (A.flexible) {
+			A.triangleNodes(g->triA, a, b, c);
+			g->shapeA[j] = vgcm::shapeFunctions(A.nodes[a], A.nodes[b], A.nodes[c], x); // (F13)
+		}
+		if (B.flexible) {
+			B.triangleNodes(g->triB, a, b, c);
+			g->shapeB[j] = vgcm::shapeFunctions(B.nodes[a], B.nodes[b], B.nodes[c], x);
+		}
+	}
+	return true;
+}
+
+void Ip2_VgcmMat_VgcmMat_VgcmPhys::go(const shared_ptr<Material>& m1, const shared_ptr<Material>& m2, const shared_ptr<Interaction>& I)
+{
+	if (I->phys) return;
+	const auto* a = static_cast<const VgcmMat*>(m1.get());
+	const auto* b = static_cast<const VgcmMat*>(m2.get());
+	if (a != b
+	    && (a->kn != b->kn || a->eta != b->eta || a->mu != b->mu || a->sigmaT != b->sigmaT || a->tau != b->tau || a->gfn != b->gfn
+	        || a->gfs != b->gfs || a->law != b->law || a->thickness != b->thickness))
+		throw std::invalid_argument("Ip2_VgcmMat_VgcmMat_VgcmPhys: the two cells of a contact must have the same VgcmMat parameters");
+	const auto* g = dynamic_cast<const VgcmGeom*>(I->geom.get());
+	if (!g) throw std::logic_error("Ip2_VgcmMat_VgcmMat_VgcmPhys: needs a VgcmGeom");
+	auto p      = shared_ptr<VgcmPhys>(new VgcmPhys);
+	const auto  pp = a->pointParams(1.0); // per unit area
+	p->eta      = a->eta;
+	p->mu       = a->mu;
+	p->sigmaT   = a->sigmaT;
+	p->tau      = a->tau;
+	p->cohesive = g->laguerre;
+	p->bilinear = pp.bilinear && p->cohesive;
+	p->unf      = p->bilinear ? pp.unf : 0;
+	p->usf      = p->bilinear ? pp.usf : 0;
+	const size_t n = g->areas.size();
+	p->areas    = g->areas;
+	for (size_t j = 0; j < n; j++)
+		p->kn.push_back(a->kn * g->areas[j]); // (F27)
+	p->fn.assign(n, 0);
+	p->fs.assign(n, 0);
+	p->broken.assign(n, p->cohesive ? 0 : 1);
+	p->pointForce.assign(n, Vector2r::Zero());
+	if (p->bilinear) { // only softening contacts carry damage
+		p->dn.assign(n, 0);
+		p->ds.assign(n, 0);
+	}
+	I->phys = p;
+}
+
+} // namespace yade

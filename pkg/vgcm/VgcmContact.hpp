@@ -1,0 +1,163 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// vgcm — edge contact between two cells: geometry (formulation §3) and the
+// per-point springs built from VgcmMat (F27-F30).
+//
+// Both kinematics share one description: a "side" (cell A or B) is rigid
+// (x, theta of the body) or flexible (the triangle that owns the contact edge,
+// with linear shape functions, F12-F13).  Laguerre neighbours get a cohesive
+// contact with 1 (PCM), 2, 3 or 5 Lobatto points; cells that meet later (as
+// circles) get a cohesionless frictional PCM contact.
+#pragma once
+#include "VgcmCell.hpp"
+#include "VgcmMat.hpp"
+#include "VgcmPointLaw.hpp"
+#include <core/IGeom.hpp>
+#include <core/IPhys.hpp>
+#include <core/State.hpp>
+
+namespace yade {
+
+class VgcmGeom : public IGeom {
+public:
+	// clang-format off
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR(VgcmGeom, IGeom,
+		"Geometry of a VGCM2D contact (formulation §3): the circle-based normal and reference point (F7-F9) "
+		"and the local points on the contact edge (F10), with the triangles that hold them on flexible cells.",
+		((Vector2r,normal,Vector2r::Zero(),,"$n$: unit normal from the circle centre of body 1 (A) to that of body 2 (B) (F7)."))
+		((Real,overlap,0,,"$U^n = R^A + R^B - d$: reference overlap of the circles (F8) [m]."))
+		((Real,dv,0,,"$d_v$: signed distance along $n$ from the mid-overlap plane to the Laguerre edge, fixed at creation (F9); 0 for PCM [m]."))
+		((Vector2r,refPoint,Vector2r::Zero(),,"$x^{[0]}$: current reference point (F9) [m]."))
+		((vector<Real>,offsets,,,"$\\bar W^{[J]}$: signed tangential offsets of the local points from the reference point (F10) [m]."))
+		((vector<Real>,areas,,,"$A_c^J$: contact area of each local point (Lobatto weight x edge length x thickness) [m^2]."))
+		((vector<Vector2r>,points,,,"Current positions of the local points (F10) [m]."))
+		((int,triA,-1,,"Flexible body 1: the triangle holding the points (the one its contact edge owns); -1 for a rigid body."))
+		((int,triB,-1,,"Flexible body 2: as :yref:`triA<VgcmGeom.triA>`."))
+		((vector<Vector3r>,shapeA,,,"Shape-function values of each point in body 1's triangle (F13)."))
+		((vector<Vector3r>,shapeB,,,"Shape-function values of each point in body 2's triangle (F13)."))
+		((Real,width,0,,"$\\bar W$: contact edge length (for a circle contact, the chord assumed: the smaller diameter) [m]."))
+		((bool,laguerre,false,,"True for a contact on a shared Laguerre edge (created cohesive), False for a contact found later between circles."))
+		,
+		/* ctor */ createIndex();
+	);
+	// clang-format on
+	REGISTER_CLASS_INDEX(VgcmGeom, IGeom);
+};
+REGISTER_SERIALIZABLE(VgcmGeom);
+
+class VgcmPhys : public IPhys {
+public:
+	//! point parameters J (F27-F30)
+	vgcm::PointParams params(int j) const
+	{
+		vgcm::PointParams p;
+		p.kn       = kn[j];
+		p.ks       = eta * kn[j];
+		p.fnMax    = cohesive ? sigmaT * areas[j] : 0;
+		p.cMax     = cohesive ? tau * areas[j] : 0;
+		p.mu       = mu;
+		p.bilinear = bilinear;
+		p.unf      = unf;
+		p.usf      = usf;
+		return p;
+	}
+	// clang-format off
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR(VgcmPhys, IPhys,
+		"Springs and state of the local points of a VGCM2D contact (formulation §4). Brittle contacts carry no "
+		"damage arrays (:yref:`dn<VgcmPhys.dn>`, :yref:`ds<VgcmPhys.ds>` stay empty).",
+		((vector<Real>,kn,,,"$k_n^J = K_n A_c^J$ (F27) [N/m]."))
+		((vector<Real>,areas,,,"$A_c^J$ [m^2]."))
+		((Real,eta,0,,"$k_s/k_n$ (F28)."))
+		((Real,mu,0,,"$\\mu_c$ (F30)."))
+		((Real,sigmaT,0,,"$\\sigma_{n,t}$ [Pa]."))
+		((Real,tau,0,,"$\\tau$ [Pa]."))
+		((Real,unf,0,,"Bilinear: total normal displacement at zero strength $2G_{f,n}/\\sigma_{n,t}$ [m]."))
+		((Real,usf,0,,"Bilinear: total shear displacement at zero strength $2G_{f,s}/\\tau$ [m]."))
+		((bool,bilinear,false,,"Bilinear softening law (else brittle)."))
+		((bool,cohesive,true,,"Created bonded (Laguerre neighbours); False: frictional only from the start."))
+		((vector<Real>,fn,,,"$F^N$ per point, compression > 0 [N]."))
+		((vector<Real>,fs,,,"$F^S$ per point, along the current tangent $t = (-n_y, n_x)$ [N]."))
+		((vector<Real>,dn,,,"Bilinear: $D_n$ per point."))
+		((vector<Real>,ds,,,"Bilinear: $D_s$ per point."))
+		((vector<int>,broken,,,"Per point: 1 once it is a crack (pure friction from then on)."))
+		((vector<Vector2r>,pointForce,,,"Per point, the force on body 2 (F22) $F^{[J]} = F^N n + F^S t$ of the last step; body 1 gets the opposite [N]."))
+		,
+		/* ctor */ createIndex();
+	);
+	// clang-format on
+	REGISTER_CLASS_INDEX(VgcmPhys, IPhys);
+};
+REGISTER_SERIALIZABLE(VgcmPhys);
+
+class Ig2_VgcmCell_VgcmCell_VgcmGeom : public IGeomFunctor {
+public:
+	bool go(const shared_ptr<Shape>& s1,
+	        const shared_ptr<Shape>& s2,
+	        const State&             st1,
+	        const State&             st2,
+	        const Vector3r&          shift2,
+	        const bool&              force,
+	        const shared_ptr<Interaction>& I) override;
+	bool goReverse(const shared_ptr<Shape>&, const shared_ptr<Shape>&, const State&, const State&, const Vector3r&, const bool&, const shared_ptr<Interaction>&)
+	        override
+	{
+		throw std::logic_error("Ig2_VgcmCell_VgcmCell_VgcmGeom::goReverse: the functor is symmetric, this should not be called");
+	}
+	// clang-format off
+	YADE_CLASS_BASE_DOC_ATTRS(Ig2_VgcmCell_VgcmCell_VgcmGeom, IGeomFunctor,
+		"Creates and updates :yref:`VgcmGeom` between two :yref:`VgcmCell` (formulation §3). Laguerre neighbours "
+		"(listed in :yref:`VgcmCell.neighbours`) get :yref:`points<Ig2_VgcmCell_VgcmCell_VgcmGeom.points>` Lobatto "
+		"points on their shared edge; other cells get one point (PCM) when their circles overlap.",
+		((int,points,3,,"Lobatto points per Laguerre edge: 1 (PCM: at the mid-overlap point, $d_v = 0$), 2, 3 or 5."))
+	);
+	// clang-format on
+	FUNCTOR2D(VgcmCell, VgcmCell);
+	DEFINE_FUNCTOR_ORDER_2D(VgcmCell, VgcmCell);
+};
+REGISTER_SERIALIZABLE(Ig2_VgcmCell_VgcmCell_VgcmGeom);
+
+class Ip2_VgcmMat_VgcmMat_VgcmPhys : public IPhysFunctor {
+public:
+	void go(const shared_ptr<Material>& m1, const shared_ptr<Material>& m2, const shared_ptr<Interaction>& I) override;
+	// clang-format off
+	YADE_CLASS_BASE_DOC(Ip2_VgcmMat_VgcmMat_VgcmPhys, IPhysFunctor,
+		"Creates :yref:`VgcmPhys` from two :yref:`VgcmMat` (F27-F30). Both cells of a contact must share one material "
+		"(a different pair raises an error: the formulation defines no mixing rule)."
+	);
+	// clang-format on
+	FUNCTOR2D(VgcmMat, VgcmMat);
+};
+REGISTER_SERIALIZABLE(Ip2_VgcmMat_VgcmMat_VgcmPhys);
+
+namespace vgcm {
+	//! signed-area shape functions of x in triangle (a, b, c) (F13, with the [fix] N_k = Area(i,j,x)/Area(i,j,k))
+	inline Vector3r shapeFunctions(const Vector2r& a, const Vector2r& b, const Vector2r& c, const Vector2r& x)
+	{
+		auto area = [](const Vector2r& p, const Vector2r& q, const Vector2r& r) {
+			return 0.5 * ((q - p)[0] * (r - p)[1] - (q - p)[1] * (r - p)[0]);
+		};
+		const Real A = area(a, b, c);
+		return Vector3r(area(b, c, x) / A, area(c, a, x) / A, area(a, b, x) / A);
+	}
+	//! circle centre of a cell
+	inline Vector2r cellCenter(const VgcmCell& c, const State& st) { return c.flexible ? c.circleCenter() : Vector2r(st.pos[0], st.pos[1]); }
+	//! velocity of the material point x of a side: triangle shape functions (F12) or rigid motion
+	inline Vector2r sideVelocity(const VgcmCell& c, const State& st, int tri, const Vector3r& N, const Vector2r& x)
+	{
+		if (c.flexible) {
+			int a, b, d;
+			c.triangleNodes(tri, a, b, d);
+			return N[0] * c.nodeVel[a] + N[1] * c.nodeVel[b] + N[2] * c.nodeVel[d];
+		}
+		const Vector2r r = x - Vector2r(st.pos[0], st.pos[1]);
+		return Vector2r(st.vel[0] - st.angVel[2] * r[1], st.vel[1] + st.angVel[2] * r[0]);
+	}
+	//! current position of vertex k of a cell
+	inline Vector2r vertexPosition(const VgcmCell& c, const State& st, int k)
+	{
+		if (c.flexible) return c.nodes[k];
+		const Vector3r v = st.ori * Vector3r(c.vertices[k][0], c.vertices[k][1], 0);
+		return Vector2r(st.pos[0] + v[0], st.pos[1] + v[1]);
+	}
+} // namespace vgcm
+
+} // namespace yade

@@ -1,0 +1,109 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// vgcm — Law2_VgcmGeom_VgcmPhys_Vgcm.
+#include "VgcmLaw.hpp"
+#include <core/Interaction.hpp>
+#include <core/Scene.hpp>
+#include <algorithm>
+#include <tuple>
+
+namespace yade {
+YADE_PLUGIN((Law2_VgcmGeom_VgcmPhys_Vgcm));
+
+bool Law2_VgcmGeom_VgcmPhys_Vgcm::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+{
+	VgcmGeom&      g  = *static_cast<VgcmGeom*>(ig.get());
+	VgcmPhys&      p  = *static_cast<VgcmPhys*>(ip.get());
+	const Body*    bA = Body::byId(I->getId1(), scene).get();
+	const Body*    bB = Body::byId(I->getId2(), scene).get();
+	const auto&    A  = *static_cast<const VgcmCell*>(bA->shape.get());
+	const auto&    B  = *static_cast<const VgcmCell*>(bB->shape.get());
+	const State &  sA = *bA->state, &sB = *bB->state;
+	const Vector2r n  = g.normal, t(-n[1], n[0]);
+	const Real     dt = scene->dt;
+	for (size_t j = 0; j < g.points.size(); j++) {
+		const Vector2r& x  = g.points[j];
+		const Vector2r  vr = vgcm::sideVelocity(B, sB, g.triB, g.shapeB[j], x) - vgcm::sideVelocity(A, sA, g.triA, g.shapeA[j], x); // (F12)
+		const Vector2r  dx = vr * dt;
+		vgcm::PointState s;
+		s.fn     = p.fn[j];
+		s.fs     = p.fs[j];
+		s.broken = p.broken[j];
+		if (p.bilinear) {
+			s.dn = p.dn[j];
+			s.ds = p.ds[j];
+		}
+		const auto r = vgcm::pointStep(s, p.params(int(j)), dx.dot(n), dx.dot(t)); // (F14-F21, F29, F30)
+		p.fn[j]     = s.fn;
+		p.fs[j]     = s.fs;
+		p.broken[j] = s.broken;
+		if (p.bilinear) {
+			p.dn[j] = s.dn;
+			p.ds[j] = s.ds;
+		}
+		if (r.dissipatedDamage != 0) damageWork += r.dissipatedDamage;
+		if (r.dissipatedFriction != 0) frictionWork += r.dissipatedFriction;
+		if (r.crack != vgcm::NO_CRACK) {
+			stiffnessChanges += 1;
+			const Crack  c { scene->iter, I->getId1(), I->getId2(), int(j), int(r.crack), x };
+			const size_t th = size_t(omp_get_thread_num());
+			if (th < threadCracks.size()) threadCracks[th].push_back(c);
+			else {
+#pragma omp critical(vgcmCrackOverflow)
+				overflow.push_back(c);
+			}
+		}
+		const Vector2r F = s.fn * n + s.fs * t; // (F22) force on B
+		p.pointForce[j]  = F;
+		// rigid sides: force and moment (formulation §5); flexible sides are gathered by VgcmIntegrator (F23, F24)
+		if (!A.flexible) {
+			const Vector2r r0 = x - Vector2r(sA.pos[0], sA.pos[1]);
+			scene->forces.addForce(bA->id, Vector3r(-F[0], -F[1], 0));
+			scene->forces.addTorque(bA->id, Vector3r(0, 0, -(r0[0] * F[1] - r0[1] * F[0])));
+		}
+		if (!B.flexible) {
+			const Vector2r r0 = x - Vector2r(sB.pos[0], sB.pos[1]);
+			scene->forces.addForce(bB->id, Vector3r(F[0], F[1], 0));
+			scene->forces.addTorque(bB->id, Vector3r(0, 0, r0[0] * F[1] - r0[1] * F[0]));
+		}
+	}
+	return true;
+}
+
+void Law2_VgcmGeom_VgcmPhys_Vgcm::mergeCracks()
+{
+	std::vector<Crack> all;
+	all.swap(overflow);
+	for (auto& v : threadCracks) {
+		all.insert(all.end(), v.begin(), v.end());
+		v.clear();
+	}
+	std::sort(all.begin(), all.end(), [](const Crack& a, const Crack& b) {
+		return std::tie(a.iter, a.id1, a.id2, a.point) < std::tie(b.iter, b.id1, b.id2, b.point);
+	});
+	for (const auto& c : all) {
+		crackIter.push_back(c.iter);
+		crackIds.push_back(Vector2i(c.id1, c.id2));
+		crackPoint.push_back(c.point);
+		crackType.push_back(c.type);
+		crackPos.push_back(c.pos);
+	}
+}
+
+boost::python::list Law2_VgcmGeom_VgcmPhys_Vgcm::pyCracks()
+{
+	mergeCracks();
+	boost::python::list out;
+	for (size_t i = 0; i < crackIter.size(); i++) {
+		boost::python::dict d;
+		d["iter"]  = crackIter[i];
+		d["id1"]   = crackIds[i][0];
+		d["id2"]   = crackIds[i][1];
+		d["point"] = crackPoint[i];
+		d["type"]  = crackType[i] == vgcm::TENSILE_CRACK ? "tensile" : "shear";
+		d["pos"]   = crackPos[i];
+		out.append(d);
+	}
+	return out;
+}
+
+} // namespace yade

@@ -1,0 +1,60 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// vgcm — the contact law of VGCM2D (formulation §3-5), one law for rigid and
+// flexible kinematics: relative velocity at each local point (F12 or rigid
+// motion), incremental springs and strengths (VgcmPointLaw.hpp), force onto the
+// bodies (rigid: force and moment in O.forces) or onto the triangle nodes
+// (flexible: stored per point, gathered by VgcmIntegrator, F23-F24).
+#pragma once
+#include "VgcmContact.hpp"
+#include <core/Dispatching.hpp>
+#include <lib/base/openmp-accu.hpp>
+
+namespace yade {
+
+class Law2_VgcmGeom_VgcmPhys_Vgcm : public LawFunctor {
+public:
+	struct Crack {
+		long       iter;
+		Body::id_t id1, id2;
+		int        point, type;
+		Vector2r   pos;
+	};
+	bool go(shared_ptr<IGeom>& geom, shared_ptr<IPhys>& phys, Interaction* I) override;
+	//! move the per-thread crack buffers into the log, in a thread-count independent order
+	void mergeCracks();
+	boost::python::list pyCracks();
+	void preSave(Law2_VgcmGeom_VgcmPhys_Vgcm&) { mergeCracks(); }
+	OpenMPAccumulator<Real> damageWork;
+	OpenMPAccumulator<Real> frictionWork;
+	OpenMPAccumulator<int>  stiffnessChanges; // points broken (their stiffness no longer acts in tension)
+
+	// clang-format off
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Law2_VgcmGeom_VgcmPhys_Vgcm, LawFunctor,
+		"VGCM2D contact law (formulation §3-5) on :yref:`VgcmGeom` + :yref:`VgcmPhys`, for rigid and flexible cells "
+		"alike: brittle Mohr-Coulomb with tension cut-off or bilinear softening at each local point; broken points "
+		"stay as pure-friction contacts (interactions on Laguerre edges are never erased). Every point reaching "
+		"$D = 1$ is recorded (:yref:`cracks<Law2_VgcmGeom_VgcmPhys_Vgcm.cracks>`).",
+		((vector<long>,crackIter,,,"Crack log: iteration."))
+		((vector<Vector2i>,crackIds,,,"Crack log: the contact (id1, id2)."))
+		((vector<int>,crackPoint,,,"Crack log: local point index."))
+		((vector<int>,crackType,,,"Crack log: 1 tensile (formed in tension/shear), 2 shear (in compression/shear)."))
+		((vector<Vector2r>,crackPos,,,"Crack log: position [m]."))
+		,
+		/* ctor */ threadCracks.resize(omp_get_max_threads());
+		,
+		.add_property("cracks", &Law2_VgcmGeom_VgcmPhys_Vgcm::pyCracks, "All cracks so far: list of dicts (iter, id1, id2, point, type, pos), ordered by iteration, contact and point.")
+		.add_property("dissipatedDamage", &Law2_VgcmGeom_VgcmPhys_Vgcm::getDamageWork, "Work of softening (bilinear) and spring energy released at brittle breaks, since the start [J].")
+		.add_property("dissipatedFriction", &Law2_VgcmGeom_VgcmPhys_Vgcm::getFrictionWork, "Frictional sliding work since the start [J].")
+	);
+	// clang-format on
+	FUNCTOR2D(VgcmGeom, VgcmPhys);
+	Real getDamageWork() const { return damageWork.get(); }
+	Real getFrictionWork() const { return frictionWork.get(); }
+
+private:
+	std::vector<std::vector<Crack>> threadCracks; // one buffer per OpenMP thread
+	std::vector<Crack>              overflow;     // threads beyond the count seen at construction
+};
+REGISTER_SERIALIZABLE(Law2_VgcmGeom_VgcmPhys_Vgcm);
+
+} // namespace yade

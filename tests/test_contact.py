@@ -1,0 +1,153 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""The VGCM contact on two cells sharing one Laguerre edge (formulation §3-5;
+issue 3, tests 2, 3 and 5)."""
+import math
+
+import numpy as np
+import pytest
+
+import vgcm
+
+W, H, T = 0.01, 0.01, 0.08          # two 10 x 10 mm squares side by side, 80 mm thick
+
+
+@pytest.fixture(scope="module")
+def pair_assembly():
+    return vgcm.from_circles([[0.005, 0.005], [0.015, 0.005]], [0.0055, 0.0055],
+                             [(0, 0), (2 * W, 0), (2 * W, H), (0, H)], thickness=T)
+
+
+def test_pair_assembly_is_two_squares(pair_assembly):
+    a = pair_assembly
+    assert len(a.cells) == 2 and len(a.edges) == 1
+    assert a.edges["length"][0] == pytest.approx(H, rel=1e-12)
+    np.testing.assert_allclose(a.cells["area"], W * H, rtol=1e-12)
+
+
+def nodes_at(body, x, tol=1e-9):
+    return [i for i, p in enumerate(body.shape.nodes) if abs(p[0] - x) < tol]
+
+
+def setup_pull(asm, mat, rate):
+    from yade.wrapper import Omega
+    O = Omega()
+    handles = vgcm.build(asm, mat, model="flexible", new_contacts=False)
+    left, right = O.bodies[0], O.bodies[1]
+    bl = [0] * len(left.shape.nodes)
+    for i in nodes_at(left, 0.0):
+        bl[i] = 1                                        # x fixed on the left face
+    for i, p in enumerate(left.shape.nodes):
+        if abs(p[0]) < 1e-9 and abs(p[1]) < 1e-9:
+            bl[i] = 3                                    # and the corner (0, 0) in y too
+    left.shape.nodeBlocked = bl
+    br = [0] * len(right.shape.nodes)
+    vel = [tuple(v) for v in right.shape.nodeVel]
+    for i in nodes_at(right, 2 * W):
+        br[i] = 1
+        vel[i] = (rate, 0.0)                             # the right face moves at `rate` per step (dt = 1)
+    for i, p in enumerate(right.shape.nodes):
+        if abs(p[0] - 2 * W) < 1e-9 and abs(p[1]) < 1e-9:
+            br[i] = 3
+            vel[i] = (rate, 0.0)
+    right.shape.nodeBlocked = br
+    right.shape.nodeVel = vel
+    return O, handles, left, right, nodes_at(right, 2 * W)
+
+
+def pull_force(right, face):
+    return -sum(right.shape.nodeForce[i][0] for i in face)
+
+
+def test_flexible_pair_stiffness_is_the_series_of_cells_and_springs(pair_assembly):
+    mat = vgcm.material()
+    k_cell = mat.feYoung * T * H / W                    # plane stress, uniaxial: E t H / L
+    k_contact = mat.kn * H * T                          # sum of the Lobatto springs: K_n A_c
+    k = 1 / (2 / k_cell + 1 / k_contact)
+    peak = mat.sigmaT * H * T
+    rate = peak / k / 4000
+    O, handles, left, right, face = setup_pull(pair_assembly, mat, rate)
+    u, f = [], []
+    for _ in range(300):
+        O.run(20, True)
+        u.append(O.iter * rate)
+        f.append(pull_force(right, face))
+    u, f = np.array(u), np.array(f)
+    elastic = (f > 0.2 * peak) & (f < 0.8 * peak)
+    slope = np.polyfit(u[elastic], f[elastic], 1)[0]
+    assert slope == pytest.approx(k, rel=1e-2)
+    assert f.max() == pytest.approx(peak, rel=1e-2)               # sigma_t W t (brittle)
+    assert f[-1] < 1e-3 * peak                                     # broken: no tension
+    cracks = handles["law"].cracks
+    assert len(cracks) == 3 and {c["type"] for c in cracks} == {"tensile"}
+
+
+def test_shear_peak_then_friction_under_constant_normal_force(pair_assembly):
+    from yade.wrapper import Omega
+    O = Omega()
+    mat = vgcm.material()
+    handles = vgcm.build(pair_assembly, mat, model="flexible", new_contacts=False)
+    left, right = O.bodies[0], O.bodies[1]
+    fn = 0.2 * mat.tau * H * T                                     # compression, N
+    n = len(right.shape.nodes)
+    left.shape.nodeBlocked = [3] * n                               # left cell held
+    face = nodes_at(right, 2 * W)
+    ext = [(0.0, 0.0)] * n
+    for i in face:
+        ext[i] = (-fn / len(face), 0.0)
+    right.shape.nodeExtForce = ext
+    right.shape.nodeBlocked = [2] * n                               # y held (no drift, no rotation)
+    O.run(3000, True)                                               # settle under the normal load
+    phys = O.interactions[0, 1].phys
+    assert sum(phys.fn) == pytest.approx(fn, rel=1e-3)
+    peak = mat.tau * H * T + mat.mu * fn
+    rate = peak / (mat.eta * mat.kn * H * T) / 3000
+    right.shape.nodeBlocked = [2] * n                               # y prescribed: a uniform slip
+    right.shape.nodeVel = [(v[0], rate) for v in right.shape.nodeVel]
+    shear = []
+    for _ in range(500):
+        O.run(10, True)
+        shear.append(-sum(O.interactions[0, 1].phys.fs))
+    shear = np.array(shear)
+    assert np.abs(shear).max() == pytest.approx(peak, rel=1e-2)     # tau A + mu F_n (F30)
+    assert np.abs(shear[-10:]).mean() == pytest.approx(mat.mu * fn, rel=2e-2)   # then pure friction
+    assert {c["type"] for c in handles["law"].cracks} == {"shear"}
+
+
+@pytest.mark.parametrize("points, factor", [(1, 0.0), (2, 1 / 4), (3, 1 / 12), (5, 1 / 12)])
+def test_rigid_rotational_stiffness(pair_assembly, points, factor):
+    """K_n A W^2/12 for 3 and 5 Lobatto points, /4 for 2, 0 for PCM (formulation §4)."""
+    from yade.wrapper import Omega
+    O = Omega()
+    mat = vgcm.material(**vgcm.TABLE1["rigid-brittle"])
+    model = "pcm-rigid" if points == 1 else "rigid"
+    vgcm.build(pair_assembly, mat, model=model, points=points, new_contacts=False)
+    a, b = O.bodies[0], O.bodies[1]
+    for body in (a, b):
+        body.dynamic = False
+    x0 = np.array(O.interactions[0, 1].geom.refPoint)
+    omega = 1e-7                                                     # rad per step (dt = 1)
+    rb = np.array(b.state.pos)[:2] - x0
+    b.state.angVel = (0, 0, omega)
+    b.state.vel = (-omega * rb[1], omega * rb[0], 0)                 # rotation about the reference point
+    O.run(1, True)
+    torque = O.forces.t(b.id)[2] - (x0[0] - b.state.pos[0]) * O.forces.f(b.id)[1] \
+        + (x0[1] - b.state.pos[1]) * O.forces.f(b.id)[0]
+    k_rot = -torque / omega
+    expected = factor * mat.kn * (H * T) * H ** 2
+    if factor == 0:
+        assert abs(k_rot) < 1e-9 * mat.kn * H * T * H ** 2
+    else:
+        assert k_rot == pytest.approx(expected, rel=1e-2)
+
+
+def test_bad_model_inputs(pair_assembly):
+    with pytest.raises(ValueError, match="model"):
+        vgcm.build(pair_assembly, model="soft")
+    with pytest.raises(ValueError, match="points"):
+        vgcm.build(pair_assembly, points=4)
+    with pytest.raises(ValueError, match="points"):
+        vgcm.build(pair_assembly, model="pcm-rigid", points=5)
+    with pytest.raises(ValueError, match="threads"):
+        vgcm.build(pair_assembly, threads=7)
+    with pytest.raises(ValueError, match="damping"):
+        vgcm.build(pair_assembly, damping=1.0)
