@@ -151,3 +151,91 @@ def test_bad_model_inputs(pair_assembly):
         vgcm.build(pair_assembly, threads=7)
     with pytest.raises(ValueError, match="damping"):
         vgcm.build(pair_assembly, damping=1.0)
+
+
+@pytest.mark.parametrize("model", ["flexible", "rigid"])
+def test_bilinear_pull_dissipates_gfn_times_area(pair_assembly, model):
+    """(issue 3, test 4) full separation under the bilinear law dissipates G_f,n A."""
+    from yade.wrapper import Omega
+    mat = vgcm.material(**vgcm.TABLE1[f"{model}-bilinear"])
+    uf = 2 * mat.gfn / mat.sigmaT                                   # opening at zero strength
+    if model == "flexible":
+        rate = 1.5 * uf / 6000
+        O, handles, left, right, face = setup_pull(pair_assembly, mat, rate)
+    else:
+        O = Omega()
+        handles = vgcm.build(pair_assembly, mat, model="rigid", new_contacts=False)
+        O.bodies[0].dynamic = False
+        O.bodies[1].dynamic = False
+        rate = 1.5 * uf / 6000
+        O.bodies[1].state.vel = (rate, 0, 0)
+    O.run(6000, True)
+    phys = O.interactions[0, 1].phys
+    assert all(phys.broken)
+    assert handles["law"].dissipatedDamage == pytest.approx(mat.gfn * H * T, rel=2e-2)
+    assert max(phys.dn) == pytest.approx(1.0)
+
+
+def test_circles_meeting_later_get_a_frictional_point_contact():
+    """Cells that were not Laguerre neighbours get a cohesionless PCM contact when their circles overlap."""
+    from yade.wrapper import Omega
+    O = Omega()
+    asm = vgcm.from_circles([[0.005, 0.005], [0.015, 0.005], [0.025, 0.005]], [0.005, 0.005, 0.005],
+                            [(0, 0), (0.03, 0), (0.03, 0.01), (0, 0.01)], thickness=T)
+    assert len(asm.edges) == 2                                        # 0-1 and 1-2 only
+    mat = vgcm.material(**vgcm.TABLE1["rigid-brittle"])
+    vgcm.build(asm, mat, model="rigid", new_contacts=True)
+    for b in O.bodies:
+        b.dynamic = False
+    O.bodies[0].dynamic = True                                      # the collider pairs a dynamic body ...
+    O.bodies[0].state.blockedDOFs = "xyzXYZ"                        # ... held in place
+    O.bodies[1].state.pos = (0.015, 0.02, 0)                        # take the middle cell away
+    O.bodies[2].state.vel = (-1e-6, 0, 0)                           # and bring cell 2 towards cell 0
+    O.run(1, True)
+    assert not O.interactions.has(0, 2) or not O.interactions[0, 2].isReal
+    O.bodies[2].state.pos = (0.0149, 0.005, 0)                      # circles now overlap by 0.1 mm
+    O.run(2, True)
+    assert O.interactions.has(0, 2)
+    i = O.interactions[0, 2]
+    assert i.isReal
+    assert not i.geom.laguerre and len(i.geom.offsets) == 1 and i.geom.dv == 0
+    assert not i.phys.cohesive and all(i.phys.broken)                 # pure friction from the start
+    assert i.phys.fn[0] > 0                                           # approaching: compression
+    assert i.phys.kn[0] == pytest.approx(mat.kn * 2 * 0.005 * T)      # width = the smaller diameter
+
+
+@pytest.mark.parametrize("model", ["flexible", "rigid"])
+def test_specimen_save_load_continues_bit_for_bit(small, tmp_path, model):
+    """(issue 3, test 9) O.save mid-run, O.load, continue: identical to the uninterrupted run (1 thread)."""
+    from yade.wrapper import Omega
+    O = Omega()
+    mat = vgcm.material(**vgcm.TABLE1[f"{model}-bilinear"])
+    vgcm.build(small, mat, model=model)
+    top = small.params["height"]
+    # squeeze: every cell gets a small random velocity, so that contacts load, soften and slide
+    rng = np.random.default_rng(4)
+    for b in O.bodies:
+        v = 2e-7 * rng.standard_normal(2)
+        if model == "flexible":
+            b.shape.nodeVel = [tuple(v)] * len(b.shape.nodes)
+        else:
+            b.state.vel = (v[0], v[1], 0)
+    O.run(50, True)
+    path = str(tmp_path / "run.yade.gz")
+    O.save(path)
+    O.run(200, True)
+
+    def snapshot():
+        if model == "flexible":
+            x = np.concatenate([np.array(b.shape.nodes).ravel() for b in O.bodies])
+        else:
+            x = np.concatenate([np.array(b.state.pos) for b in O.bodies])
+        f = np.concatenate([np.r_[i.phys.fn, i.phys.fs] for i in O.interactions])
+        return x, f
+    ref = snapshot()
+    assert np.abs(ref[1]).max() > 0
+    O.load(path)
+    O.run(200, True)
+    got = snapshot()
+    np.testing.assert_array_equal(got[0], ref[0])
+    np.testing.assert_array_equal(got[1], ref[1])

@@ -120,7 +120,9 @@ def build(asm, material=None, model="flexible", points=3, threads=1, damping=0.7
     integrator = VgcmIntegrator(damping=damping, massScaling=mass_scaling, label="vgcmIntegrator")
     engines = [ForceResetter()]
     if new_contacts:
-        engines.append(InsertionSortCollider([Bo1_VgcmCell_Aabb()]))
+        # verletDist > 0 needs NewtonIntegrator's velocity bookkeeping, which VgcmIntegrator replaces:
+        # the collider sorts every step (its cost is measured in bench/)
+        engines.append(InsertionSortCollider([Bo1_VgcmCell_Aabb()], verletDist=0.0))
     O.engines = engines + [loop, integrator]
     for a, b in zip(asm.edges["a"], asm.edges["b"]):            # the Laguerre contacts, bonded
         utils.createInteraction(int(a), int(b))
