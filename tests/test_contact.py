@@ -239,3 +239,27 @@ def test_specimen_save_load_continues_bit_for_bit(small, tmp_path, model):
     got = snapshot()
     np.testing.assert_array_equal(got[0], ref[0])
     np.testing.assert_array_equal(got[1], ref[1])
+
+
+def test_energy_conserved_with_contacts_real_masses(pair_assembly):
+    """(issue 3, test 8) no damping, no mass scaling: kinetic + mesh + contact energy constant (1 %)."""
+    from yade.wrapper import Omega
+    O = Omega()
+    mat = vgcm.material(sigma_t=1e12, tau=1e12)                       # the bond never breaks here
+    h = vgcm.build(pair_assembly, mat, model="flexible", damping=0.0, mass_scaling=False, new_contacts=False)
+    assert O.dt == pytest.approx(0.72 * h["integrator"].criticalDt, rel=1e-6)
+    rng = np.random.default_rng(2)
+    for b in O.bodies:                          # a random velocity field (the contact law is incremental)
+        b.shape.nodeVel = [tuple(p) for p in 1e-3 * rng.standard_normal((len(b.shape.nodes), 2))]
+    O.run(1, True)
+
+    def energy():
+        return h["integrator"].kinetic + h["integrator"].elastic + h["law"].elasticEnergy()
+    e0 = energy()
+    dev, contact = [], []
+    for _ in range(100):
+        O.run(100, True)
+        dev.append(energy() / e0 - 1)
+        contact.append(h["law"].elasticEnergy() / e0)
+    assert max(contact) > 0.01                  # the springs take a real share of the energy
+    assert np.abs(dev).max() < 1e-2

@@ -69,6 +69,20 @@ bool Law2_VgcmGeom_VgcmPhys_Vgcm::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& i
 	return true;
 }
 
+Real Law2_VgcmGeom_VgcmPhys_Vgcm::elasticEnergy()
+{
+	Real e = 0;
+	for (const auto& I : *scene->interactions) {
+		const auto* p = dynamic_cast<const VgcmPhys*>(I->phys.get());
+		if (!I->isReal() || !p) continue;
+		for (size_t j = 0; j < p->kn.size(); j++) {
+			e += 0.5 * p->fn[j] * p->fn[j] / p->kn[j];
+			if (p->eta > 0) e += 0.5 * p->fs[j] * p->fs[j] / (p->eta * p->kn[j]);
+		}
+	}
+	return e;
+}
+
 void Law2_VgcmGeom_VgcmPhys_Vgcm::mergeCracks()
 {
 	std::vector<Crack> all;

@@ -87,7 +87,7 @@ def build(asm, material=None, model="flexible", points=3, threads=1, damping=0.7
     threads       OpenMP threads; must equal the count yade runs with (yade -j N)
     damping       local non-viscous damping alpha (F3), in [0, 1)
     mass_scaling  True: Gershgorin mass scaling and O.dt = 1 (quasi-static); False: real masses and
-                  O.dt = 0.8 x the critical step
+                  O.dt = 0.72 x the critical step (0.9 x VgcmIntegrator.dtSafety)
     new_contacts  detect contacts between cells that were not Laguerre neighbours (collider); False
                   runs no collider at all
 
@@ -128,7 +128,7 @@ def build(asm, material=None, model="flexible", points=3, threads=1, damping=0.7
         utils.createInteraction(int(a), int(b))
     O.dt = 1.0 if mass_scaling else 1e-30
     integrator.refreshMasses()
-    if not mass_scaling:
-        O.dt = 0.8 * integrator.criticalDt
+    if not mass_scaling:      # margin below dtSafety: the contact geometry (shape functions) moves a little
+        O.dt = 0.9 * integrator.dtSafety * integrator.criticalDt
         integrator.refreshMasses()
     return {"law": law, "integrator": integrator, "loop": loop}
