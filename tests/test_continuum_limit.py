@@ -31,15 +31,15 @@ def test_stiff_contacts_give_the_continuum(small):
                 faces["left"].append((b.id, i))
             if abs(x - W) < 1e-12:
                 faces["right"].append((b.id, i))
-        # every node on the uniform axial strain (the top face at its imposed place); the relaxation
-        # then finds the lateral (Poisson) part
-        nodes = [(x, y * (1 + strain)) for (x, y) in nodes]
+        # only the top face is moved: the load must cross every contact on its way down (with the
+        # default K_n this gives E = 0.52 E_fe, so the contacts are really in the load path)
+        nodes = [((x, y * (1 + strain)) if abs(y - H) < 1e-12 else (x, y)) for (x, y) in nodes]
         s.nodes = nodes
         s.nodeBlocked = blocked
     first = min(bottom)                                                # one bottom node also fixed in x
     O.bodies[first[0]].shape.nodeBlocked = [
         (3 if i == first[1] else v) for i, v in enumerate(O.bodies[first[0]].shape.nodeBlocked)]
-    O.run(30000, True)
+    O.run(40000, True)
     force = sum(O.bodies[i].shape.nodeForce[k][1] for i, k in top)    # internal force on the top nodes
     sigma = -force / (W * t)                                           # platen stress; compression < 0
     x = {f: np.mean([O.bodies[i].shape.nodes[k][0] for i, k in faces[f]]) for f in faces}
