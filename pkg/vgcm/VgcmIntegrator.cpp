@@ -37,6 +37,17 @@ namespace {
 		return out;
 	}
 
+	// calls f(geom, phys, isA) for every real VGCM contact of body b (isA: b is the contact's body 1)
+	template <class F> void forEachContact(const Body& b, F&& f)
+	{
+		for (const auto& kv : b.intrs) {
+			const Interaction* I = kv.second.get();
+			const auto*        g = dynamic_cast<const VgcmGeom*>(I->geom.get());
+			const auto*        p = dynamic_cast<const VgcmPhys*>(I->phys.get());
+			if (I->isReal() && g && p) f(*g, *p, I->getId1() == b.id);
+		}
+	}
+
 	// (F3) local non-viscous damping of one force component; v: the velocity predicted at the current time
 	inline Real dampingForce(Real alpha, Real f, Real v) { return v == 0 ? Real(0) : -alpha * std::abs(f) * (v > 0 ? 1 : -1); }
 	// one damped centred-difference update of a velocity component; returns the damping work
@@ -63,17 +74,13 @@ void VgcmIntegrator::refreshMasses()
 		c.check();
 		if (!c.flexible) { // rigid cells: translational and rotational Gershgorin sums of the contacts
 			Real kt = 0, kr = 0;
-			for (const auto& kv : cr.body->intrs) {
-				const Interaction* I = kv.second.get();
-				const auto*        g = dynamic_cast<const VgcmGeom*>(I->geom.get());
-				const auto*        p = dynamic_cast<const VgcmPhys*>(I->phys.get());
-				if (!I->isReal() || !g || !p) continue;
-				for (size_t j = 0; j < p->kn.size(); j++) {
-					const Real kj = 2 * (1 + p->eta) * p->kn[j];
+			forEachContact(*cr.body, [&](const VgcmGeom& g, const VgcmPhys& p, bool) {
+				for (size_t j = 0; j < p.kn.size(); j++) {
+					const Real kj = 2 * (1 + p.eta) * p.kn[j];
 					kt += kj;
-					kr += kj * (g->points[j] - Vector2r(cr.body->state->pos[0], cr.body->state->pos[1])).squaredNorm();
+					kr += kj * (g.points[j] - Vector2r(cr.body->state->pos[0], cr.body->state->pos[1])).squaredNorm();
 				}
-			}
+			});
 			if (kt > 0 && cr.body->isDynamic()) {
 				const Real f = 0.25 * (1 + damping) * (dt / massSafety) * (dt / massSafety);
 				if (massScaling) {
@@ -99,18 +106,13 @@ void VgcmIntegrator::refreshMasses()
 			}
 		}
 		// (F26) contacts: 2 (sum_J k_n^J + k_s^J) |N_i^J| on the nodes of the triangle holding the points
-		for (const auto& kv : cr.body->intrs) {
-			const Interaction* I = kv.second.get();
-			const auto*        g = dynamic_cast<const VgcmGeom*>(I->geom.get());
-			const auto*        p = dynamic_cast<const VgcmPhys*>(I->phys.get());
-			if (!I->isReal() || !g || !p) continue;
-			const bool isA = I->getId1() == cr.body->id;
-			int        n[3];
-			c.triangleNodes(isA ? g->triA : g->triB, n[0], n[1], n[2]);
-			for (size_t j = 0; j < p->kn.size(); j++)
+		forEachContact(*cr.body, [&](const VgcmGeom& g, const VgcmPhys& p, bool isA) {
+			int n[3];
+			c.triangleNodes(isA ? g.triA : g.triB, n[0], n[1], n[2]);
+			for (size_t j = 0; j < p.kn.size(); j++)
 				for (int a = 0; a < 3; a++)
-					k[n[a]] += 2 * (1 + p->eta) * p->kn[j] * std::abs((isA ? g->shapeA : g->shapeB)[j][a]);
-		}
+					k[n[a]] += 2 * (1 + p.eta) * p.kn[j] * std::abs((isA ? g.shapeA : g.shapeB)[j][a]);
+		});
 		Real total = 0;
 		for (int i = 0; i < nn; i++) {
 			// (F25) m = 0.25 K_t (dt = 1, s = 1, alpha = 0); the local damping can raise |F| to (1 + alpha)|F|
@@ -182,21 +184,16 @@ void VgcmIntegrator::action()
 		const auto& refs = c.triangleRefs();
 		for (int i = 0; i < nn; i++)
 			c.nodeForce[i] = c.nodeExtForce.empty() ? Vector2r::Zero() : c.nodeExtForce[i];
-		for (const auto& kv : cr.body->intrs) { // (F23, F24) contact point forces onto the triangle nodes
-			const Interaction* I = kv.second.get();
-			const auto*        g = dynamic_cast<const VgcmGeom*>(I->geom.get());
-			const auto*        p = dynamic_cast<const VgcmPhys*>(I->phys.get());
-			if (!I->isReal() || !g || !p) continue;
-			const bool isA = I->getId1() == cr.body->id;
-			int        n[3];
-			c.triangleNodes(isA ? g->triA : g->triB, n[0], n[1], n[2]);
-			const auto& N = isA ? g->shapeA : g->shapeB;
-			for (size_t j = 0; j < p->pointForce.size(); j++) {
-				const Vector2r F = isA ? Vector2r(-p->pointForce[j]) : p->pointForce[j];
+		forEachContact(*cr.body, [&](const VgcmGeom& g, const VgcmPhys& p, bool isA) { // (F23, F24)
+			int n[3];
+			c.triangleNodes(isA ? g.triA : g.triB, n[0], n[1], n[2]);
+			const auto& N = isA ? g.shapeA : g.shapeB;
+			for (size_t j = 0; j < p.pointForce.size(); j++) {
+				const Vector2r F = isA ? Vector2r(-p.pointForce[j]) : p.pointForce[j];
 				for (int a = 0; a < 3; a++)
 					c.nodeForce[n[a]] += N[j][a] * F;
 			}
-		}
+		});
 		for (int t = 0; t < nv; t++) {
 			int a, b, d;
 			c.triangleNodes(t, a, b, d);
