@@ -187,8 +187,7 @@ def test_circles_meeting_later_get_a_frictional_point_contact():
     vgcm.build(asm, mat, model="rigid", new_contacts=True)
     for b in O.bodies:
         b.dynamic = False
-    O.bodies[0].dynamic = True                                      # the collider pairs a dynamic body ...
-    O.bodies[0].state.blockedDOFs = "xyzXYZ"                        # ... held in place
+    O.bodies[0].dynamic = True                                      # the collider pairs a dynamic body
     O.bodies[1].state.pos = (0.015, 0.02, 0)                        # take the middle cell away
     O.bodies[2].state.vel = (-1e-6, 0, 0)                           # and bring cell 2 towards cell 0
     O.run(1, True)
@@ -202,6 +201,10 @@ def test_circles_meeting_later_get_a_frictional_point_contact():
     assert not i.phys.cohesive and all(i.phys.broken)                 # pure friction from the start
     assert i.phys.fn[0] > 0                                           # approaching: compression
     assert i.phys.kn[0] == pytest.approx(mat.kn * 2 * 0.005 * T)      # width = the smaller diameter
+    # the new contact's stiffness enters the scaled mass of the dynamic cell: m = 0.25 (1+alpha) K_t (dt/s)^2
+    integ = O.engines[-1]
+    kt = sum(2 * (1 + j.phys.eta) * sum(j.phys.kn) for j in O.interactions if 0 in (j.id1, j.id2))
+    assert O.bodies[0].state.mass == pytest.approx(0.25 * (1 + integ.damping) * kt / integ.massSafety ** 2, rel=1e-12)
 
 
 @pytest.mark.parametrize("model", ["flexible", "rigid"])
