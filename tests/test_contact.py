@@ -266,3 +266,23 @@ def test_energy_conserved_with_contacts_real_masses(pair_assembly):
         contact.append(h["law"].elasticEnergy() / e0)
     assert max(contact) > 0.01                  # the springs take a real share of the energy
     assert np.abs(dev).max() < 1e-2
+
+
+def test_bilinear_shear_dissipates_gfs_times_area(pair_assembly):
+    """(issue 3, test 4, shear) a uniform slip to full separation under no normal force: G_f,s A."""
+    from yade.wrapper import Omega
+    O = Omega()
+    mat = vgcm.material(**vgcm.TABLE1["flexible-bilinear"])
+    h = vgcm.build(pair_assembly, mat, model="flexible", new_contacts=False)
+    left, right = O.bodies[0], O.bodies[1]
+    n = len(right.shape.nodes)
+    left.shape.nodeBlocked = [3] * n
+    usf = 2 * mat.gfs / mat.tau
+    rate = 1.3 * usf / 8000
+    right.shape.nodeBlocked = [2] * n                                  # y prescribed (uniform slip), x free
+    right.shape.nodeVel = [(0.0, rate)] * n
+    O.run(8000, True)
+    phys = O.interactions[0, 1].phys
+    assert all(phys.broken)
+    assert h["law"].dissipatedDamage == pytest.approx(mat.gfs * H * T, rel=2e-2)
+    assert len(h["law"].cracks) == 3
