@@ -286,3 +286,62 @@ def test_bilinear_shear_dissipates_gfs_times_area(pair_assembly):
     assert all(phys.broken)
     assert h["law"].dissipatedDamage == pytest.approx(mat.gfs * H * T, rel=2e-2)
     assert len(h["law"].cracks) == 3
+
+
+def test_mixed_scene_rigid_and_flexible_cell(pair_assembly):
+    """A rigid cell bonded to a flexible one: the pull stiffness is the flexible cell in series with
+    the springs; the rigid cell carries no node data."""
+    from yade.wrapper import Omega
+    O = Omega()
+    # nu = 0: the flexible cell does not contract against the rigid one (no shear at the contact, whose
+    # Mohr-Coulomb coupling would lower the tensile peak: 0.945 sigma_t W t measured with nu = 0.23)
+    mat = vgcm.material(fe_poisson=0.0)
+    h = vgcm.build(pair_assembly, mat, model="flexible", new_contacts=False, flexible=[False, True])
+    left, right = O.bodies[0], O.bodies[1]
+    assert not left.shape.flexible and len(left.shape.nodes) == 0
+    left.dynamic = False                                                  # held
+    k = 1 / (W / (mat.feYoung * T * H) + 1 / (mat.kn * H * T))
+    peak = mat.sigmaT * H * T
+    rate = peak / k / 4000
+    n = len(right.shape.nodes)
+    face = nodes_at(right, 2 * W)
+    blocked, vel = [0] * n, [(0.0, 0.0)] * n
+    for i in face:
+        blocked[i], vel[i] = 1, (rate, 0.0)
+    low = min(face, key=lambda i: right.shape.nodes[i][1])
+    blocked[low] = 3
+    right.shape.nodeBlocked, right.shape.nodeVel = blocked, vel
+    u, f = [], []
+    for _ in range(300):
+        O.run(20, True)
+        u.append(O.iter * rate)
+        f.append(pull_force(right, face))
+    u, f = np.array(u), np.array(f)
+    el = (f > 0.2 * peak) & (f < 0.8 * peak)
+    assert np.polyfit(u[el], f[el], 1)[0] == pytest.approx(k, rel=1e-2)
+    assert f.max() == pytest.approx(peak, rel=1e-2)
+    assert len(h["law"].cracks) == 3
+
+
+def test_specimen_mass_scaling_dt1_no_energy_growth(small):
+    """(issue 3, test 7) a bonded flexible specimen, undamped, dt = 1, scaled masses: 20 000 steps, no growth."""
+    from yade.wrapper import Omega
+    O = Omega()
+    mat = vgcm.material(sigma_t=1e12, tau=1e12)
+    h = vgcm.build(small, mat, model="flexible", damping=0.0, new_contacts=False)
+    rng = np.random.default_rng(5)
+    for b in O.bodies:
+        b.shape.nodeVel = [tuple(p) for p in 1e-9 * rng.standard_normal((len(b.shape.nodes), 2))]
+    O.run(1, True)
+
+    def energy():
+        return h["integrator"].kinetic + h["integrator"].elastic + h["law"].elasticEnergy()
+    e0 = energy()
+    e = []
+    for _ in range(40):
+        O.run(500, True)
+        e.append(energy() / e0)
+    e = np.array(e)
+    assert np.all(np.isfinite(e))
+    assert np.abs(e - 1).max() < 2e-2                                   # bounded, no growth
+    assert abs(e[-10:].mean() - e[:10].mean()) < 1e-2

@@ -77,7 +77,7 @@ MODELS = {  # model -> (flexible cells, Lobatto points forced)
 
 
 def build(asm, material=None, model="flexible", points=3, threads=1, damping=0.7, mass_scaling=True,
-          new_contacts=True):
+          new_contacts=True, flexible=None):
     """Turn an Assembly into a running YADE scene (the current scene is reset).
 
     asm           a vgcm.Assembly (vgcm.generate)
@@ -90,7 +90,8 @@ def build(asm, material=None, model="flexible", points=3, threads=1, damping=0.7
                   O.dt = 0.72 x the critical step (0.9 x VgcmIntegrator.dtSafety)
     new_contacts  detect contacts between cells that were not Laguerre neighbours (collider); False
                   runs no collider at all
-
+    flexible      optional per-cell booleans: a mixed scene (flexible where True, rigid elsewhere);
+                  default: all cells as the model says
     Body id = cell index.  Returns a dict of the engines: 'law', 'integrator', 'loop'."""
     from yade.wrapper import (Omega, ForceResetter, InsertionSortCollider, InteractionLoop,
                               Ig2_VgcmCell_VgcmCell_VgcmGeom, Ip2_VgcmMat_VgcmMat_VgcmPhys,
@@ -99,7 +100,10 @@ def build(asm, material=None, model="flexible", points=3, threads=1, damping=0.7
     from .material import material as make_material
     if model not in MODELS:
         raise ValueError(f"model must be one of {sorted(MODELS)}, got {model!r}")
-    flexible, forced = MODELS[model]
+    model_flexible, forced = MODELS[model]
+    mask = np.full(len(asm.cells), model_flexible) if flexible is None else np.asarray(flexible, bool)
+    if mask.shape != (len(asm.cells),):
+        raise ValueError(f"flexible must hold one boolean per cell ({len(asm.cells)}), got shape {mask.shape}")
     if points not in (1, 2, 3, 5):
         raise ValueError(f"points must be 1, 2, 3 or 5, got {points!r}")
     if forced is not None and points not in (forced, 3):
@@ -114,7 +118,7 @@ def build(asm, material=None, model="flexible", points=3, threads=1, damping=0.7
     mat.validate()
     O.resetThisScene()
     O.materials.append(mat)
-    O.bodies.append([cell_body(asm, c, mat, flexible=flexible) for c in range(len(asm.cells))])
+    O.bodies.append([cell_body(asm, c, mat, flexible=bool(mask[c])) for c in range(len(asm.cells))])
     law = Law2_VgcmGeom_VgcmPhys_Vgcm(label="vgcmLaw")
     loop = InteractionLoop([Ig2_VgcmCell_VgcmCell_VgcmGeom(points=points)], [Ip2_VgcmMat_VgcmMat_VgcmPhys()], [law])
     integrator = VgcmIntegrator(damping=damping, massScaling=mass_scaling, label="vgcmIntegrator")
