@@ -79,6 +79,9 @@ def test_flexible_pair_stiffness_is_the_series_of_cells_and_springs(pair_assembl
     assert f[-1] < 1e-3 * peak                                     # broken: no tension
     cracks = handles["law"].cracks
     assert len(cracks) == 3 and {c["type"] for c in cracks} == {"tensile"}
+    phys = O.interactions[0, 1].phys
+    assert len(phys.dn) == 0 and len(phys.ds) == 0                     # brittle: no softening state
+    assert all(phys.broken) and O.interactions[0, 1].isReal             # broken, never erased
 
 
 def test_shear_peak_then_friction_under_constant_normal_force(pair_assembly):
@@ -204,7 +207,13 @@ def test_circles_meeting_later_get_a_frictional_point_contact():
     # the new contact's stiffness enters the scaled mass of the dynamic cell: m = 0.25 (1+alpha) K_t (dt/s)^2
     integ = O.engines[-1]
     kt = sum(2 * (1 + j.phys.eta) * sum(j.phys.kn) for j in O.interactions if 0 in (j.id1, j.id2))
-    assert O.bodies[0].state.mass == pytest.approx(0.25 * (1 + integ.damping) * kt / integ.massSafety ** 2, rel=1e-12)
+    f = 0.25 * (1 + integ.damping) / integ.massSafety ** 2
+    assert O.bodies[0].state.mass == pytest.approx(f * kt, rel=1e-12)
+    # and the rotational counterpart: I = f * sum 2 (1 + eta) k_n |x_J - x_body|^2
+    x = np.array(O.bodies[0].state.pos)[:2]
+    kr = sum(2 * (1 + j.phys.eta) * k * float(np.sum((np.array(p) - x) ** 2))
+             for j in O.interactions if 0 in (j.id1, j.id2) for k, p in zip(j.phys.kn, j.geom.points))
+    assert O.bodies[0].state.inertia[2] == pytest.approx(f * kr, rel=1e-3)   # points moved a little since
 
 
 @pytest.mark.parametrize("model", ["flexible", "rigid"])
