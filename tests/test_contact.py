@@ -58,6 +58,19 @@ def pull_force(right, face):
     return -sum(right.shape.nodeForce[i][0] for i in face)
 
 
+def pull_curve(O, right, face, rate, peak, samples=300, every=20):
+    """Run the pull; return (slope of the force-displacement curve between 20 % and 80 % of peak,
+    force history)."""
+    u, f = [], []
+    for _ in range(samples):
+        O.run(every, True)
+        u.append(O.iter * rate)
+        f.append(pull_force(right, face))
+    u, f = np.array(u), np.array(f)
+    elastic = (f > 0.2 * peak) & (f < 0.8 * peak)
+    return np.polyfit(u[elastic], f[elastic], 1)[0], f
+
+
 def test_flexible_pair_stiffness_is_the_series_of_cells_and_springs(pair_assembly):
     mat = vgcm.material()
     k_cell = mat.feYoung * T * H / W                    # plane stress, uniaxial: E t H / L
@@ -66,14 +79,7 @@ def test_flexible_pair_stiffness_is_the_series_of_cells_and_springs(pair_assembl
     peak = mat.sigmaT * H * T
     rate = peak / k / 4000
     O, handles, left, right, face = setup_pull(pair_assembly, mat, rate)
-    u, f = [], []
-    for _ in range(300):
-        O.run(20, True)
-        u.append(O.iter * rate)
-        f.append(pull_force(right, face))
-    u, f = np.array(u), np.array(f)
-    elastic = (f > 0.2 * peak) & (f < 0.8 * peak)
-    slope = np.polyfit(u[elastic], f[elastic], 1)[0]
+    slope, f = pull_curve(O, right, face, rate, peak)
     assert slope == pytest.approx(k, rel=1e-2)
     assert f.max() == pytest.approx(peak, rel=1e-2)               # sigma_t W t (brittle)
     assert f[-1] < 1e-3 * peak                                     # broken: no tension
@@ -320,14 +326,8 @@ def test_mixed_scene_rigid_and_flexible_cell(pair_assembly):
     low = min(face, key=lambda i: right.shape.nodes[i][1])
     blocked[low] = 3
     right.shape.nodeBlocked, right.shape.nodeVel = blocked, vel
-    u, f = [], []
-    for _ in range(300):
-        O.run(20, True)
-        u.append(O.iter * rate)
-        f.append(pull_force(right, face))
-    u, f = np.array(u), np.array(f)
-    el = (f > 0.2 * peak) & (f < 0.8 * peak)
-    assert np.polyfit(u[el], f[el], 1)[0] == pytest.approx(k, rel=1e-2)
+    slope, f = pull_curve(O, right, face, rate, peak)
+    assert slope == pytest.approx(k, rel=1e-2)
     assert f.max() == pytest.approx(peak, rel=1e-2)
     assert len(h["law"].cracks) == 3
 
