@@ -31,14 +31,13 @@ set(VGCM_JOBS "${_ncores}" CACHE STRING "parallel compile jobs")
 # The trimmed YADE: OpenMP, CGAL, logger on; GUI, VTK, MPI, FEM, PFV, LBM,
 # potential, levelSet, openfoam, image off (polyhedra stays: preprocessing/dem
 # links against it when CGAL is on).  Unity batches make the cold build ~2.5x
-# faster; -O2 instead of -O3 shortens it further; pkg_vgcm itself is compiled
-# file by file, through ccache (see cmake/yade-inject.cmake).  YADE's own
-# objects need no compiler cache: its build tree is kept and shared (below).
+# faster; pkg_vgcm itself is compiled file by file (see cmake/yade-inject.cmake).
 set(VGCM_YADE_OPTIONS
-  -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -DNDEBUG"
+  -DCMAKE_BUILD_TYPE=Release
   -DDISABLE_ALL=ON -DENABLE_OPENMP=ON -DENABLE_CGAL=ON -DENABLE_LOGGER=ON
   -DDISABLE_PKGS=openfoam,image
-  -DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=30)
+  -DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=18
+  -DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 # the build tree is keyed by version + options, not by clone, so clones share it
 string(SHA1 _cfg "${VGCM_YADE_VERSION};${YADE_SOURCE_DIR};${VGCM_YADE_OPTIONS}")
 string(SUBSTRING "${_cfg}" 0 10 _cfg)

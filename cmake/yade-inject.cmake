@@ -10,11 +10,6 @@ function(_vgcm_after_yade)
   endif()
   # one plugin file changed -> one object recompiled, not a whole unity batch
   set_target_properties(pkg_vgcm PROPERTIES UNITY_BUILD OFF)
-  # a fresh clone recompiles only the plugin: ccache turns that into cache hits
-  find_program(_VGCM_CCACHE ccache)
-  if(_VGCM_CCACHE)
-    set_target_properties(pkg_vgcm PROPERTIES CXX_COMPILER_LAUNCHER "${_VGCM_CCACHE}")
-  endif()
   # CGAL's exact predicates (Regular_triangulation_2) need GMP
   target_link_libraries(pkg_vgcm ${GMP_LIBRARIES} ${GMPXX_LIBRARIES})
   install(DIRECTORY "${VGCM_PY_DIR}/vgcm" DESTINATION "${YADE_PY_PATH}"
