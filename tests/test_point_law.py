@@ -101,3 +101,24 @@ def test_tension_lowers_shear_strength_mohr_coulomb():
     r = path(m, dxn, dxs)
     assert np.abs(r["fs"]).max() == pytest.approx(m.tau * A - m.mu * ft, rel=1e-2)
     assert r["crack"][np.argmax(r["broken"])] == 1                          # tension/shear: tensile crack
+
+
+@pytest.mark.parametrize("law", ["brittle", "bilinear"])
+def test_open_crack_must_close_before_it_pushes(law):
+    """After breaking in tension and opening to a gap G, closing by G/2 gives no force; closing
+    by G + e gives compression k_n e (the local overlap is tracked, F16), never tension."""
+    kw = dict(law="bilinear", gfn=66.1, gfs=2078.7, sigma_t=11.5e6, tau=33.25e6, mu=0.5) if law == "bilinear" else {}
+    m = vgcm.material(**kw)
+    k = m.kn * A
+    uf = 2 * m.gfn / m.sigmaT if law == "bilinear" else m.sigmaT / m.kn
+    n = 1000
+    opening = np.concatenate([ramp(1.5 * uf, n), ramp(5 * uf, n)])
+    G = path(m, opening, np.zeros_like(opening))["gap"][-1]
+    assert G > 5 * uf                                                   # the opening beyond the break
+    e = 0.1 * uf
+    dxn = np.concatenate([opening, ramp(-G / 2, n), ramp(-(G / 2 + e), n)])
+    r = path(m, dxn, np.zeros_like(dxn))
+    assert r["broken"][2 * n - 1] and np.all(r["fn"][n:] >= 0)         # no tension once broken
+    assert np.all(r["fn"][n:3 * n] == 0)                                # open, then half-closed: free
+    assert r["gap"][3 * n - 1] == pytest.approx(G / 2, rel=1e-9)
+    assert r["fn"][-1] == pytest.approx(k * e, rel=1e-6)

@@ -31,5 +31,13 @@ launcher=$(ls "$prefix"/bin/yade* | grep -E '/yade(-[0-9.]+)?$' | head -n1)
 mkdir -p "$builddir/bin" "$builddir/py"
 ln -sfn "$launcher" "$builddir/bin/yade"
 ln -sfn "$launcher" "$builddir/py/yadeimport.py"
-for b in "$prefix"/bin/yade*-batch; do [ -e "$b" ] && ln -sfn "$b" "$builddir/bin/yade-batch"; done
+# yade-batch names each job's log after the table's description column, which it builds from the
+# values when absent: an OUT value such as 'runs/rb2' puts a "/" in the name, the log cannot be
+# created and yade-batch then waits forever.  tools/yade-batch names logs by table line instead.
+for b in "$prefix"/bin/yade*-batch; do
+	[ -e "$b" ] || continue
+	rm -f "$builddir/bin/yade-batch"
+	printf '#!/bin/sh\nVGCM_YADE_BATCH="%s" exec "%s" "$@"\n' "$b" "$repo/tools/yade-batch" > "$builddir/bin/yade-batch"
+	chmod +x "$builddir/bin/yade-batch"
+done
 echo "vgcm: YADE launcher $builddir/bin/yade -> $launcher"

@@ -154,6 +154,7 @@ void Ip2_VgcmMat_VgcmMat_VgcmPhys::go(const shared_ptr<Material>& m1, const shar
 	p->fn.assign(n, 0);
 	p->fs.assign(n, 0);
 	p->broken.assign(n, p->cohesive ? 0 : 1);
+	p->gap.assign(n, 0);
 	p->pointForce.assign(n, Vector2r::Zero());
 	if (p->bilinear) { // only softening contacts carry damage
 		p->dn.assign(n, 0);

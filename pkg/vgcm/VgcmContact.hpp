@@ -79,6 +79,7 @@ public:
 		((vector<Real>,dn,,,"Bilinear: $D_n$ per point."))
 		((vector<Real>,ds,,,"Bilinear: $D_s$ per point."))
 		((vector<int>,broken,,,"Per point: 1 once it is a crack (pure friction from then on)."))
+		((vector<Real>,gap,,,"Per point, once broken: opening of the crack beyond contact (>= 0); it must close before the point carries compression again (F16) [m]."))
 		((vector<Vector2r>,pointForce,,,"Per point, the force on body 2 (F22) $F^{[J]} = F^N n + F^S t$ of the last step; body 1 gets the opposite [N]."))
 		,
 		/* ctor */ createIndex();

@@ -28,6 +28,7 @@ bool Law2_VgcmGeom_VgcmPhys_Vgcm::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& i
 		s.fn     = p.fn[j];
 		s.fs     = p.fs[j];
 		s.broken = p.broken[j];
+		s.gap    = p.gap[j];
 		if (p.bilinear) {
 			s.dn = p.dn[j];
 			s.ds = p.ds[j];
@@ -36,6 +37,7 @@ bool Law2_VgcmGeom_VgcmPhys_Vgcm::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& i
 		p.fn[j]     = s.fn;
 		p.fs[j]     = s.fs;
 		p.broken[j] = s.broken;
+		p.gap[j]    = s.gap;
 		if (p.bilinear) {
 			p.dn[j] = s.dn;
 			p.ds[j] = s.ds;
@@ -101,6 +103,15 @@ void Law2_VgcmGeom_VgcmPhys_Vgcm::mergeCracks()
 		crackType.push_back(c.type);
 		crackPos.push_back(c.pos);
 	}
+}
+
+boost::python::tuple Law2_VgcmGeom_VgcmPhys_Vgcm::crackCounts()
+{
+	mergeCracks();
+	long tensile = 0;
+	for (int t : crackType)
+		tensile += t == vgcm::TENSILE_CRACK;
+	return boost::python::make_tuple(tensile, long(crackType.size()) - tensile);
 }
 
 boost::python::list Law2_VgcmGeom_VgcmPhys_Vgcm::pyCracks()

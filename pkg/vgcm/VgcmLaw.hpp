@@ -23,6 +23,8 @@ public:
 	//! move the per-thread crack buffers into the log, in a thread-count independent order
 	void mergeCracks();
 	boost::python::list pyCracks();
+	//! (tensile, shear) crack counts so far
+	boost::python::tuple crackCounts();
 	//! elastic energy stored in the contact springs: sum over points of F_N^2/(2 k_n) + F_S^2/(2 k_s)
 	Real elasticEnergy();
 	void preSave(Law2_VgcmGeom_VgcmPhys_Vgcm&) { mergeCracks(); }
@@ -45,6 +47,7 @@ public:
 		/* ctor */ threadCracks.resize(omp_get_max_threads());
 		,
 		.add_property("cracks", &Law2_VgcmGeom_VgcmPhys_Vgcm::pyCracks, "All cracks so far: list of dicts (iter, id1, id2, point, type, pos), ordered by iteration, contact and point.")
+		.def("crackCounts", &Law2_VgcmGeom_VgcmPhys_Vgcm::crackCounts, "(tensile, shear): number of cracks so far, without building the :yref:`cracks<Law2_VgcmGeom_VgcmPhys_Vgcm.cracks>` list.")
 		.def("elasticEnergy", &Law2_VgcmGeom_VgcmPhys_Vgcm::elasticEnergy, "Elastic energy in the contact springs now, $\\sum_J F_N^2/2k_n + F_S^2/2k_s$ [J].")
 		.add_property("dissipatedDamage", &Law2_VgcmGeom_VgcmPhys_Vgcm::getDamageWork, "Work of softening (bilinear) and spring energy released at brittle breaks, since the start [J].")
 		.add_property("dissipatedFriction", &Law2_VgcmGeom_VgcmPhys_Vgcm::getFrictionWork, "Frictional sliding work since the start [J].")

@@ -19,7 +19,7 @@ public:
 		if (py::len(dxs) != n) throw std::invalid_argument("VgcmPointLaw.path: dxn and dxs must have the same length");
 		const vgcm::PointParams p = mat->pointParams(area);
 		vgcm::PointState        s;
-		py::list                fn, fs, dmg, broken, wd, wf, crack;
+		py::list                fn, fs, dmg, broken, gap, wd, wf, crack;
 		Real                    sumD = 0, sumF = 0;
 		for (long i = 0; i < n; i++) {
 			const auto r = vgcm::pointStep(s, p, py::extract<Real>(dxn[i])(), py::extract<Real>(dxs[i])());
@@ -29,6 +29,7 @@ public:
 			fs.append(s.fs);
 			dmg.append(s.damage());
 			broken.append(s.broken);
+			gap.append(s.gap);
 			wd.append(sumD);
 			wf.append(sumF);
 			crack.append(int(r.crack));
@@ -38,6 +39,7 @@ public:
 		out["fs"]                 = fs;
 		out["damage"]             = dmg;
 		out["broken"]             = broken;
+		out["gap"]                = gap;
 		out["dissipatedDamage"]   = wd;
 		out["dissipatedFriction"] = wf;
 		out["crack"]              = crack;
@@ -53,7 +55,7 @@ public:
 		.def("path", &VgcmPointLaw::path, (boost::python::arg("mat"), boost::python::arg("area"), boost::python::arg("dxn"), boost::python::arg("dxs")),
 		     "Drive one point of contact area ``area`` [m^2] of material ``mat`` (:yref:`VgcmMat`) through normal and "
 		     "tangential relative displacement increments ``dxn``, ``dxs`` [m] (``dxn`` < 0 approaches). Returns a dict of "
-		     "lists, one entry per increment: ``fn`` (compression > 0), ``fs``, ``damage`` D_c, ``broken``, cumulative "
+		     "lists, one entry per increment: ``fn`` (compression > 0), ``fs``, ``damage`` D_c, ``broken``, ``gap`` (opening of a broken point) [m], cumulative "
 		     "``dissipatedDamage`` and ``dissipatedFriction`` [J], ``crack`` (0 none, 1 tensile, 2 shear, on the step it forms).")
 		.staticmethod("path")
 	);

@@ -35,6 +35,7 @@ namespace vgcm {
 		Real dn = 0;     // D_n = u_p,n / u_f,n
 		Real ds = 0;     // D_s = u_p,s / u_f,s
 		bool broken = false;   // D_c = 1 (or brittle failure): cohesionless, pure friction
+		Real gap = 0;    // broken: opening beyond contact, >= 0 [m]
 		Real damage() const { return broken ? Real(1) : std::min(Real(1), dn + ds); }
 	};
 
@@ -100,8 +101,13 @@ namespace vgcm {
 				r.dissipatedDamage += 0.5 * fnT * fnT / p.kn;
 			}
 		}
-		// broken: cohesionless, no tension, pure friction
-		s.fn             = std::max(Real(0), fnTrial);
+		// broken: cohesionless, no tension, pure friction.  (F16) the local overlap U is tracked, so an
+		// open crack pushes back only once it has closed again: F^N = k_n max(0, U), gap = max(0, -U).
+		// (Clamping F^N at 0 without the gap would let any reversal of an opening push the faces
+		// apart again: a ratchet that inflates a cracked specimen.)
+		const Real U     = fnTrial / p.kn - s.gap;
+		s.fn             = p.kn * std::max(Real(0), U);
+		s.gap            = std::max(Real(0), -U);
 		const Real fsMax = p.mu * s.fn;
 		if (std::abs(fsTrial) > fsMax) {
 			if (p.ks > 0) r.dissipatedFriction += fsMax * (std::abs(fsTrial) - fsMax) / p.ks;

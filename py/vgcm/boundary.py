@@ -1,0 +1,194 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""Boundary conditions on the faces of a specimen (formulation §8).
+
+`Faces` turns the outline edges of an `Assembly` (`Assembly.boundary`,
+rectangle sides 0 bottom, 1 right, 2 top, 3 left) into YADE boundary
+conditions, for flexible and rigid cells alike:
+
+* prescribed velocity of a face (`prescribe`): flexible cells — the
+  face's nodes get that velocity component blocked (`VgcmCell.nodeBlocked`,
+  `VgcmCell.nodeVel`); rigid cells — the body's translation along the axis
+  and its rotation are blocked (a smooth rigid platen), the other
+  translation stays free;
+* edge pressure (`set_pressure`): flexible cells — p t L/2 on both nodes of
+  each face edge, along the inward normal of the *current* edge
+  (`VgcmCell.nodeExtForce`); rigid cells — the equivalent resultant force
+  and moment about the body centre, as YADE permanent forces;
+* measurements: the reaction of a face (sum of the node forces of its
+  constrained nodes, or of the forces on its rigid cells), the mean
+  coordinate of its vertices, its current length.
+
+Body id = cell index (as `vgcm.build` makes them)."""
+import numpy as np
+
+BOTTOM, RIGHT, TOP, LEFT = 0, 1, 2, 3
+AXES = {"x": 0, "y": 1}
+
+
+class Faces:
+    """Faces of the built scene of `asm`; `thickness` [m] converts pressure to force."""
+
+    def __init__(self, asm, thickness):
+        from yade.wrapper import Omega
+        self.O = Omega()
+        self.thickness = float(thickness)
+        b = asm.boundary
+        first = asm.cells["first_node"]
+        self.sides = sorted(set(int(s) for s in b["side"]))
+        # per side: edges as (body id, local vertex k1, local vertex k2)
+        self.edges = {}
+        for s in self.sides:
+            e = b[b["side"] == s]
+            self.edges[s] = [(int(c), int(n1 - first[c]), int(n2 - first[c])) for c, (n1, n2) in zip(e["cell"], e["nodes"])]
+        self.vertices = {s: sorted({(c, k) for c, k1, k2 in self.edges[s] for k in (k1, k2)}) for s in self.sides}
+        self.pressure = {}
+        self._pressed = set()
+        self.prescribed = {}
+
+    def _body(self, c):
+        return self.O.bodies[c]
+
+    # geometry -----------------------------------------------------------------
+    def positions(self, side):
+        """(n, 2) current positions of the vertices of a face."""
+        out = []
+        for c, ks in _grouped(self.vertices[side]):
+            b = self._body(c)
+            sh = b.shape
+            if sh.flexible:
+                nodes = sh.nodes
+                out.extend((nodes[k][0], nodes[k][1]) for k in ks)
+            else:
+                verts = sh.vertices
+                for k in ks:
+                    p = b.state.pos + b.state.ori * _v3(verts[k])
+                    out.append((p[0], p[1]))
+        return np.array(out)
+
+    def mean(self, side, axis):
+        """Mean coordinate (axis 'x' or 'y') of the vertices of a face [m]."""
+        return float(self.positions(side)[:, AXES[axis]].mean())
+
+    # prescribed velocity ------------------------------------------------------
+    def prescribe(self, side, axis, velocity, vertices=None):
+        """Hold the velocity component `axis` of face `side` at `velocity` [m/s].
+
+        vertices: optional subset [(body, k)] of the face (default: all of it)."""
+        a = AXES[axis]
+        todo = self.vertices[side] if vertices is None else vertices
+        self.prescribed.setdefault(side, set()).update(todo)
+        for c, ks in _grouped(todo):
+            b = self._body(c)
+            sh = b.shape
+            if sh.flexible:
+                nn = len(sh.nodes)
+                blocked = list(sh.nodeBlocked) or [0] * nn
+                vel = list(sh.nodeVel)
+                for k in ks:
+                    blocked[k] |= 1 << a
+                    v = vel[k]
+                    vel[k] = (velocity, v[1]) if a == 0 else (v[0], velocity)
+                sh.nodeBlocked = blocked
+                sh.nodeVel = vel
+            else:
+                st = b.state
+                st.blockedDOFs = "".join(sorted(set(st.blockedDOFs) | {axis, "Z"}))
+                v = st.vel
+                v[a] = velocity
+                st.vel = v
+                st.angVel = (0, 0, 0)
+
+    def reaction(self, side):
+        """Force (2,) that the specimen exerts on the constrained part of a face [N]
+        (compression pushes the top face up: positive y at the top, negative at the bottom)."""
+        f = np.zeros(2)
+        held = self.prescribed.get(side, set())
+        for c, ks in _grouped(sorted(held)):
+            b = self._body(c)
+            sh = b.shape
+            if sh.flexible:
+                nf = sh.nodeForce
+                for k in ks:
+                    f += (nf[k][0], nf[k][1])
+            else:
+                g = self.O.forces.f(c)
+                f += (g[0], g[1])
+        return f
+
+    def length(self, side):
+        """Current length of a face: the summed lengths of its edges [m]."""
+        total = 0.0
+        for p1, p2 in self._edge_points(side):
+            total += float(np.hypot(*(p2 - p1)))
+        return total
+
+    def _edge_points(self, side):
+        for c, k1, k2 in self.edges[side]:
+            b = self._body(c)
+            sh = b.shape
+            if sh.flexible:
+                n = sh.nodes
+                yield np.array(n[k1]), np.array(n[k2])
+            else:
+                v = sh.vertices
+                p1 = b.state.pos + b.state.ori * _v3(v[k1])
+                p2 = b.state.pos + b.state.ori * _v3(v[k2])
+                yield np.array((p1[0], p1[1])), np.array((p2[0], p2[1]))
+
+    # pressure -----------------------------------------------------------------
+    def set_pressure(self, pressures):
+        """Apply {side: p [Pa]} as edge pressure on the current geometry (compression > 0);
+        sides left out carry none.  Call it again to follow the deformation."""
+        self.pressure = {int(s): float(p) for s, p in pressures.items()}
+        flex, rigid = {}, {}
+        for s, p in self.pressure.items():
+            for (c, k1, k2), (p1, p2) in zip(self.edges[s], self._edge_points(s)):
+                d = p2 - p1
+                f = p * self.thickness * np.array((-d[1], d[0]))   # p t L along the inward normal (CCW outline)
+                b = self._body(c)
+                if b.shape.flexible:
+                    nf = flex.setdefault(c, np.zeros((len(b.shape.nodes), 2)))
+                    nf[k1] += 0.5 * f
+                    nf[k2] += 0.5 * f
+                else:
+                    F, T = rigid.setdefault(c, [np.zeros(2), 0.0])
+                    r = 0.5 * (p1 + p2) - np.array(b.state.pos)[:2]
+                    rigid[c] = [F + f, T + r[0] * f[1] - r[1] * f[0]]
+        for c in self._pressed - set(flex) - set(rigid):     # faces released since the last call
+            b = self._body(c)
+            if b.shape.flexible:
+                b.shape.nodeExtForce = []
+            else:
+                self.O.forces.setPermF(c, (0, 0, 0))
+                self.O.forces.setPermT(c, (0, 0, 0))
+        for c, nf in flex.items():
+            self._body(c).shape.nodeExtForce = [tuple(v) for v in nf]
+        for c, (F, T) in rigid.items():
+            self.O.forces.setPermF(c, (F[0], F[1], 0))
+            self.O.forces.setPermT(c, (0, 0, T))
+        self._pressed = set(flex) | set(rigid)
+
+    def applied_force(self, side):
+        """Resultant (2,) of the pressure now applied on a face [N]."""
+        p = self.pressure.get(side, 0.0)
+        f = np.zeros(2)
+        for p1, p2 in self._edge_points(side):
+            d = p2 - p1
+            f += p * self.thickness * np.array((-d[1], d[0]))
+        return f
+
+
+def _v3(v):
+    from yade import Vector3
+    return Vector3(v[0], v[1], 0)
+
+
+def _grouped(pairs):
+    """[(c, k), ...] sorted by c -> [(c, [k, ...]), ...]"""
+    out = []
+    for c, k in pairs:
+        if out and out[-1][0] == c:
+            out[-1][1].append(k)
+        else:
+            out.append((c, [k]))
+    return out

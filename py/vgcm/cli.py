@@ -1,0 +1,137 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""The scene scripts' shared driver: parameters -> specimen -> scene -> protocol -> results.
+
+    yade -n -x scripts/uniaxial.py [key=value ...]
+    yade-batch table.txt scripts/uniaxial.py        # columns: any parameter below
+    YADE_BATCH=table.txt:2 yade -n -x scripts/uniaxial.py
+
+Parameters come from `PARAMETERS` (defaults), then the yade-batch table line
+(`yade.utils.readParamsFromTable`), then `key=value` arguments (Python
+literals; bare words are strings).  Choosing `model` and `law` selects the
+Table-1 set of formulation §9 (rigid models: K_n = 109.83e8 kPa/m; bilinear:
+its own mu, sigma_t, tau, G_f); any keyword of `vgcm.material` given
+explicitly (not None) overrides the set."""
+import ast
+import hashlib
+import json
+import os
+import sys
+import time
+
+from .material import TABLE1, FE_DEFAULTS
+from .protocols import Loading, RATE
+
+MATERIAL_KEYS = ("kn", "eta", "mu", "sigma_t", "tau", "gfn", "gfs", "fe_young", "fe_poisson", "density", "thickness")
+
+#: every script parameter with its default; the test-specific ones are in EXTRA
+PARAMETERS = dict(
+    model="flexible",          # 'flexible' | 'rigid' | 'pcm-flexible' | 'pcm-rigid'
+    law="brittle",             # 'brittle' | 'bilinear'
+    seed=1,                    # assembly seed
+    OUT="out",                 # output folder
+    points=3,                  # Lobatto points per edge (PCM models: 1)
+    threads=0,                 # OpenMP threads; 0: as many as yade runs (yade -j N)
+    damping=0.7,               # local non-viscous damping alpha
+    mass_scaling=True,         # Gershgorin mass scaling with O.dt = 1 (else real masses)
+    rate=RATE,                 # loading displacement per step [m]
+    ramp_steps=Loading.ramp_steps,
+    stop_fraction=Loading.stop_fraction,
+    max_strain=Loading.max_strain,
+    max_steps=Loading.max_steps,
+    sample_every=Loading.sample_every,
+    progress=Loading.progress,  # seconds between progress lines; 0: silent
+    dmin=0.002, dmax=0.004,    # grain diameters [m]
+    width=0.08, height=0.16,   # rectangle [m]
+    diameter=0.08,             # Brazilian disc [m]
+    porosity=0.10,             # generation porosity
+    plots=True,                # PNG files
+    vtk=True,                  # VTK files of the final state
+    assembly_cache="~/.cache/vgcm/assemblies",   # '' : always generate
+    **{k: None for k in MATERIAL_KEYS},
+)
+EXTRA = {
+    "uniaxial": {},
+    "tension": {},
+    "biaxial": {"confinement": 10e6, "iso_steps": Loading.iso_steps},
+    "brazilian": {},
+    "envelope": {"confinements": (0.0, 5e6, 10e6, 20e6, 30e6), "iso_steps": Loading.iso_steps},
+}
+
+
+def _literal(text):
+    try:
+        return ast.literal_eval(text)
+    except (ValueError, SyntaxError):
+        return text
+
+
+def parameters(test, argv=None):
+    """The parameters of `test` from defaults, the yade-batch table and argv (key=value)."""
+    from yade import utils
+    defaults = dict(PARAMETERS, **EXTRA[test])
+    utils.readParamsFromTable(noTableOk=True, **defaults)
+    from yade.params import table
+    p = {k: getattr(table, k) for k in defaults}
+    for arg in (sys.argv[1:] if argv is None else argv):
+        key, eq, value = arg.partition("=")
+        if not eq:
+            raise ValueError(f"arguments are key=value, got {arg!r}")
+        if key not in defaults:
+            raise ValueError(f"unknown parameter {key!r}; known: {', '.join(sorted(defaults))}")
+        p[key] = _literal(value)
+    return p
+
+
+def table1_set(model, law):
+    """Name of the Table-1 set for a model and a law."""
+    from .scene import MODELS
+    if model not in MODELS:
+        raise ValueError(f"model must be one of {sorted(MODELS)}, got {model!r}")
+    if law not in ("brittle", "bilinear"):
+        raise ValueError(f"law must be 'brittle' or 'bilinear', got {law!r}")
+    return ("flexible" if MODELS[model][0] else "rigid") + "-" + law
+
+
+def make_material(p):
+    from .material import material
+    kw = dict(TABLE1[table1_set(p["model"], p["law"])], **FE_DEFAULTS)
+    kw.update({k: p[k] for k in MATERIAL_KEYS if p.get(k) is not None})
+    if p["law"] != kw["law"]:
+        raise ValueError(f"law={p['law']!r} but the material keywords give law={kw['law']!r}")
+    return material(**kw), kw
+
+
+def loading(p):
+    kw = {k: p[k] for k in ("rate", "ramp_steps", "stop_fraction", "max_strain", "max_steps", "sample_every", "progress")}
+    if "iso_steps" in p:
+        kw["iso_steps"] = p["iso_steps"]
+    return Loading(**kw)
+
+
+def specimen(p, disc=False):
+    """The assembly of the test (cached on disk by its generation parameters, if enabled)."""
+    from .assembly import generate, Assembly
+    g = dict(dmin=p["dmin"], dmax=p["dmax"], porosity=p["porosity"], seed=p["seed"],
+             thickness=p["thickness"] if p.get("thickness") is not None else FE_DEFAULTS["thickness"])
+    g.update(dict(shape="disc", diameter=p["diameter"]) if disc else dict(shape="rectangle", width=p["width"], height=p["height"]))
+    cache = os.path.expanduser(p.get("assembly_cache") or "")
+    if not cache:
+        return generate(**g)
+    key = hashlib.sha256(json.dumps(g, sort_keys=True).encode()).hexdigest()[:16]
+    path = os.path.join(cache, f"{g['shape']}-{key}.npz")
+    if os.path.exists(path):
+        return Assembly.load(path)
+    asm = generate(**g)
+    os.makedirs(cache, exist_ok=True)
+    tmp = f"{path}.{os.getpid()}.tmp.npz"
+    asm.save(tmp)
+    os.replace(tmp, path)              # atomic: parallel batch jobs may race
+    return asm
+
+
+def scene(asm, mat, p):
+    from yade.wrapper import Omega
+    from .scene import build
+    threads = p["threads"] or Omega().numThreads
+    return build(asm, mat, model=p["model"], points=p["points"], threads=threads, damping=p["damping"],
+                 mass_scaling=p["mass_scaling"])

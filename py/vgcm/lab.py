@@ -1,0 +1,123 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""The five lab tests as whole runs: uniaxial, biaxial, tension, brazilian, envelope.
+
+`run(test, params)` builds the specimen and the scene, runs the protocol,
+measures the macro-properties (`vgcm.macro`) and writes OUT/<test>.json,
+OUT/<test>.csv, PNG plots and VTK files; it returns the JSON dict.
+`main(test)` is what the scripts in scripts/ call."""
+import os
+import time
+
+from . import cli, macro, protocols, report
+
+
+def _outputs(name, out, res, asm, p, law_handle, title):
+    report.write_csv(os.path.join(out, name + ".csv"), res.curves)
+    if p["plots"]:
+        report.plot_curves(os.path.join(out, name + "_curve.png"), res, title)
+        report.plot_cracks(os.path.join(out, name + "_cracks.png"), res, title)
+        report.plot_pattern(os.path.join(out, name + "_pattern.png"), asm, law_handle, title)
+    if p["vtk"]:
+        report.scene_vtk(os.path.join(out, name), asm, title)
+
+
+def _summary(res):
+    c = res.curves
+    d = {"steps": res.steps, "stop": res.stop,
+         "cracks": {"tensile": int(c["cracks_tensile"][-1]), "shear": int(c["cracks_shear"][-1])}}
+    if res.name == "brazilian":
+        s, e = macro.peak(c["eps_a"], c["sigma_t"])
+        d.update(peak_stress=s, peak_strain=e, tensile_strength_indirect=s, peak_load=float(c["P"].max()))
+        return d
+    tension = res.name == "tension"
+    strain = -c["eps_a"] if tension else c["eps_a"]
+    lat = -c["eps_l"] if tension else c["eps_l"]
+    s, e = macro.peak(strain, c["load"])
+    E, nu = macro.elastic_moduli(strain, c["load"], lat)
+    d.update(E=E, nu=nu, peak_strain=e, modulus_method="least squares over the pre-peak samples at 10-50 % of the peak load")
+    if tension:
+        d.update(peak_stress=s, tensile_strength_direct=s)
+    else:
+        p = res.extra["confinement"]
+        d.update(peak_stress=s + p, peak_deviator=s, confinement=p, iso_steps=res.extra["iso_steps"])
+    return d
+
+
+def _one(test, asm, mat, p, confinement=0.0):
+    h = cli.scene(asm, mat, p)
+    load = cli.loading(p)
+    if test == "brazilian":
+        plat = protocols.add_platens(asm, mat)
+        return protocols.brazilian(asm, h, mat, plat, load), h
+    return protocols.compression(asm, h, mat, confinement=confinement, tension=(test == "tension"), load=load), h
+
+
+def run(test, p):
+    """Run `test` with parameters p (cli.parameters); writes OUT/<test>.* and returns the JSON dict."""
+    t0 = time.time()
+    if test not in cli.EXTRA:
+        raise ValueError(f"test must be one of {sorted(cli.EXTRA)}, got {test!r}")
+    cli.loading(p)                                  # bad loading input fails before any work
+    mat, matkw = cli.make_material(p)
+    out = p["OUT"]
+    os.makedirs(out, exist_ok=True)
+    asm = cli.specimen(p, disc=(test == "brazilian"))
+    title = f"{test}: {p['model']}, {p['law']}, seed {p['seed']}, {len(asm.cells)} cells"
+    if test != "envelope":
+        res, h = _one(test, asm, mat, p, confinement=p.get("confinement", 0.0) if test == "biaxial" else 0.0)
+        data = _summary(res)
+        _outputs(test, out, res, asm, p, h["law"], title)
+    else:
+        confs = sorted(float(s) for s in p["confinements"])
+        if not confs or confs[0] != 0:
+            raise ValueError(f"confinements must start with 0 (the uniaxial test fixes sigma_c), got {p['confinements']!r}")
+        runs, steps = [], 0
+        for s3 in confs:
+            res, h = _one("biaxial" if s3 > 0 else "uniaxial", asm, mat, p, confinement=s3)
+            r = _summary(res)
+            r["confinement"] = s3
+            runs.append(r)
+            steps += res.steps
+            name = f"envelope_p{s3 / 1e6:g}MPa"
+            report.write_csv(os.path.join(out, name + ".csv"), res.curves)
+            if p["plots"]:
+                report.plot_curves(os.path.join(out, name + "_curve.png"), res, f"{title}, p = {s3 / 1e6:g} MPa")
+        s3s = [r["confinement"] for r in runs]
+        s1s = [r["peak_stress"] for r in runs]
+        sc = runs[0]["peak_stress"]
+        mc = macro.mohr_coulomb(s3s, s1s)
+        hb = macro.hoek_brown(s3s, s1s, sc)
+        data = {"E": runs[0]["E"], "nu": runs[0]["nu"], "sigma_c": sc, "peak_stress": sc, "peak_strain": runs[0]["peak_strain"],
+                "c": mc["c"], "phi_deg": mc["phi_deg"], "mc_k": mc["k"], "hb_m": hb["hb_m"], "hb_rms": hb["rms"],
+                "confinements": s3s, "sigma1": s1s, "runs": runs, "steps": steps,
+                "cracks": runs[0]["cracks"]}
+        if p["plots"]:
+            report.plot_envelope(os.path.join(out, "envelope.png"), s3s, s1s, mc, hb, sc, title)
+    data.update(test=test, cells=len(asm.cells), material=matkw, params=p, wall_time_s=time.time() - t0)
+    report.write_json(os.path.join(out, test + ".json"), data)
+    return data
+
+
+def describe(data):
+    """A few lines of the macro-properties for stdout."""
+    m = lambda k: f"{data[k] / 1e6:.2f} MPa" if data.get(k) is not None else "-"
+    lines = [f"{data['test']}: {data['params']['model']}, {data['params']['law']}, {data['cells']} cells, "
+             f"{data['steps']} steps, {data['wall_time_s']:.1f} s"]
+    if data.get("E") is not None:
+        lines.append(f"  E = {data['E'] / 1e9:.2f} GPa, nu = {data['nu']:.3f} (regression, 10-50 % of peak)")
+    for k in ("peak_stress", "tensile_strength_direct", "tensile_strength_indirect", "sigma_c", "c"):
+        if k in data:
+            lines.append(f"  {k} = {m(k)}")
+    for k, unit in (("phi_deg", "deg"), ("hb_m", "")):
+        if k in data:
+            lines.append(f"  {k} = {data[k]:.2f} {unit}")
+    lines.append(f"  cracks: {data['cracks']['tensile']} tensile, {data['cracks']['shear']} shear")
+    return "\n".join(lines)
+
+
+def main(test):
+    p = cli.parameters(test)
+    data = run(test, p)
+    print(describe(data))
+    print(f"wrote {os.path.join(p['OUT'], test + '.json')}")
+    return data

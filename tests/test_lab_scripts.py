@@ -1,0 +1,80 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""The scene scripts end to end, as a user runs them: `yade -n -x scripts/NAME.py key=value`,
+`YADE_BATCH=table:line yade -n -x ...` and `yade-batch table script` (small specimens)."""
+import json
+import os
+import subprocess
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+BUILD = Path(os.environ.get("VGCM_BUILD_DIR", ROOT / "build"))
+YADE, BATCH = BUILD / "bin" / "yade", BUILD / "bin" / "yade-batch"
+SMALL = ["width=0.02", "height=0.04", "diameter=0.03", "progress=0", "vtk=False"]
+
+
+def yade(script, args, cwd, env=None, timeout=600):
+    e = dict(os.environ, **(env or {}))
+    r = subprocess.run([str(YADE), "-n", "-x", str(ROOT / "scripts" / script)] + args, cwd=cwd, env=e,
+                       capture_output=True, text=True, timeout=timeout)
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    return r.stdout
+
+
+@pytest.mark.parametrize("test", ["uniaxial", "tension", "biaxial", "brazilian"])
+def test_script_writes_its_json(tmp_path, test):
+    extra = ["confinement=5e6", "iso_steps=500"] if test == "biaxial" else []
+    out = yade(f"{test}.py", SMALL + extra + [f"OUT={tmp_path}/o", "seed=4"], tmp_path)
+    d = json.loads((tmp_path / "o" / f"{test}.json").read_text())
+    assert d["params"]["seed"] == 4 and d["params"]["OUT"] == f"{tmp_path}/o"
+    assert d["steps"] > 0 and d["wall_time_s"] > 0
+    assert set(d["cracks"]) == {"tensile", "shear"}
+    assert d["peak_stress"] > 0 and d["peak_strain"] > 0
+    key = {"tension": "tensile_strength_direct", "brazilian": "tensile_strength_indirect"}.get(test, "E")
+    assert d[key] > 0
+    if test != "brazilian":
+        assert 1e9 < d["E"] < 60e9 and 0 < d["nu"] < 0.5 + 0.5 * (test != "tension")
+    assert d["material"]["kn"] == pytest.approx(211.56e11)
+    for f in (f"{test}.csv", f"{test}_curve.png", f"{test}_cracks.png", f"{test}_pattern.png"):
+        assert (tmp_path / "o" / f).stat().st_size > 0
+    assert "wrote" in out
+
+
+def test_envelope_fits(tmp_path):
+    yade("envelope.py", SMALL + ["confinements=(0, 5e6, 10e6)", "iso_steps=500", "model='rigid'", f"OUT={tmp_path}/e"], tmp_path)
+    d = json.loads((tmp_path / "e" / "envelope.json").read_text())
+    assert d["confinements"] == [0, 5e6, 10e6]
+    assert d["sigma1"][0] == d["sigma_c"]
+    assert d["sigma1"][0] < d["sigma1"][1] < d["sigma1"][2]        # confinement strengthens
+    assert 0 < d["phi_deg"] < 90 and d["c"] > 0 and d["hb_m"] > 0
+    assert d["material"]["kn"] == pytest.approx(109.83e11)            # rigid -> its Table-1 set
+    assert (tmp_path / "e" / "envelope.png").stat().st_size > 0
+
+
+TABLE = "model law seed OUT\n'rigid' 'bilinear' 2 'runs/rb2'\n"
+
+
+def test_table_line_via_environment(tmp_path):
+    """The exact table of the issue, through YADE_BATCH (argv only shrinks the specimen)."""
+    (tmp_path / "table.txt").write_text(TABLE)
+    yade("uniaxial.py", SMALL, tmp_path, env={"YADE_BATCH": "table.txt:2"})
+    d = json.loads((tmp_path / "runs" / "rb2" / "uniaxial.json").read_text())
+    p, m = d["params"], d["material"]
+    assert (p["model"], p["law"], p["seed"]) == ("rigid", "bilinear", 2)
+    assert (m["kn"], m["mu"], m["sigma_t"], m["gfn"], m["gfs"]) == (pytest.approx(109.83e11), 0.5, 11.5e6, 66.1, 2078.7)
+
+
+def test_yade_batch(tmp_path):
+    """yade-batch runs every line of a table (columns: the issue's four, plus a small specimen)."""
+    (tmp_path / "table.txt").write_text(
+        "model law seed OUT width height progress vtk plots\n"
+        "'rigid' 'bilinear' 2 'runs/rb2' 0.02 0.04 0 False False\n"
+        "'flexible' 'brittle' 3 'runs/fb3' 0.02 0.04 0 False False\n")
+    r = subprocess.run([str(BATCH), "--job-threads=1", "table.txt", str(ROOT / "scripts" / "uniaxial.py")], cwd=tmp_path,
+                       capture_output=True, text=True, timeout=900)
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    a = json.loads((tmp_path / "runs" / "rb2" / "uniaxial.json").read_text())
+    b = json.loads((tmp_path / "runs" / "fb3" / "uniaxial.json").read_text())
+    assert (a["params"]["model"], a["material"]["law"]) == ("rigid", "bilinear")
+    assert (b["params"]["seed"], b["material"]["kn"]) == (3, pytest.approx(211.56e11))

@@ -1,0 +1,90 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""Macro-property extraction (vgcm.macro) and the script parameters (vgcm.cli), without a run."""
+import math
+
+import numpy as np
+import pytest
+
+import vgcm
+from vgcm import macro, cli
+from vgcm.protocols import Loading
+
+
+def test_mohr_coulomb_recovers_c_and_phi_from_synthetic_peaks():
+    c, phi = 23.5e6, 41.0
+    s3 = np.array([0, 5e6, 10e6, 20e6, 30e6])
+    s1 = macro.mohr_coulomb_sigma1(s3, c, phi)
+    fit = macro.mohr_coulomb(s3, s1)
+    assert fit["c"] == pytest.approx(c, rel=1e-12)
+    assert fit["phi_deg"] == pytest.approx(phi, rel=1e-12)
+    # the uniaxial strength of that envelope: 2 c cos(phi) / (1 - sin(phi))
+    p = math.radians(phi)
+    assert fit["sigma_c_fit"] == pytest.approx(2 * c * math.cos(p) / (1 - math.sin(p)), rel=1e-12)
+
+
+def test_hoek_brown_recovers_m_with_sigma_c_fixed():
+    sc, m = 150e6, 17.3
+    s3 = np.array([0, 5e6, 10e6, 20e6, 30e6])
+    s1 = macro.hoek_brown_sigma1(s3, sc, m)
+    fit = macro.hoek_brown(s3, s1, sc)
+    assert fit["hb_m"] == pytest.approx(m, rel=1e-6)
+    assert fit["rms"] < 1e-3
+
+
+def test_mohr_coulomb_needs_two_confinements():
+    with pytest.raises(ValueError, match="two or more"):
+        macro.mohr_coulomb([0, 0], [1e8, 1.1e8])
+
+
+def test_elastic_moduli_regression_range():
+    # a bilinear curve: slope 30 GPa up to 60 % of the peak, then softer; nu = 0.2 on the first branch
+    e = np.linspace(0, 5e-3, 501)
+    s = np.where(e < 2e-3, 30e9 * e, 60e6 + 10e9 * (e - 2e-3))
+    peak = s.max()
+    assert peak == pytest.approx(90e6)
+    el = -0.2 * e
+    E, nu = macro.elastic_moduli(e, s, el, lo=0.1, hi=0.5)   # 9-45 MPa: the first branch only
+    assert E == pytest.approx(30e9, rel=1e-9)
+    assert nu == pytest.approx(0.2, rel=1e-9)
+    E2, _ = macro.elastic_moduli(e, s, el, lo=0.7, hi=0.9)   # the second branch
+    assert E2 == pytest.approx(10e9, rel=1e-9)
+    with pytest.raises(ValueError, match="samples"):
+        macro.elastic_moduli(e[:3], s[:3])
+
+
+def test_brazilian_strength_formula():
+    assert macro.brazilian_strength(1e5, 0.08, 0.08) == pytest.approx(2e5 / (math.pi * 0.0064))
+
+
+def test_loading_input_is_checked():
+    for kw, name in ((dict(rate=0), "rate"), (dict(stop_fraction=1.0), "stop_fraction"), (dict(max_strain=-1), "max_strain"),
+                     (dict(sample_every=0), "sample_every"), (dict(ramp_steps=0), "ramp_steps"),
+                     (dict(iso_tolerance=2), "iso_tolerance"), (dict(rate=float("nan")), "rate")):
+        with pytest.raises(ValueError, match=name):
+            Loading(**kw)
+
+
+def test_table1_selection_by_model_and_law():
+    base = dict(cli.PARAMETERS)
+    for model, law, kn, mu in (("flexible", "brittle", 211.56e11, 0.40), ("rigid", "bilinear", 109.83e11, 0.50),
+                               ("pcm-rigid", "brittle", 109.83e11, 0.40), ("pcm-flexible", "bilinear", 211.56e11, 0.50)):
+        m, kw = cli.make_material(dict(base, model=model, law=law))
+        assert m.kn == pytest.approx(kn, rel=1e-12)
+        assert m.mu == mu
+        assert m.law == law
+        assert (m.gfn == 66.1) == (law == "bilinear")
+    m, _ = cli.make_material(dict(base, model="rigid", law="brittle", kn=5e12, fe_poisson=0.35))
+    assert (m.kn, m.fePoisson, m.tau) == (5e12, 0.35, 48.8e6)
+    with pytest.raises(ValueError, match="model"):
+        cli.make_material(dict(base, model="elastic"))
+    with pytest.raises(ValueError, match="gfn"):
+        cli.make_material(dict(base, law="brittle", gfn=10.0))
+
+
+def test_cli_arguments():
+    p = cli.parameters("biaxial", ["model=rigid", "confinement=5e6", "OUT=runs/x", "plots=False"])
+    assert (p["model"], p["confinement"], p["OUT"], p["plots"]) == ("rigid", 5e6, "runs/x", False)
+    with pytest.raises(ValueError, match="unknown parameter 'confinment'"):
+        cli.parameters("biaxial", ["confinment=5e6"])
+    with pytest.raises(ValueError, match="key=value"):
+        cli.parameters("uniaxial", ["rigid"])
