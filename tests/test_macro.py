@@ -88,3 +88,14 @@ def test_cli_arguments():
         cli.parameters("biaxial", ["confinment=5e6"])
     with pytest.raises(ValueError, match="key=value"):
         cli.parameters("uniaxial", ["rigid"])
+
+
+def test_peak_is_the_first_maximum_followed_by_a_drop():
+    # a Brazilian-like curve: rise to 10, drop to 8.5 (splitting), then compaction to 14
+    e = np.linspace(0, 3, 301)
+    load = np.interp(e, [0, 1, 1.2, 3], [0, 10, 8.5, 14])
+    assert macro.peak(e, load) == (pytest.approx(10), pytest.approx(1))
+    # no drop larger than 5 %: the largest value
+    wobble = np.interp(e, [0, 1, 1.2, 3], [0, 10, 9.6, 14])
+    assert macro.peak(e, wobble)[0] == pytest.approx(14)
+    assert macro.peak(e, wobble, drop=0.03)[0] == pytest.approx(10)

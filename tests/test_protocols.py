@@ -29,10 +29,13 @@ def test_uniaxial_elastic_response_of_a_stiff_specimen_is_the_mesh(block):
     contacts make the scaled masses heavy, hence the slow rate (at 1e-8 m/step: E = 0.97 E_fe)."""
     mat = vgcm.material(kn=211.56e11 * 1e3, **UNBREAKABLE)
     h = vgcm.build(block, mat, model="flexible")
-    r = protocols.compression(block, h, mat, load=protocols.Loading(progress=0, max_strain=1.5e-3, rate=5e-9, ramp_steps=200))
+    # an elastic run has no peak: only the strain limit may stop it (peak_drop 0.5: a start-up wobble of
+    # the heavy scaled masses is no peak)
+    r = protocols.compression(block, h, mat, load=protocols.Loading(progress=0, max_strain=1.5e-3, rate=5e-9, ramp_steps=200,
+                                                                    peak_drop=0.5))
     c = r.curves
     assert r.stop.startswith("strain limit")
-    E, nu = macro.elastic_moduli(c["eps_a"], c["sigma_a"], c["eps_l"], lo=0.3, hi=0.9)
+    E, nu = macro.elastic_moduli(c["eps_a"], c["sigma_a"], c["eps_l"], lo=0.3, hi=0.9, drop=0.5)
     assert E == pytest.approx(51.6e9, rel=0.02)
     assert nu == pytest.approx(0.23, abs=0.01)
     assert c["cracks_tensile"][-1] + c["cracks_shear"][-1] == 0

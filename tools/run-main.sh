@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: GPL-2.0-or-later
-# vgcm — the main job: set up, then generate the default specimen
-# (80 x 160 mm, D 2-4 mm, seed 1) -> out/specimen.{png,vtk,npz}.
+# vgcm — the main job: set up, then run the default uniaxial compression test
+# (flexible cells, brittle law, Table-1 parameters, 80 x 160 mm, D 2-4 mm, seed 1)
+# and print its macro-properties; results in out/uniaxial.{json,csv,png,vtk}.
+# key=value arguments override any parameter (see py/vgcm/cli.py), e.g. model=rigid law=bilinear.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${VGCM_BUILD_DIR:-$root/build}
 "$root/tools/setup.sh"
 cd "$root"
-"$build/bin/yade" -n -x scripts/specimen.py "$@"
+"$build/bin/yade" -n -x scripts/uniaxial.py OUT=out "$@"

@@ -35,7 +35,9 @@ PARAMETERS = dict(
     mass_scaling=True,         # Gershgorin mass scaling with O.dt = 1 (else real masses)
     rate=RATE,                 # loading displacement per step [m]
     ramp_steps=Loading.ramp_steps,
+    peak_drop=Loading.peak_drop,
     stop_fraction=Loading.stop_fraction,
+    post_peak_strain=Loading.post_peak_strain,
     max_strain=Loading.max_strain,
     max_steps=Loading.max_steps,
     sample_every=Loading.sample_every,
@@ -102,7 +104,8 @@ def make_material(p):
 
 
 def loading(p):
-    kw = {k: p[k] for k in ("rate", "ramp_steps", "stop_fraction", "max_strain", "max_steps", "sample_every", "progress")}
+    kw = {k: p[k] for k in ("rate", "ramp_steps", "peak_drop", "stop_fraction", "post_peak_strain", "max_strain", "max_steps",
+                            "sample_every", "progress")}
     if "iso_steps" in p:
         kw["iso_steps"] = p["iso_steps"]
     return Loading(**kw)

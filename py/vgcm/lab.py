@@ -26,14 +26,14 @@ def _summary(res):
     d = {"steps": res.steps, "stop": res.stop,
          "cracks": {"tensile": int(c["cracks_tensile"][-1]), "shear": int(c["cracks_shear"][-1])}}
     if res.name == "brazilian":
-        s, e = macro.peak(c["eps_a"], c["sigma_t"])
+        s, e = macro.peak(c["eps_a"], c["sigma_t"], drop=res.extra["peak_drop"], skip=res.extra["peak_skip"])
         d.update(peak_stress=s, peak_strain=e, tensile_strength_indirect=s, peak_load=float(c["P"].max()))
         return d
     tension = res.name == "tension"
     strain = -c["eps_a"] if tension else c["eps_a"]
     lat = -c["eps_l"] if tension else c["eps_l"]
-    s, e = macro.peak(strain, c["load"])
-    E, nu = macro.elastic_moduli(strain, c["load"], lat)
+    s, e = macro.peak(strain, c["load"], drop=res.extra["peak_drop"], skip=res.extra["peak_skip"])
+    E, nu = macro.elastic_moduli(strain, c["load"], lat, skip=res.extra["peak_skip"], drop=res.extra["peak_drop"])
     d.update(E=E, nu=nu, peak_strain=e, modulus_method="least squares over the pre-peak samples at 10-50 % of the peak load")
     if tension:
         d.update(peak_stress=s, tensile_strength_direct=s)

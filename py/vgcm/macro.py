@@ -8,7 +8,12 @@ Methods (all stresses and strains compression-positive):
   nu = -d(eps_l)/d(eps_a).  The load is sigma_a (uniaxial), sigma_a - p
   (biaxial) or the tensile stress (direct tension).  A regression over a
   range, not a tangent at one point, so the sampling noise averages out.
-* peak — the largest load of the curve and the axial strain there.
+* peak — the first maximum of the load that is followed by a drop of more than
+  `drop` (5 %) of it, skipping the first `skip` (5) samples (start-up
+  transient); without such a
+  drop, the largest load of the curve.  A Brazilian disc splits, then the
+  platens compact the halves and the load can rise again: the strength is the
+  first peak.
 * Brazilian — sigma_t,ind = 2 P_max / (pi D t).
 * Mohr-Coulomb — least-squares line sigma_1 = sigma_c' + k sigma_3 through the
   peaks; sin(phi) = (k - 1)/(k + 1), c = sigma_c' (1 - sin phi) / (2 cos phi).
@@ -19,16 +24,16 @@ import math
 import numpy as np
 
 
-def elastic_moduli(eps_a, load, eps_l=None, lo=0.1, hi=0.5):
-    """(E, nu) by regression over the rising branch between lo and hi x peak load.
+def elastic_moduli(eps_a, load, eps_l=None, lo=0.1, hi=0.5, skip=5, drop=0.05):
+    """(E, nu) by regression over the rising branch between lo and hi x the peak load (`peak`).
     nu is None without eps_l.  Raises ValueError if fewer than 3 samples fall in the range."""
     eps_a, load = np.asarray(eps_a, float), np.asarray(load, float)
     if not 0 <= lo < hi <= 1:
         raise ValueError(f"need 0 <= lo < hi <= 1, got lo={lo!r}, hi={hi!r}")
-    ip = int(np.argmax(load))
-    peak = load[ip]
+    top, _ = peak(eps_a, load, drop=drop, skip=skip)
+    ip = int(np.nonzero(load == top)[0][0])
     sel = np.zeros(len(load), bool)
-    sel[:ip + 1] = (load[:ip + 1] >= lo * peak) & (load[:ip + 1] <= hi * peak)
+    sel[:ip + 1] = (load[:ip + 1] >= lo * top) & (load[:ip + 1] <= hi * top)
     if sel.sum() < 3:
         raise ValueError(f"only {int(sel.sum())} samples between {lo:g} and {hi:g} of the peak: sample more often "
                          "(Loading.sample_every) or load more slowly")
@@ -39,10 +44,13 @@ def elastic_moduli(eps_a, load, eps_l=None, lo=0.1, hi=0.5):
     return E, nu
 
 
-def peak(strain, load):
-    """(peak load, strain at the peak)."""
+def peak(strain, load, drop=0.05, skip=5):
+    """(peak load, strain at the peak): the first maximum followed by a drop of `drop` x it."""
     load = np.asarray(load, float)
-    i = int(np.argmax(load))
+    run = np.maximum.accumulate(load)
+    after = np.nonzero((np.arange(len(load)) > skip) & (load < (1 - drop) * run) & (run > 0))[0]
+    after = [k for k in after if int(np.argmax(load[:k + 1])) >= skip]
+    i = int(np.argmax(load[:after[0] + 1])) if after else int(np.argmax(load))
     return float(load[i]), float(np.asarray(strain, float)[i])
 
 

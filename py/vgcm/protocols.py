@@ -8,7 +8,8 @@
     plat = vgcm.protocols.add_platens(disc, mat); r = vgcm.protocols.brazilian(disc, h, mat, plat)
 
 Loading is by prescribed velocity: `Loading.rate` metres per step (the
-velocity is rate/O.dt; the default 6.25e-7 m with O.dt = 1 is the source's).
+velocity is rate/O.dt); the default is 1/16 of the source's 6.25e-7 m with
+O.dt = 1, which is not quasi-static (docs/protocols.md).
 Sign convention: compression positive for stress and strain (rock
 mechanics); lateral strain is negative when the specimen widens; the
 "volumetric" strain of a 2D specimen is its areal strain eps_a + eps_l.
@@ -26,7 +27,11 @@ import numpy as np
 
 from .boundary import Faces, BOTTOM, RIGHT, TOP, LEFT
 
-RATE = 6.25e-7   # m per step with O.dt = 1 (formulation §8)
+SOURCE_RATE = 6.25e-7   # m per step with O.dt = 1: the source's rate (formulation §8)
+#: default loading rate: 1/16 of the source's.  The source's rate is not quasi-static here: halving
+#: it lowers sigma_c by 17 % (flexible) and 9 % (rigid); from 1/16 to 1/32 the rigid sigma_c changes
+#: by 1.3 % (docs/protocols.md, "Quasi-static check").
+RATE = SOURCE_RATE / 16
 
 
 @dataclass
@@ -38,7 +43,11 @@ class Loading:
                    sudden start sends a stress wave of about E v/c through the specimen and
                    cracks it near the loaded face; measured: 30 MPa on the default rigid
                    specimen), >= 1
+    peak_drop      the peak is the first maximum after which the load falls by more than this
+                   fraction of it (a Brazilian disc splits, then the platens compact the halves
+                   and the load rises again: the first peak is the strength), in (0, 1)
     stop_fraction  stop after the peak once the load is below this fraction of it, in (0, 1)
+    post_peak_strain  ... or once the strain exceeds this multiple of the strain at the peak, > 1
     max_strain     stop at this axial strain (Brazilian: platen displacement / D), > 0
     max_steps      step budget of the loading phase, >= 1
     sample_every   steps between two points of the curves, >= 1
@@ -48,7 +57,9 @@ class Loading:
     progress       seconds of wall time between progress lines on stdout; 0: silent"""
     rate: float = RATE
     ramp_steps: int = 1000
+    peak_drop: float = 0.05
     stop_fraction: float = 0.7
+    post_peak_strain: float = 1.5
     max_strain: float = 0.02
     max_steps: int = 400000
     sample_every: int = 20
@@ -59,7 +70,9 @@ class Loading:
     def __post_init__(self):
         checks = (("rate", self.rate > 0, "> 0 [m per step]"),
                   ("ramp_steps", self.ramp_steps >= 1, ">= 1"),
+                  ("peak_drop", 0 < self.peak_drop < 1, "in (0, 1)"),
                   ("stop_fraction", 0 < self.stop_fraction < 1, "in (0, 1)"),
+                  ("post_peak_strain", self.post_peak_strain > 1, "> 1"),
                   ("max_strain", self.max_strain > 0, "> 0"),
                   ("max_steps", self.max_steps >= 1, ">= 1"),
                   ("sample_every", self.sample_every >= 1, ">= 1"),
@@ -98,6 +111,8 @@ class _Sampler:
         self.O, self.name, self.load, self.measure, self.key, self.strain_key = Omega(), name, load, measure, key, strain_key
         self.law = law
         self.rows, self.peak, self.peak_row, self.stop, self.start = [], -np.inf, -1, "", self.O.iter
+        self.first = None     # (load, |strain|) at the peak, once confirmed by the drop
+        self.skip = peak_skip(load)
         self.t0 = self.tlast = time.time()
 
     def __call__(self):
@@ -112,9 +127,13 @@ class _Sampler:
             return
         if v > self.peak:
             self.peak, self.peak_row = v, len(self.rows) - 1
-        # the post-peak rule waits for a peak past the first samples (start-up transient)
-        if self.peak > 0 and self.peak_row >= 5 and v < self.load.stop_fraction * self.peak:
+        # the peak: the first maximum followed by a drop of peak_drop (past the start-up samples)
+        if self.first is None and self.peak > 0 and self.peak_row >= self.skip and v < (1 - self.load.peak_drop) * self.peak:
+            self.first = (self.peak, abs(self.rows[self.peak_row][self.strain_key]))
+        if self.first is not None and v < self.load.stop_fraction * self.first[0]:
             self.stop = f"load below {self.load.stop_fraction:g} x peak"
+        elif self.first is not None and abs(eps) >= self.load.post_peak_strain * self.first[1]:
+            self.stop = f"strain {self.load.post_peak_strain:g} x the strain at the peak"
         elif abs(eps) >= self.load.max_strain:
             self.stop = f"strain limit {self.load.max_strain:g}"
         if self.load.progress and (time.time() - self.tlast >= self.load.progress or self.stop):
@@ -130,6 +149,11 @@ class _Sampler:
 
     def curves(self):
         return {k: np.array([r[k] for r in self.rows]) for k in self.rows[0]} if self.rows else {}
+
+
+def peak_skip(load):
+    """Samples at the start of a curve where no peak is sought (start-up transient)."""
+    return 5
 
 
 def _run(sampler, every, max_steps):
@@ -222,7 +246,8 @@ def compression(asm, handles, material, confinement=0.0, tension=False, load=Non
     sampler.stop = sampler.stop or f"step budget {load.max_steps}"
     c = sampler.curves()
     return Result(name, c, int(O.iter - sampler.start), wall + wall_iso, sampler.stop,
-                  {"confinement": p, "iso_steps": iso_steps, "height0": h0, "width0": w0, "velocity": v})
+                  {"confinement": p, "iso_steps": iso_steps, "height0": h0, "width0": w0, "velocity": v,
+                   "peak_drop": load.peak_drop, "peak_skip": peak_skip(load)})
 
 
 class _Isotropic:
@@ -309,4 +334,4 @@ def brazilian(asm, handles, material, platens, load=None):
     wall = _run(sampler, load.sample_every, load.max_steps)
     sampler.stop = sampler.stop or f"step budget {load.max_steps}"
     return Result("brazilian", sampler.curves(), int(O.iter - sampler.start), wall, sampler.stop,
-                  {"diameter": dia, "velocity": v})
+                  {"diameter": dia, "velocity": v, "peak_drop": load.peak_drop, "peak_skip": peak_skip(load)})

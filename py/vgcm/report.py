@@ -118,7 +118,30 @@ def current_nodes(asm):
     return out
 
 
+def contact_points(law):
+    """Current contact points of the scene: dict of arrays pos (n, 2), damage D_c, crack_type
+    (0 none, 1 tensile, 2 shear, from the crack log) and cohesive (created on a Laguerre edge)."""
+    from yade.wrapper import Omega
+    types = {}
+    for c in law.cracks:
+        types[(c["id1"], c["id2"], c["point"])] = 1 if c["type"] == "tensile" else 2
+    pos, dmg, typ, coh = [], [], [], []
+    for I in Omega().interactions:
+        g, p = I.geom, I.phys
+        if not hasattr(p, "broken"):
+            continue
+        bil = len(p.dn) > 0
+        for j, x in enumerate(g.points):
+            pos.append((x[0], x[1]))
+            dmg.append(min(1.0, p.dn[j] + p.ds[j]) if bil and not p.broken[j] else float(p.broken[j]))
+            typ.append(types.get((I.id1, I.id2, j), 0))
+            coh.append(int(p.cohesive))
+    return {"pos": np.array(pos).reshape(-1, 2), "damage": np.array(dmg), "crack_type": np.array(typ, int),
+            "cohesive": np.array(coh, int)}
+
+
 def plot_pattern(png, asm, law, title=""):
+    """Deformed cells; the cracked contact points at their current positions, by type."""
     from matplotlib.collections import PolyCollection
     nodes = current_nodes(asm)
     lo, hi = nodes.min(axis=0), nodes.max(axis=0)
@@ -126,10 +149,10 @@ def plot_pattern(png, asm, law, title=""):
     plt, (fig, ax) = _figure(figsize=(6 * size[0] / size.max() + 1.2, 6 * size[1] / size.max() + 0.6))
     polys = [nodes[f:f + k] for f, k in zip(asm.cells["first_node"], asm.cells["n_vertices"])]
     ax.add_collection(PolyCollection(polys, facecolors="0.93", edgecolors="0.6", linewidths=0.2))
-    cracks = law.cracks
-    for name, colour in TYPE_COLOURS.items():
-        p = np.array([tuple(c["pos"]) for c in cracks if c["type"] == name]).reshape(-1, 2)
-        ax.plot(p[:, 0], p[:, 1], ".", ms=1.5, color=colour, label=f"{name} ({len(p)})")
+    pts = contact_points(law)
+    for code, name in TYPE_NAMES.items():
+        p = pts["pos"][pts["crack_type"] == code]
+        ax.plot(p[:, 0], p[:, 1], ".", ms=1.5, color=TYPE_COLOURS[name], label=f"{name} ({len(p)})")
     ax.set_aspect("equal")
     ax.set_xlim(lo[0] - 0.02 * size.max(), hi[0] + 0.02 * size.max())
     ax.set_ylim(lo[1] - 0.02 * size.max(), hi[1] + 0.02 * size.max())
@@ -208,20 +231,8 @@ def scene_vtk(prefix, asm, title="vgcm"):
         for i, name in enumerate(("sxx", "syy", "sxy")):
             f.write(f"SCALARS {name} double 1\nLOOKUP_TABLE default\n")
             f.write("\n".join(f"{v:.8g}" for v in stress[:, i]) + "\n")
-    types = {}
-    for c in law_of(O).cracks:
-        types[(c["id1"], c["id2"], c["point"])] = 1 if c["type"] == "tensile" else 2
-    pts, dmg, typ, coh = [], [], [], []
-    for I in O.interactions:
-        g, p = I.geom, I.phys
-        if not hasattr(p, "broken"):
-            continue
-        bil = len(p.dn) > 0
-        for j, x in enumerate(g.points):
-            pts.append((x[0], x[1]))
-            dmg.append(min(1.0, p.dn[j] + p.ds[j]) if bil else float(p.broken[j]))
-            typ.append(types.get((I.id1, I.id2, j), 0))
-            coh.append(int(p.cohesive))
+    cp = contact_points(law_of(O))
+    pts, dmg, typ, coh = cp["pos"], cp["damage"], cp["crack_type"], cp["cohesive"]
     with open(paths[2], "w") as f:      # contact points
         _vtk_header(f, title + " contact points (crack_type 0 none, 1 tensile, 2 shear)")
         _vtk_points(f, pts)
@@ -242,3 +253,29 @@ def law_of(O):
                 if hasattr(f, "crackCounts"):
                     return f
     raise RuntimeError("no Law2_VgcmGeom_VgcmPhys_Vgcm in O.engines")
+
+
+SUMMARY_COLUMNS = (("test", "test", None), ("model", "model", None), ("law", "law", None), ("seed", "seed", None),
+                   ("rate", "rate [m/step]", None), ("E", "E [GPa]", 1e9), ("nu", "nu", 1),
+                   ("peak_stress", "peak [MPa]", 1e6), ("tensile_strength_direct", "sigma_t,dir [MPa]", 1e6),
+                   ("tensile_strength_indirect", "sigma_t,ind [MPa]", 1e6), ("c", "c [MPa]", 1e6),
+                   ("phi_deg", "phi [deg]", 1), ("hb_m", "m_HB", 1), ("steps", "steps", None),
+                   ("wall_time_s", "wall [s]", 1))
+
+
+def summary_table(jsons):
+    """A markdown table of finished runs (the dicts of their OUT/<test>.json), one row each."""
+    head = "| OUT | " + " | ".join(h for _, h, _ in SUMMARY_COLUMNS) + " |"
+    rows = [head, "|" + "---|" * (len(SUMMARY_COLUMNS) + 1)]
+    for d in jsons:
+        cells = [str(d["params"]["OUT"])]
+        for key, _, scale in SUMMARY_COLUMNS:
+            v = d.get(key, d["params"].get(key))
+            if v is None:
+                cells.append("-")
+            elif scale is None:
+                cells.append(f"{v:g}" if isinstance(v, float) else str(v))
+            else:
+                cells.append(f"{v / scale:.4g}")
+        rows.append("| " + " | ".join(cells) + " |")
+    return "\n".join(rows) + "\n"
