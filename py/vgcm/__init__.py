@@ -11,6 +11,6 @@ from .params import GenerationParams
 from .assembly import Assembly, from_circles, generate
 from .material import material, TABLE1
 from .scene import build, MODELS
-from . import lobatto
+from . import lobatto, protocols, macro
 
-__all__ = ["Assembly", "from_circles", "GenerationParams", "MODELS", "build", "generate", "lobatto", "material", "TABLE1"]
+__all__ = ["Assembly", "from_circles", "GenerationParams", "MODELS", "build", "generate", "lobatto", "macro", "material", "protocols", "TABLE1"]

@@ -8,8 +8,8 @@
     plat = vgcm.protocols.add_platens(disc, mat); r = vgcm.protocols.brazilian(disc, h, mat, plat)
 
 Loading is by prescribed velocity: `Loading.rate` metres per step (the
-velocity is rate/O.dt); the default is 1/16 of the source's 6.25e-7 m with
-O.dt = 1, which is not quasi-static (docs/protocols.md).
+velocity is rate/O.dt); the default is 1/64 of the source's 6.25e-7 m with
+O.dt = 1, which is not quasi-static (docs/protocols.md, "Quasi-static check").
 Sign convention: compression positive for stress and strain (rock
 mechanics); lateral strain is negative when the specimen widens; the
 "volumetric" strain of a 2D specimen is its areal strain eps_a + eps_l.
@@ -28,10 +28,10 @@ import numpy as np
 from .boundary import Faces, BOTTOM, RIGHT, TOP, LEFT
 
 SOURCE_RATE = 6.25e-7   # m per step with O.dt = 1: the source's rate (formulation §8)
-#: default loading rate: 1/16 of the source's.  The source's rate is not quasi-static here: halving
-#: it lowers sigma_c by 17 % (flexible) and 9 % (rigid); from 1/16 to 1/32 the rigid sigma_c changes
-#: by 1.3 % (docs/protocols.md, "Quasi-static check").
-RATE = SOURCE_RATE / 16
+#: default loading rate: 1/64 of the source's.  The source's rate is not quasi-static here: halving it
+#: lowers sigma_c by 17 % (flexible) and 12 % (rigid); the rigid sigma_c is converged from 1/16, the
+#: flexible one still drifts by 2-3 % per halving at 1/64 (docs/protocols.md, "Quasi-static check").
+RATE = SOURCE_RATE / 64
 
 
 @dataclass
