@@ -42,6 +42,7 @@ PARAMETERS = dict(
     max_steps=Loading.max_steps,
     sample_every=Loading.sample_every,
     progress=Loading.progress,  # seconds between progress lines; 0: silent
+    modulus_range=(0.05, 0.25),  # E, nu: regression over this range of the peak load (vgcm.macro)
     dmin=0.002, dmax=0.004,    # grain diameters [m]
     width=0.08, height=0.16,   # rectangle [m]
     diameter=0.08,             # Brazilian disc [m]

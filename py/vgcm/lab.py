@@ -21,7 +21,7 @@ def _outputs(name, out, res, asm, p, law_handle, title):
         report.scene_vtk(os.path.join(out, name), asm, title)
 
 
-def _summary(res):
+def _summary(res, p):
     c = res.curves
     d = {"steps": res.steps, "stop": res.stop,
          "cracks": {"tensile": int(c["cracks_tensile"][-1]), "shear": int(c["cracks_shear"][-1])}}
@@ -33,13 +33,15 @@ def _summary(res):
     strain = -c["eps_a"] if tension else c["eps_a"]
     lat = -c["eps_l"] if tension else c["eps_l"]
     s, e = macro.peak(strain, c["load"], drop=res.extra["peak_drop"], skip=res.extra["peak_skip"])
-    E, nu = macro.elastic_moduli(strain, c["load"], lat, skip=res.extra["peak_skip"], drop=res.extra["peak_drop"])
-    d.update(E=E, nu=nu, peak_strain=e, modulus_method="least squares over the pre-peak samples at 10-50 % of the peak load")
+    lo, hi = p["modulus_range"]
+    E, nu = macro.elastic_moduli(strain, c["load"], lat, lo=lo, hi=hi, skip=res.extra["peak_skip"], drop=res.extra["peak_drop"])
+    d.update(E=E, nu=nu, peak_strain=e,
+             modulus_method=f"least squares over the pre-peak samples at {100 * lo:g}-{100 * hi:g} % of the peak load")
     if tension:
         d.update(peak_stress=s, tensile_strength_direct=s)
     else:
-        p = res.extra["confinement"]
-        d.update(peak_stress=s + p, peak_deviator=s, confinement=p, iso_steps=res.extra["iso_steps"])
+        s3 = res.extra["confinement"]
+        d.update(peak_stress=s + s3, peak_deviator=s, confinement=s3, iso_steps=res.extra["iso_steps"])
     return d
 
 
@@ -65,7 +67,7 @@ def run(test, p):
     title = f"{test}: {p['model']}, {p['law']}, seed {p['seed']}, {len(asm.cells)} cells"
     if test != "envelope":
         res, h = _one(test, asm, mat, p, confinement=p.get("confinement", 0.0) if test == "biaxial" else 0.0)
-        data = _summary(res)
+        data = _summary(res, p)
         _outputs(test, out, res, asm, p, h["law"], title)
     else:
         confs = sorted(float(s) for s in p["confinements"])
@@ -74,7 +76,7 @@ def run(test, p):
         runs, steps = [], 0
         for s3 in confs:
             res, h = _one("biaxial" if s3 > 0 else "uniaxial", asm, mat, p, confinement=s3)
-            r = _summary(res)
+            r = _summary(res, p)
             r["confinement"] = s3
             runs.append(r)
             steps += res.steps
@@ -87,7 +89,7 @@ def run(test, p):
         sc = runs[0]["peak_stress"]
         mc = macro.mohr_coulomb(s3s, s1s)
         hb = macro.hoek_brown(s3s, s1s, sc)
-        data = {"E": runs[0]["E"], "nu": runs[0]["nu"], "sigma_c": sc, "peak_stress": sc, "peak_strain": runs[0]["peak_strain"],
+        data = {"E": runs[0]["E"], "nu": runs[0]["nu"], "modulus_method": runs[0]["modulus_method"], "sigma_c": sc, "peak_stress": sc, "peak_strain": runs[0]["peak_strain"],
                 "c": mc["c"], "phi_deg": mc["phi_deg"], "mc_k": mc["k"], "hb_m": hb["hb_m"], "hb_rms": hb["rms"],
                 "confinements": s3s, "sigma1": s1s, "runs": runs, "steps": steps,
                 "cracks": runs[0]["cracks"]}
@@ -104,7 +106,7 @@ def describe(data):
     lines = [f"{data['test']}: {data['params']['model']}, {data['params']['law']}, {data['cells']} cells, "
              f"{data['steps']} steps, {data['wall_time_s']:.1f} s"]
     if data.get("E") is not None:
-        lines.append(f"  E = {data['E'] / 1e9:.2f} GPa, nu = {data['nu']:.3f} (regression, 10-50 % of peak)")
+        lines.append(f"  E = {data['E'] / 1e9:.2f} GPa, nu = {data['nu']:.3f} ({data['modulus_method']})")
     for k in ("peak_stress", "tensile_strength_direct", "tensile_strength_indirect", "sigma_c", "c"):
         if k in data:
             lines.append(f"  {k} = {m(k)}")

@@ -4,8 +4,13 @@
 Methods (all stresses and strains compression-positive):
 
 * E, nu — least-squares lines over the pre-peak samples whose load lies between
-  `lo` and `hi` of the peak load (default 10 % to 50 %): E = d(load)/d(eps_a),
-  nu = -d(eps_l)/d(eps_a).  The load is sigma_a (uniaxial), sigma_a - p
+  `lo` and `hi` of the peak load: E = d(load)/d(eps_a), nu = -d(eps_l)/d(eps_a).
+  The scripts use 5 % to 25 % (`modulus_range`): the elastic part.  Measured on
+  the default specimens at 1/64 of the source's rate: cracking starts (70
+  cracks, 0.5 % of the points) at 14 % (flexible) and 18 % (rigid) of the
+  peak; 5-25 % gives E = 25.5 / 26.5 GPa, nu = 0.24 / 0.24, 5-15 % the same
+  within 0.3 GPa and 0.015, while 10-50 % gives nu = 0.48 / 0.73 from the
+  dilatancy of the cracks.  The load is sigma_a (uniaxial), sigma_a - p
   (biaxial) or the tensile stress (direct tension).  A regression over a
   range, not a tangent at one point, so the sampling noise averages out.
 * peak — the first maximum of the load that is followed by a drop of more than
