@@ -13,7 +13,8 @@ BUILD = Path(os.environ.get("VGCM_BUILD_DIR", ROOT / "build"))
 YADE, BATCH = BUILD / "bin" / "yade", BUILD / "bin" / "yade-batch"
 # small specimens (a quarter of the height: a quarter of the wave transit, so 4x the default rate
 # keeps the same ratio of loading to transit time)
-SMALL = ["width=0.02", "height=0.04", "diameter=0.03", "progress=0", "vtk=False", "rate=1.5625e-7"]
+SMALL = ["width=0.02", "height=0.04", "diameter=0.03", "progress=0", "vtk=False", "rate=3.90625e-8", "ramp_steps=200",
+         "sample_every=5"]
 
 
 def yade(script, args, cwd, env=None, timeout=600):
@@ -70,9 +71,9 @@ def test_table_line_via_environment(tmp_path):
 def test_yade_batch(tmp_path):
     """yade-batch runs every line of a table (columns: the issue's four, plus a small specimen)."""
     (tmp_path / "table.txt").write_text(
-        "model law seed OUT width height progress vtk plots rate\n"
-        "'rigid' 'bilinear' 2 'runs/rb2' 0.02 0.04 0 False False 1.5625e-7\n"
-        "'flexible' 'brittle' 3 'runs/fb3' 0.02 0.04 0 False False 1.5625e-7\n")
+        "model law seed OUT width height progress vtk plots rate ramp_steps\n"
+        "'rigid' 'bilinear' 2 'runs/rb2' 0.02 0.04 0 False False 1.5625e-7 200\n"
+        "'flexible' 'brittle' 3 'runs/fb3' 0.02 0.04 0 False False 1.5625e-7 200\n")
     r = subprocess.run([str(BATCH), "--job-threads=1", "table.txt", str(ROOT / "scripts" / "uniaxial.py")], cwd=tmp_path,
                        capture_output=True, text=True, timeout=900)
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]

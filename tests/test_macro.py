@@ -99,3 +99,14 @@ def test_peak_is_the_first_maximum_followed_by_a_drop():
     wobble = np.interp(e, [0, 1, 1.2, 3], [0, 10, 9.6, 14])
     assert macro.peak(e, wobble)[0] == pytest.approx(14)
     assert macro.peak(e, wobble, drop=0.03)[0] == pytest.approx(10)
+
+
+def test_no_peak_during_the_start_up():
+    """A start-up wobble (here in the first 50 samples, the velocity ramp) is no peak."""
+    e = np.linspace(0, 1, 501)
+    load = 100 * e
+    load[20:30] = 0.5 * load[20:30]                 # a dip early on
+    assert macro.peak(e, load, skip=5)[0] == pytest.approx(load[19])
+    assert macro.peak(e, load, skip=50)[0] == pytest.approx(100)
+    assert vgcm.protocols.peak_skip(Loading(ramp_steps=1000, sample_every=20)) == 50
+    assert vgcm.protocols.peak_skip(Loading(ramp_steps=10, sample_every=20)) == 5

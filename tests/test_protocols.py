@@ -67,7 +67,8 @@ def test_biaxial_holds_the_lateral_pressure(block, model):
 def test_tension_breaks_in_tension(block):
     mat = vgcm.material()
     h = vgcm.build(block, mat, model="flexible")
-    r = protocols.compression(block, h, mat, tension=True, load=protocols.Loading(progress=0, max_strain=5e-3, rate=1e-7))
+    r = protocols.compression(block, h, mat, tension=True,
+                              load=protocols.Loading(progress=0, max_strain=5e-3, rate=1e-7, ramp_steps=200))
     c = r.curves
     s = -c["sigma_a"]
     assert r.stop.startswith("load below")

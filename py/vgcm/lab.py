@@ -34,9 +34,12 @@ def _summary(res, p):
     lat = -c["eps_l"] if tension else c["eps_l"]
     s, e = macro.peak(strain, c["load"], drop=res.extra["peak_drop"], skip=res.extra["peak_skip"])
     lo, hi = p["modulus_range"]
-    E, nu = macro.elastic_moduli(strain, c["load"], lat, lo=lo, hi=hi, skip=res.extra["peak_skip"], drop=res.extra["peak_drop"])
-    d.update(E=E, nu=nu, peak_strain=e,
-             modulus_method=f"least squares over the pre-peak samples at {100 * lo:g}-{100 * hi:g} % of the peak load")
+    d.update(peak_strain=e, modulus_method=f"least squares over the pre-peak samples at {100 * lo:g}-{100 * hi:g} % of the peak load")
+    try:
+        d["E"], d["nu"] = macro.elastic_moduli(strain, c["load"], lat, lo=lo, hi=hi, skip=res.extra["peak_skip"],
+                                               drop=res.extra["peak_drop"])
+    except ValueError as err:          # keep the strengths of a long run; say why E is missing
+        d["E"], d["nu"], d["modulus_error"] = None, None, str(err)
     if tension:
         d.update(peak_stress=s, tensile_strength_direct=s)
     else:

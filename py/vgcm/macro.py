@@ -14,8 +14,8 @@ Methods (all stresses and strains compression-positive):
   (biaxial) or the tensile stress (direct tension).  A regression over a
   range, not a tangent at one point, so the sampling noise averages out.
 * peak — the first maximum of the load that is followed by a drop of more than
-  `drop` (5 %) of it, skipping the first `skip` (5) samples (start-up
-  transient); without such a
+  `drop` (5 %) of it, skipping the first `skip` samples (the velocity ramp,
+  at least 5: `vgcm.protocols.peak_skip`); without such a
   drop, the largest load of the curve.  A Brazilian disc splits, then the
   platens compact the halves and the load can rise again: the strength is the
   first peak.

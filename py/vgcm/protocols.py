@@ -45,7 +45,8 @@ class Loading:
                    specimen), >= 1
     peak_drop      the peak is the first maximum after which the load falls by more than this
                    fraction of it (a Brazilian disc splits, then the platens compact the halves
-                   and the load rises again: the first peak is the strength), in (0, 1)
+                   and the load rises again: the first peak is the strength), in (0, 1); no
+                   peak is sought during the velocity ramp
     stop_fraction  stop after the peak once the load is below this fraction of it, in (0, 1)
     post_peak_strain  ... or once the strain exceeds this multiple of the strain at the peak, > 1
     max_strain     stop at this axial strain (Brazilian: platen displacement / D), > 0
@@ -127,7 +128,7 @@ class _Sampler:
             return
         if v > self.peak:
             self.peak, self.peak_row = v, len(self.rows) - 1
-        # the peak: the first maximum followed by a drop of peak_drop (past the start-up samples)
+        # the peak: the first maximum followed by a drop of peak_drop (past the start-up: peak_skip)
         if self.first is None and self.peak > 0 and self.peak_row >= self.skip and v < (1 - self.load.peak_drop) * self.peak:
             self.first = (self.peak, abs(self.rows[self.peak_row][self.strain_key]))
         if self.first is not None and v < self.load.stop_fraction * self.first[0]:
@@ -152,8 +153,10 @@ class _Sampler:
 
 
 def peak_skip(load):
-    """Samples at the start of a curve where no peak is sought (start-up transient)."""
-    return 5
+    """Samples at the start of a curve where no peak is sought: the velocity ramp, and at least 5.
+    (Start-up wobbles pass for a peak otherwise: measured, a 0.13 MPa 'peak' of the deviator after
+    200 steps of a rigid biaxial test at 30 MPa.)"""
+    return max(5, int(math.ceil(load.ramp_steps / load.sample_every)))
 
 
 def _run(sampler, every, max_steps):
