@@ -71,7 +71,8 @@ def test_tension_breaks_in_tension(block):
                               load=protocols.Loading(progress=0, max_strain=5e-3, rate=1e-7, ramp_steps=200))
     c = r.curves
     s = -c["sigma_a"]
-    assert r.stop.startswith("load below")
+    assert r.stop.startswith(("load below", "strain 1.5 x"))     # a post-peak rule, not the strain limit
+    assert s[-1] < 0.95 * s.max()
     assert 0 < s.max() < 13.7e6                                 # below the contact tensile strength
     assert c["cracks_tensile"][-1] > 10 * max(1, c["cracks_shear"][-1])
 
