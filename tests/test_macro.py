@@ -110,3 +110,12 @@ def test_no_peak_during_the_start_up():
     assert macro.peak(e, load, skip=50)[0] == pytest.approx(100)
     assert vgcm.protocols.peak_skip(Loading(ramp_steps=1000, sample_every=20)) == 50
     assert vgcm.protocols.peak_skip(Loading(ramp_steps=10, sample_every=20)) == 5
+
+
+def test_script_parameters_are_checked_before_any_work():
+    base = dict(cli.PARAMETERS, **cli.EXTRA["envelope"])
+    for key, bad in (("modulus_range", (0.5, 0.2)), ("modulus_range", 0.3), ("confinements", (0,)),
+                     ("confinements", (0, -5e6)), ("rate", -1.0)):
+        with pytest.raises(ValueError, match=key):
+            cli.check(dict(base, **{key: bad}))
+    cli.check(base)

@@ -51,19 +51,7 @@ class Faces:
     # geometry -----------------------------------------------------------------
     def positions(self, side):
         """(n, 2) current positions of the vertices of a face."""
-        out = []
-        for c, ks in _grouped(self.vertices[side]):
-            b = self._body(c)
-            sh = b.shape
-            if sh.flexible:
-                nodes = sh.nodes
-                out.extend((nodes[k][0], nodes[k][1]) for k in ks)
-            else:
-                verts = sh.vertices
-                for k in ks:
-                    p = b.state.pos + b.state.ori * _v3(verts[k])
-                    out.append((p[0], p[1]))
-        return np.array(out)
+        return np.array([vertex_xy(self._body(c), k) for c, k in self.vertices[side]])
 
     def mean(self, side, axis):
         """Mean coordinate (axis 'x' or 'y') of the vertices of a face [m]."""
@@ -125,15 +113,7 @@ class Faces:
     def _edge_points(self, side):
         for c, k1, k2 in self.edges[side]:
             b = self._body(c)
-            sh = b.shape
-            if sh.flexible:
-                n = sh.nodes
-                yield np.array(n[k1]), np.array(n[k2])
-            else:
-                v = sh.vertices
-                p1 = b.state.pos + b.state.ori * _v3(v[k1])
-                p2 = b.state.pos + b.state.ori * _v3(v[k2])
-                yield np.array((p1[0], p1[1])), np.array((p2[0], p2[1]))
+            yield vertex_xy(b, k1), vertex_xy(b, k2)
 
     # pressure -----------------------------------------------------------------
     def set_pressure(self, pressures):
@@ -178,9 +158,17 @@ class Faces:
         return f
 
 
-def _v3(v):
+def vertex_xy(body, k):
+    """Current position (2,) of vertex k of a cell body: its node (flexible), or the body-frame
+    vertex moved with the body (rigid)."""
+    sh = body.shape
+    if sh.flexible:
+        p = sh.nodes[k]
+        return np.array((p[0], p[1]))
     from yade import Vector3
-    return Vector3(v[0], v[1], 0)
+    v = sh.vertices[k]
+    p = body.state.pos + body.state.ori * Vector3(v[0], v[1], 0)
+    return np.array((p[0], p[1]))
 
 
 def _grouped(pairs):

@@ -104,6 +104,17 @@ def make_material(p):
     return material(**kw), kw
 
 
+def check(p):
+    """Refuse bad script parameters that the library does not check itself, before any work."""
+    r = p.get("modulus_range")
+    if not (isinstance(r, (tuple, list)) and len(r) == 2 and all(isinstance(x, (int, float)) for x in r) and 0 <= r[0] < r[1] <= 1):
+        raise ValueError(f"modulus_range must be (lo, hi) with 0 <= lo < hi <= 1 (fractions of the peak load), got {r!r}")
+    c = p.get("confinements")
+    if c is not None and not (isinstance(c, (tuple, list)) and len(c) >= 2 and all(isinstance(x, (int, float)) and x >= 0 for x in c)):
+        raise ValueError(f"confinements must list two or more pressures >= 0 [Pa], got {c!r}")
+    loading(p)
+
+
 def loading(p):
     kw = {k: p[k] for k in ("rate", "ramp_steps", "peak_drop", "stop_fraction", "post_peak_strain", "max_strain", "max_steps",
                             "sample_every", "progress")}

@@ -62,7 +62,7 @@ def run(test, p):
     t0 = time.time()
     if test not in cli.EXTRA:
         raise ValueError(f"test must be one of {sorted(cli.EXTRA)}, got {test!r}")
-    cli.loading(p)                                  # bad loading input fails before any work
+    cli.check(p)                                    # bad input fails before any work
     mat, matkw = cli.make_material(p)
     out = p["OUT"]
     os.makedirs(out, exist_ok=True)

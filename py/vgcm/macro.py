@@ -49,14 +49,33 @@ def elastic_moduli(eps_a, load, eps_l=None, lo=0.1, hi=0.5, skip=5, drop=0.05):
     return E, nu
 
 
+class FirstPeak:
+    """The peak rule, one sample at a time: the first maximum followed by a drop of `drop` x it,
+    ignoring maxima among the first `skip` samples.  Used by `peak` and by the running tests
+    (vgcm.protocols), which stop on it."""
+
+    def __init__(self, drop=0.05, skip=5):
+        self.drop, self.skip = drop, skip
+        self.n, self.max, self.max_index, self.max_strain = 0, -np.inf, -1, None
+        self.found = None          # (load, strain) once confirmed
+
+    def add(self, load, strain):
+        """Feed one sample; returns the confirmed peak (load, strain) or None."""
+        if load > self.max:
+            self.max, self.max_index, self.max_strain = load, self.n, strain
+        self.n += 1
+        if self.found is None and self.max > 0 and self.max_index >= self.skip and load < (1 - self.drop) * self.max:
+            self.found = (self.max, self.max_strain)
+        return self.found
+
+
 def peak(strain, load, drop=0.05, skip=5):
-    """(peak load, strain at the peak): the first maximum followed by a drop of `drop` x it."""
-    load = np.asarray(load, float)
-    run = np.maximum.accumulate(load)
-    after = np.nonzero((np.arange(len(load)) > skip) & (load < (1 - drop) * run) & (run > 0))[0]
-    after = [k for k in after if int(np.argmax(load[:k + 1])) >= skip]
-    i = int(np.argmax(load[:after[0] + 1])) if after else int(np.argmax(load))
-    return float(load[i]), float(np.asarray(strain, float)[i])
+    """(peak load, strain at the peak) by `FirstPeak`; without a confirmed peak, the largest load."""
+    fp = FirstPeak(drop, skip)
+    for v, e in zip(np.asarray(load, float), np.asarray(strain, float)):
+        if fp.add(v, e):
+            break
+    return tuple(float(x) for x in (fp.found or (fp.max, fp.max_strain)))
 
 
 def brazilian_strength(p_max, diameter, thickness):

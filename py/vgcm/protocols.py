@@ -20,12 +20,12 @@ once the load has fallen below `Loading.stop_fraction` of it, or at
 `Loading.max_strain`, or after `Loading.max_steps` steps."""
 from dataclasses import dataclass, asdict
 import math
-import sys
 import time
 
 import numpy as np
 
 from .boundary import Faces, BOTTOM, RIGHT, TOP, LEFT
+from .macro import FirstPeak
 
 SOURCE_RATE = 6.25e-7   # m per step with O.dt = 1: the source's rate (formulation §8)
 #: default loading rate: 1/64 of the source's.  The source's rate is not quasi-static here: halving it
@@ -111,9 +111,8 @@ class _Sampler:
         from yade.wrapper import Omega
         self.O, self.name, self.load, self.measure, self.key, self.strain_key = Omega(), name, load, measure, key, strain_key
         self.law = law
-        self.rows, self.peak, self.peak_row, self.stop, self.start = [], -np.inf, -1, "", self.O.iter
-        self.first = None     # (load, |strain|) at the peak, once confirmed by the drop
-        self.skip = peak_skip(load)
+        self.rows, self.stop, self.start = [], "", self.O.iter
+        self.peak = FirstPeak(load.peak_drop, peak_skip(load))
         self.t0 = self.tlast = time.time()
 
     def __call__(self):
@@ -126,14 +125,10 @@ class _Sampler:
             self.stop = "non-finite load"
             self.O.pause()
             return
-        if v > self.peak:
-            self.peak, self.peak_row = v, len(self.rows) - 1
-        # the peak: the first maximum followed by a drop of peak_drop (past the start-up: peak_skip)
-        if self.first is None and self.peak > 0 and self.peak_row >= self.skip and v < (1 - self.load.peak_drop) * self.peak:
-            self.first = (self.peak, abs(self.rows[self.peak_row][self.strain_key]))
-        if self.first is not None and v < self.load.stop_fraction * self.first[0]:
+        first = self.peak.add(v, abs(eps))        # (load, |strain|) at the peak, once confirmed
+        if first is not None and v < self.load.stop_fraction * first[0]:
             self.stop = f"load below {self.load.stop_fraction:g} x peak"
-        elif self.first is not None and abs(eps) >= self.load.post_peak_strain * self.first[1]:
+        elif first is not None and abs(eps) >= self.load.post_peak_strain * first[1]:
             self.stop = f"strain {self.load.post_peak_strain:g} x the strain at the peak"
         elif abs(eps) >= self.load.max_strain:
             self.stop = f"strain limit {self.load.max_strain:g}"
@@ -142,9 +137,8 @@ class _Sampler:
             rate = abs(eps) / max(time.time() - self.t0, 1e-9)
             eta = (self.load.max_strain - abs(eps)) / rate if rate > 0 else float("inf")
             print(f"[{self.name}] step {row['step']:7d}  strain {eps:.4e}  load {v / 1e6:9.3f} MPa  "
-                  f"(peak {self.peak / 1e6:.3f})  cracks {row['cracks_tensile']} tensile, {row['cracks_shear']} shear  "
+                  f"(peak {self.peak.max / 1e6:.3f})  cracks {row['cracks_tensile']} tensile, {row['cracks_shear']} shear  "
                   f"ETA <= {eta:.0f} s", flush=True)
-            sys.stdout.flush()
         if self.stop:
             self.O.pause()
 
@@ -229,9 +223,8 @@ def compression(asm, handles, material, confinement=0.0, tension=False, load=Non
     start = O.iter
 
     def measure():
-        frac = min(1.0, (O.iter - start) / load.ramp_steps)
-        if frac < 1 or (O.iter - start) - load.sample_every < load.ramp_steps:
-            faces.prescribe(TOP, "y", frac * v)
+        if O.iter - start < load.ramp_steps + load.sample_every:     # the ramp, and its last sample at full speed
+            faces.prescribe(TOP, "y", min(1.0, (O.iter - start) / load.ramp_steps) * v)
         if p > 0:
             faces.set_pressure({RIGHT: p, LEFT: p})   # follow the current geometry
         h = faces.mean(TOP, "y") - faces.mean(BOTTOM, "y")

@@ -101,19 +101,16 @@ def current_nodes(asm):
     """(Nn, 2) current positions of the assembly's nodes (rigid cells: their vertices moved
     with the body, and the body centre for the inner node)."""
     from yade.wrapper import Omega
-    from yade import Vector3
+    from .boundary import vertex_xy
     O = Omega()
     out = asm.nodes.copy()
     for c in range(len(asm.cells)):
         f, k = asm.cells["first_node"][c], asm.cells["n_vertices"][c]
         b = O.bodies[c]
-        sh = b.shape
-        if sh.flexible:
-            out[f:f + k + 1] = [(p[0], p[1]) for p in sh.nodes]
+        if b.shape.flexible:
+            out[f:f + k + 1] = [(p[0], p[1]) for p in b.shape.nodes]
         else:
-            for i, v in enumerate(sh.vertices):
-                p = b.state.pos + b.state.ori * Vector3(v[0], v[1], 0)
-                out[f + i] = (p[0], p[1])
+            out[f:f + k] = [vertex_xy(b, i) for i in range(k)]
             out[f + k] = (b.state.pos[0], b.state.pos[1])
     return out
 
