@@ -48,6 +48,48 @@ const std::vector<vgcm::CstRef>& VgcmCell::triangleRefs()
 	return refs;
 }
 
+const VgcmCell::NodeSums& VgcmCell::nodeSums(Real E, Real nu, Real t)
+{
+	if (sums.E != E || sums.nu != nu || sums.t != t || sums.k.size() != size_t(nVertices() + 1)) {
+		const auto& r = triangleRefs();
+		NodeSums    s;
+		s.k.assign(nVertices() + 1, 0);
+		s.area.assign(nVertices() + 1, 0);
+		for (int k = 0; k < nVertices(); k++) {
+			int n[3];
+			triangleNodes(k, n[0], n[1], n[2]);
+			Real rows[3];
+			vgcm::cstRowSums(r[k], E, nu, t, rows);
+			for (int i = 0; i < 3; i++) {
+				s.k[n[i]] += rows[i];
+				s.area[n[i]] += r[k].area / 3;
+			}
+		}
+		s.E  = E;
+		s.nu = nu;
+		s.t  = t;
+		sums = std::move(s);
+	}
+	return sums;
+}
+
+std::vector<Real> VgcmCell::triangleAngles() const
+{
+	std::vector<Real> out;
+	if (!flexible) return out;
+	for (int k = 0; k < nVertices(); k++) {
+		int a, b, c;
+		triangleNodes(k, a, b, c);
+		const auto     ref = vgcm::cstReference(refNodes[a], refNodes[b], refNodes[c]);
+		Matrix2r       ds;
+		ds.col(0)          = nodes[b] - nodes[a];
+		ds.col(1)          = nodes[c] - nodes[a];
+		const Matrix2r F   = ds * ref.invDm;
+		out.push_back(std::atan2(F(1, 0) - F(0, 1), F(0, 0) + F(1, 1)));
+	}
+	return out;
+}
+
 void Bo1_VgcmCell_Aabb::go(const shared_ptr<Shape>& cm, shared_ptr<Bound>& bv, const Se3r& se3, const Body*)
 {
 	const Real r = static_cast<VgcmCell*>(cm.get())->radius * (aabbEnlargeFactor > 0 ? aabbEnlargeFactor : 1.);

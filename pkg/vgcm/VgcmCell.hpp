@@ -29,11 +29,24 @@ public:
 	}
 	//! reference data of the triangles (derived from refNodes; rebuilt after load)
 	const std::vector<vgcm::CstRef>& triangleRefs();
+	//! per node of a flexible cell: Gershgorin row sum of the inner elements (F26) and lumped area sum A/3
+	struct NodeSums {
+		std::vector<Real> k, area;
+		Real              E = -1, nu = -1, t = -1;
+	};
+	//! the node sums for material (E, nu, t), cached (derived from refNodes)
+	const NodeSums& nodeSums(Real E, Real nu, Real t);
+	//! rotation of each triangle's co-rotated frame at the current nodes [rad]
+	std::vector<Real> triangleAngles() const;
 	//! circle centre of a flexible cell: inner node + centerOffset
 	Vector2r circleCenter() const { return nodes[innerNode()] + centerOffset; }
 	//! checks sizes and geometry; throws std::invalid_argument naming the problem
 	void check() const;
-	void postLoad(VgcmCell&) { refs.clear(); }
+	void postLoad(VgcmCell&)
+	{
+		refs.clear();
+		sums = NodeSums();
+	}
 
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(VgcmCell, Shape,
@@ -53,19 +66,20 @@ public:
 		((vector<int>,nodeBlocked,,,"Flexible: per node, bit 0 blocks x and bit 1 blocks y: a blocked velocity component keeps its prescribed value. Empty = all free."))
 		((Vector2r,centerOffset,Vector2r::Zero(),,"Flexible: circle centre minus inner node, fixed at creation [m]."))
 		((vector<Vector3r>,stress,,,"Flexible: per triangle (sxx, syy, sxy) in the triangle's co-rotated frame, from the last step [Pa]."))
-		((vector<Real>,triangleAngle,,,"Flexible: per triangle, the rotation of its co-rotated frame [rad]."))
 		((Real,elasticEnergy,0,Attr::readonly,"Flexible: elastic energy of the inner mesh at the last step [J]."))
 		((Real,kineticEnergy,0,Attr::readonly,"Kinetic energy at the last step, with the half-step velocities [J]."))
 		,
 		/* ctor */ createIndex();
 		,
 		.def("check", &VgcmCell::check, "Check sizes and geometry; raises ValueError naming the problem.")
+		.add_property("triangleAngle", &VgcmCell::triangleAngles, "Flexible: per triangle, the rotation of its co-rotated frame at the current nodes (polar rotation of the deformation gradient) [rad].")
 	);
 	// clang-format on
 	REGISTER_CLASS_INDEX(VgcmCell, Shape);
 
 private:
 	std::vector<vgcm::CstRef> refs; // not serialized: derived from refNodes
+	NodeSums                  sums; // not serialized: derived from refNodes and the material
 };
 REGISTER_SERIALIZABLE(VgcmCell);
 

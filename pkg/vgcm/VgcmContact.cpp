@@ -161,6 +161,7 @@ void Ip2_VgcmMat_VgcmMat_VgcmPhys::go(const shared_ptr<Material>& m1, const shar
 		p->ds.assign(n, 0);
 	}
 	I->phys = p;
+	created += 1;
 }
 
 } // namespace yade

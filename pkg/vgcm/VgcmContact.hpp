@@ -13,6 +13,7 @@
 #include "VgcmPointLaw.hpp"
 #include <core/IGeom.hpp>
 #include <core/IPhys.hpp>
+#include <lib/base/openmp-accu.hpp>
 #include <core/State.hpp>
 
 namespace yade {
@@ -119,10 +120,15 @@ REGISTER_SERIALIZABLE(Ig2_VgcmCell_VgcmCell_VgcmGeom);
 class Ip2_VgcmMat_VgcmMat_VgcmPhys : public IPhysFunctor {
 public:
 	void go(const shared_ptr<Material>& m1, const shared_ptr<Material>& m2, const shared_ptr<Interaction>& I) override;
+	OpenMPAccumulator<int>  created; // contacts created: VgcmIntegrator refreshes the masses when it changes
+	long getCreated() const { return long(created.get()); }
 	// clang-format off
-	YADE_CLASS_BASE_DOC(Ip2_VgcmMat_VgcmMat_VgcmPhys, IPhysFunctor,
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Ip2_VgcmMat_VgcmMat_VgcmPhys, IPhysFunctor,
 		"Creates :yref:`VgcmPhys` from two :yref:`VgcmMat` (F27-F30). Both cells of a contact must share one material "
-		"(a different pair raises an error: the formulation defines no mixing rule)."
+		"(a different pair raises an error: the formulation defines no mixing rule).",
+		/* attrs */,
+		/* ctor */,
+		.add_property("created", &Ip2_VgcmMat_VgcmMat_VgcmPhys::getCreated, "Number of contacts (VgcmPhys) created so far by this functor.")
 	);
 	// clang-format on
 	FUNCTOR2D(VgcmMat, VgcmMat);

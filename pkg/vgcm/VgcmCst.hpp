@@ -50,7 +50,6 @@ namespace vgcm {
 	struct CstResult {
 		Vector3r strain; // (exx, eyy, gamma_xy) in the element's rotated frame
 		Vector3r stress; // (sxx, syy, sxy) in the element's rotated frame
-		Real     angle;  // rotation of the element's frame [rad]
 		Real     energy; // elastic energy [J]
 	};
 
@@ -62,8 +61,16 @@ namespace vgcm {
 		ds.col(1)          = x2 - x0;
 		const Matrix2r F   = ds * ref.invDm;
 		CstResult      res;
-		res.angle          = std::atan2(F(1, 0) - F(0, 1), F(0, 0) + F(1, 1));
-		const Real     c   = std::cos(res.angle), s = std::sin(res.angle);
+		// polar rotation of F in 2D: (cos, sin) along (F00 + F11, F10 - F01), no trigonometry
+		Real           c = F(0, 0) + F(1, 1), s = F(1, 0) - F(0, 1);
+		const Real     h = std::sqrt(c * c + s * s);
+		if (h > 0) {
+			c /= h;
+			s /= h;
+		} else {
+			c = 1;
+			s = 0;
+		}
 		Matrix2r       R;
 		R << c, -s, s, c;
 		const Matrix2r U   = R.transpose() * F; // symmetric stretch (up to round-off)

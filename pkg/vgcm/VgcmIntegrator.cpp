@@ -7,7 +7,7 @@
 #include <core/InteractionContainer.hpp>
 #include <core/InteractionLoop.hpp>
 #include <core/Scene.hpp>
-#include <atomic>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -17,22 +17,17 @@ YADE_PLUGIN((VgcmIntegrator));
 CREATE_LOGGER(VgcmIntegrator);
 
 namespace {
-	struct CellRef {
-		Body*    body;
-		VgcmCell* cell;
-		VgcmMat* mat;
-	};
-
+	using CellRef = VgcmIntegrator::CellRef;
+	// the VGCM cells of the scene; class-index tests instead of dynamic_cast (this runs every step)
 	std::vector<CellRef> cellsOf(Scene* scene)
 	{
 		std::vector<CellRef> out;
+		out.reserve(scene->bodies->size());
 		for (const auto& b : *scene->bodies) {
-			if (!b) continue;
-			auto* c = dynamic_cast<VgcmCell*>(b->shape.get());
-			if (!c) continue;
-			auto* m = dynamic_cast<VgcmMat*>(b->material.get());
-			if (!m) throw std::invalid_argument("VgcmIntegrator: body " + std::to_string(b->id) + " has a VgcmCell but no VgcmMat material");
-			out.push_back({ b.get(), c, m });
+			if (!b || !b->shape || b->shape->getClassIndex() != VgcmCell::getClassIndexStatic()) continue;
+			if (!b->material || b->material->getClassIndex() != VgcmMat::getClassIndexStatic())
+				throw std::invalid_argument("VgcmIntegrator: body " + std::to_string(b->id) + " has a VgcmCell but no VgcmMat material");
+			out.push_back({ b.get(), static_cast<VgcmCell*>(b->shape.get()), static_cast<VgcmMat*>(b->material.get()) });
 		}
 		return out;
 	}
@@ -42,9 +37,10 @@ namespace {
 	{
 		for (const auto& kv : b.intrs) {
 			const Interaction* I = kv.second.get();
-			const auto*        g = dynamic_cast<const VgcmGeom*>(I->geom.get());
-			const auto*        p = dynamic_cast<const VgcmPhys*>(I->phys.get());
-			if (I->isReal() && g && p) f(*g, *p, I->getId1() == b.id);
+			if (!I->isReal() || I->geom->getClassIndex() != VgcmGeom::getClassIndexStatic()
+			    || I->phys->getClassIndex() != VgcmPhys::getClassIndexStatic())
+				continue;
+			f(*static_cast<const VgcmGeom*>(I->geom.get()), *static_cast<const VgcmPhys*>(I->phys.get()), I->getId1() == b.id);
 		}
 	}
 
@@ -64,6 +60,8 @@ void VgcmIntegrator::refreshMasses()
 {
 	if (!(damping >= 0 && damping < 1)) throw std::invalid_argument("VgcmIntegrator.damping must lie in [0, 1), got " + std::to_string(damping));
 	if (!(massSafety > 0 && massSafety <= 1)) throw std::invalid_argument("VgcmIntegrator.massSafety must lie in (0, 1], got " + std::to_string(massSafety));
+	if (!(blowupFactor > 1)) throw std::invalid_argument("VgcmIntegrator.blowupFactor must be > 1, got " + std::to_string(blowupFactor));
+	if (!(blowupWindow >= 0)) throw std::invalid_argument("VgcmIntegrator.blowupWindow must be >= 0 (0: no energy check), got " + std::to_string(blowupWindow));
 	if (!(dtSafety > 0 && dtSafety <= 1)) throw std::invalid_argument("VgcmIntegrator.dtSafety must lie in (0, 1], got " + std::to_string(dtSafety));
 	const Real dt    = scene->dt;
 	Real       dtMin = std::numeric_limits<Real>::infinity();
@@ -92,19 +90,11 @@ void VgcmIntegrator::refreshMasses()
 			}
 			continue;
 		}
-		const int nn = c.nVertices() + 1;
-		std::vector<Real> m(nn, 0), k(nn, 0);
-		const auto&       refs = c.triangleRefs();
-		for (int t = 0; t < c.nVertices(); t++) {
-			int n[3];
-			c.triangleNodes(t, n[0], n[1], n[2]);
-			Real rows[3];
-			vgcm::cstRowSums(refs[t], cr.mat->feYoung, cr.mat->fePoisson, cr.mat->thickness, rows);
-			for (int i = 0; i < 3; i++) {
-				m[n[i]] += cr.mat->density * cr.mat->thickness * refs[t].area / 3; // lumped
-				k[n[i]] += rows[i];                                              // (F26) Gershgorin row sum
-			}
-		}
+		const int   nn   = c.nVertices() + 1;
+		const auto& sums = c.nodeSums(cr.mat->feYoung, cr.mat->fePoisson, cr.mat->thickness); // (F26) inner elements, cached
+		std::vector<Real> m(nn), k(sums.k);
+		for (int i = 0; i < nn; i++)
+			m[i] = cr.mat->density * cr.mat->thickness * sums.area[i]; // lumped
 		// (F26) contacts: 2 (sum_J k_n^J + k_s^J) |N_i^J| on the nodes of the triangle holding the points
 		forEachContact(*cr.body, [&](const VgcmGeom& g, const VgcmPhys& p, bool isA) {
 			int n[3];
@@ -125,10 +115,10 @@ void VgcmIntegrator::refreshMasses()
 		cr.body->state->mass = total;
 		if (c.nodeForce.size() != size_t(nn)) c.nodeForce.assign(nn, Vector2r::Zero());
 		if (c.stress.size() != size_t(c.nVertices())) c.stress.assign(c.nVertices(), Vector3r::Zero());
-		if (c.triangleAngle.size() != size_t(c.nVertices())) c.triangleAngle.assign(c.nVertices(), 0);
 	}
-	criticalDt = dtMin;
-	massDt     = dt;
+	criticalDt  = dtMin;
+	massDt      = dt;
+	createdSeen = contactsCreated();
 	nCells     = long(cells.size());
 	if (!massScaling && dt > dtSafety * criticalDt) {
 		std::ostringstream o;
@@ -138,23 +128,30 @@ void VgcmIntegrator::refreshMasses()
 	}
 }
 
-void VgcmIntegrator::action()
+long VgcmIntegrator::contactsCreated() const
 {
-	// masses follow the stiffness: recompute when contacts are created, erased or broken
-	long changes = long(scene->interactions->size());
+	long n = 0;
 	for (const auto& e : scene->engines)
 		if (auto* loop = dynamic_cast<InteractionLoop*>(e.get()))
-			for (const auto& f : loop->lawDispatcher->functors)
-				if (auto* law = dynamic_cast<Law2_VgcmGeom_VgcmPhys_Vgcm*>(f.get())) changes += 1000003L * law->stiffnessChanges.get();
-	const auto cells = cellsOf(scene);
-	if (massDt != scene->dt || nCells != long(cells.size()) || changes != stiffnessSignature) {
-		refreshMasses();
-		stiffnessSignature = changes;
-	}
+			for (const auto& f : loop->physDispatcher->functors)
+				if (auto* ip2 = dynamic_cast<Ip2_VgcmMat_VgcmMat_VgcmPhys*>(f.get())) n += ip2->getCreated();
+	return n;
+}
+
+void VgcmIntegrator::action()
+{
+	// masses follow the stiffness: refresh when contacts are created (the Ip2 functor counts them; erased ones
+	// leave the masses on the safe side). Broken points keep their stiffness in the Gershgorin sums (F26), so
+	// cracks do not change the masses. After O.load the count restarts: the saved masses are kept.
+	const auto cells   = cellsOf(scene);
+	const long created = contactsCreated();
+	if (massDt != scene->dt || nCells != long(cells.size()) || (createdSeen >= 0 && created != createdSeen)) refreshMasses();
+	createdSeen = created;
+	checkContacts();
 	scene->forces.sync();
 	const Real        dt = scene->dt, alpha = damping;
 	std::vector<Real> ek(cells.size(), 0), ee(cells.size(), 0), wd(cells.size(), 0);
-	std::atomic<long> bad(-1);
+	std::vector<int>  badNode(cells.size(), -2); // -2: finite; -1: the rigid body; >= 0: that node
 #ifdef YADE_OPENMP
 #pragma omp parallel for schedule(static)
 #endif
@@ -176,7 +173,7 @@ void VgcmIntegrator::action()
 			st.ori = Quaternionr(AngleAxisr(st.angVel[2] * dt, Vector3r::UnitZ())) * st.ori;
 			st.ori.normalize();
 			ek[ic] = 0.5 * st.mass * st.vel.squaredNorm() + 0.5 * st.inertia[2] * st.angVel[2] * st.angVel[2];
-			if (!st.pos.allFinite()) bad = cr.body->id;
+			if (!(std::isfinite(st.pos[0] + st.pos[1] + st.vel[0] + st.vel[1] + st.angVel[2]))) badNode[ic] = -1;
 			continue;
 		}
 		// flexible cell: (F6) F = F_ext + F_contact + F_internal on each node
@@ -194,31 +191,31 @@ void VgcmIntegrator::action()
 					c.nodeForce[n[a]] += N[j][a] * F;
 			}
 		});
-		for (int t = 0; t < nv; t++) {
+		const Real E = cr.mat->feYoung, nu = cr.mat->fePoisson, th = cr.mat->thickness;
+		for (int t = 0; t < nv; t++) { // (F2) co-rotational CST internal forces
 			int a, b, d;
 			c.triangleNodes(t, a, b, d);
-			const auto r = vgcm::cstForces(
-			        c.nodes[a], c.nodes[b], c.nodes[d], refs[t], cr.mat->feYoung, cr.mat->fePoisson, cr.mat->thickness, c.nodeForce[a], c.nodeForce[b], c.nodeForce[d]);
-			c.stress[t]        = r.stress;
-			c.triangleAngle[t] = r.angle;
+			const auto r = vgcm::cstForces(c.nodes[a], c.nodes[b], c.nodes[d], refs[t], E, nu, th, c.nodeForce[a], c.nodeForce[b], c.nodeForce[d]);
+			c.stress[t]  = r.stress;
 			ee[ic] += r.energy;
 		}
 		// (F1, F3) damped centred differences per node and component
+		const bool anyBlocked = !c.nodeBlocked.empty();
 		for (int i = 0; i < nn; i++) {
-			const int blocked = c.nodeBlocked.empty() ? 0 : c.nodeBlocked[i];
-			Vector2r& v       = c.nodeVel[i];
-			const Vector2r vOld = v;
+			const int      blocked = anyBlocked ? c.nodeBlocked[i] : 0;
+			Vector2r&      v       = c.nodeVel[i];
+			const Vector2r vOld    = v;
 			for (int a = 0; a < 2; a++)
 				if (!(blocked & (1 << a))) wd[ic] += stepVelocity(v[a], c.nodeForce[i][a], c.nodeMass[i], alpha, dt);
 			c.nodes[i] += v * dt;
 			ek[ic] += 0.5 * c.nodeMass[i] * vOld.dot(v);
+			if (!std::isfinite(c.nodes[i][0] + c.nodes[i][1] + v[0] + v[1]) && badNode[ic] == -2) badNode[ic] = i;
 		}
 		const Vector2r x = c.circleCenter(), v = c.nodeVel[nv];
-		st.pos = Vector3r(x[0], x[1], 0);
-		st.vel = Vector3r(v[0], v[1], 0);
+		st.pos          = Vector3r(x[0], x[1], 0);
+		st.vel          = Vector3r(v[0], v[1], 0);
 		c.elasticEnergy = ee[ic];
 		c.kineticEnergy = ek[ic];
-		if (!x.allFinite()) bad = cr.body->id;
 	}
 	kinetic = elastic = 0;
 	for (size_t ic = 0; ic < cells.size(); ic++) { // serial sums: same numbers for any thread count
@@ -226,12 +223,62 @@ void VgcmIntegrator::action()
 		elastic += ee[ic];
 		dampingWork += wd[ic];
 	}
-	if (bad >= 0) {
+	for (size_t ic = 0; ic < cells.size(); ic++)
+		if (badNode[ic] != -2) {
+			std::ostringstream o;
+			o << "VgcmIntegrator: body " << cells[ic].body->id;
+			if (badNode[ic] >= 0) o << " (node " << badNode[ic] << ")";
+			o << " has a non-finite position or velocity at iteration " << scene->iter << ": the run is unstable (O.dt = " << dt
+			  << ", critical step " << criticalDt << ", massScaling " << massScaling << ")";
+			throw std::runtime_error(o.str());
+		}
+	checkEnergy(cells, ek);
+}
+
+void VgcmIntegrator::checkContacts()
+{
+	for (const auto& e : scene->engines)
+		if (auto* loop = dynamic_cast<InteractionLoop*>(e.get()))
+			for (const auto& f : loop->lawDispatcher->functors)
+				if (auto* law = dynamic_cast<Law2_VgcmGeom_VgcmPhys_Vgcm*>(f.get())) {
+					Body::id_t i1, i2;
+					if (law->firstNonFinite(i1, i2)) {
+						std::ostringstream o;
+						o << "VgcmIntegrator: the contact (" << i1 << ", " << i2 << ") has a non-finite force at iteration " << scene->iter
+						  << ": the run is unstable (O.dt = " << scene->dt << ", critical step " << criticalDt << ", massScaling " << massScaling
+						  << ")";
+						throw std::runtime_error(o.str());
+					}
+				}
+}
+
+void VgcmIntegrator::checkEnergy(const std::vector<CellRef>& cells, const std::vector<Real>& ek)
+{
+	// energy blow-up: the kinetic energy grew geometrically, by blowupFactor^(1/4) in each quarter of the last
+	// blowupWindow steps (a motion started from rest, a loading ramp or a crack burst does not: they do not keep growing)
+	if (blowupWindow <= 0) return;
+	const long w = 4 * ((blowupWindow + 3) / 4);
+	if (kineticHistory.size() != size_t(w)) kineticHistory.assign(w, -1);
+	const long n     = long(scene->iter);
+	Real&      slot  = kineticHistory[size_t(n % w)]; // holds the value of step n - w
+	const Real quart = std::pow(blowupFactor, 0.25);
+	bool       grows = true;
+	Real       next  = kinetic;
+	for (long q = 1; q <= 4 && grows; q++) {
+		const Real prev = q == 4 ? slot : kineticHistory[size_t((n - q * w / 4) % w)];
+		grows           = prev > 0 && next > quart * prev;
+		next            = prev;
+	}
+	if (grows) {
+		const size_t       worst = size_t(std::max_element(ek.begin(), ek.end()) - ek.begin());
 		std::ostringstream o;
-		o << "VgcmIntegrator: body " << long(bad) << " has a non-finite position at iteration " << scene->iter
-		  << ": the run is unstable (O.dt = " << dt << ", critical step " << criticalDt << ", massScaling " << massScaling << ")";
+		o << "VgcmIntegrator: the kinetic energy grew geometrically from " << slot << " J to " << kinetic << " J over the last " << w
+		  << " steps (blowupFactor = " << blowupFactor << ") at iteration " << scene->iter
+		  << ": the run is unstable; the most energetic body is " << cells[worst].body->id << " (O.dt = " << scene->dt << ", critical step "
+		  << criticalDt << ", massScaling " << massScaling << ")";
 		throw std::runtime_error(o.str());
 	}
+	slot = kinetic;
 }
 
 } // namespace yade

@@ -5,15 +5,29 @@
 // checked critical step.
 #pragma once
 #include "VgcmCell.hpp"
+#include "VgcmMat.hpp"
 #include <core/GlobalEngine.hpp>
 
 namespace yade {
 
 class VgcmIntegrator : public GlobalEngine {
 public:
+	struct CellRef {
+		Body*     body;
+		VgcmCell* cell;
+		VgcmMat*  mat;
+	};
 	void action() override;
 	//! recompute node masses (scaled or real) and the critical step; throws if O.dt is above it
 	void refreshMasses();
+	//! contacts created so far by the scene's Ip2_VgcmMat_VgcmMat_VgcmPhys functors
+	long contactsCreated() const;
+	long createdSeen = -1; // not serialized: contactsCreated() when the masses were last checked
+	//! stop with the contact's ids if the law met a non-finite force
+	void checkContacts();
+	//! stop if the kinetic energy blew up (blowupFactor over blowupWindow steps)
+	void checkEnergy(const std::vector<CellRef>& cells, const std::vector<Real>& ek);
+	std::vector<Real> kineticHistory; // not serialized: the last blowupWindow kinetic energies
 
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(VgcmIntegrator, GlobalEngine,
@@ -44,13 +58,14 @@ public:
 		((bool,massScaling,true,,"Gershgorin mass scaling for quasi-static runs (formulation §7); False: real masses and a checked time step."))
 		((Real,massSafety,0.9,,"Mass scaling: $\\Delta t$ as a fraction $s$ of the Gershgorin critical step, in (0, 1]; $m = 0.25 (1+\\alpha) K_t (\\Delta t/s)^2$."))
 		((Real,dtSafety,0.8,,"Without mass scaling: the largest admissible O.dt as a fraction of :yref:`criticalDt<VgcmIntegrator.criticalDt>`, in (0, 1]."))
+		((Real,blowupFactor,1e8,,"Stability guard: the run stops with an error if the kinetic energy grows geometrically by this factor over :yref:`blowupWindow<VgcmIntegrator.blowupWindow>` steps, by its fourth root in each quarter of them (an unstable mode keeps growing; a motion started from rest, a loading ramp or a crack burst does not), > 1."))
+		((int,blowupWindow,200,,"Stability guard: steps over which :yref:`blowupFactor<VgcmIntegrator.blowupFactor>` is checked (rounded up to a multiple of 4); 0 disables the energy check (non-finite positions, velocities and contact forces always stop the run)."))
 		((Real,criticalDt,0,Attr::readonly,"Critical time step $\\min_i 2\\sqrt{m_i/((1+\\alpha)K_{t,i})}$ of the current masses [s]."))
 		((Real,kinetic,0,Attr::readonly,"Kinetic energy $\\sum \\tfrac12 m\\, v^{n-1/2}\\cdot v^{n+1/2}$ after the last step (with the integrator's masses) [J]; with :yref:`elastic<VgcmIntegrator.elastic>` exactly conserved by the scheme for a linear undamped system."))
 		((Real,elastic,0,Attr::readonly,"Elastic energy of the inner meshes at the start of the last step [J]."))
 		((Real,dampingWork,0,Attr::readonly,"Work done by the damping forces since the start [J] (<= 0)."))
 		((Real,massDt,-1,Attr::readonly,"The O.dt the masses were computed for (internal)."))
 		((long,nCells,-1,Attr::readonly,"Number of cells the masses were computed for (internal)."))
-		((long,stiffnessSignature,-1,Attr::readonly,"Contacts and broken points the masses were computed for (internal)."))
 		,
 		/* ctor */,
 		.def("refreshMasses", &VgcmIntegrator::refreshMasses, "Recompute the node masses (scaled or real) and :yref:`criticalDt<VgcmIntegrator.criticalDt>` now.")

@@ -4,6 +4,7 @@
 #include <core/Interaction.hpp>
 #include <core/Scene.hpp>
 #include <algorithm>
+#include <cmath>
 #include <tuple>
 
 namespace yade {
@@ -20,6 +21,8 @@ bool Law2_VgcmGeom_VgcmPhys_Vgcm::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& i
 	const State &  sA = *bA->state, &sB = *bB->state;
 	const Vector2r n  = g.normal, t(-n[1], n[0]);
 	const Real     dt = scene->dt;
+	Vector2r       fA = Vector2r::Zero(), fB = Vector2r::Zero(); // rigid sides: resultant force and moment
+	Real           tA = 0, tB = 0;
 	for (size_t j = 0; j < g.points.size(); j++) {
 		const Vector2r& x  = g.points[j];
 		const Vector2r  vr = vgcm::sideVelocity(B, sB, g.triB, g.shapeB[j], x) - vgcm::sideVelocity(A, sA, g.triA, g.shapeA[j], x); // (F12)
@@ -45,7 +48,6 @@ bool Law2_VgcmGeom_VgcmPhys_Vgcm::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& i
 		if (r.dissipatedDamage != 0) damageWork += r.dissipatedDamage;
 		if (r.dissipatedFriction != 0) frictionWork += r.dissipatedFriction;
 		if (r.crack != vgcm::NO_CRACK) {
-			stiffnessChanges += 1;
 			const Crack  c { scene->iter, I->getId1(), I->getId2(), int(j), int(r.crack), x };
 			const size_t th = size_t(omp_get_thread_num());
 			if (th < threadCracks.size()) threadCracks[th].push_back(c);
@@ -56,18 +58,44 @@ bool Law2_VgcmGeom_VgcmPhys_Vgcm::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& i
 		}
 		const Vector2r F = s.fn * n + s.fs * t; // (F22) force on B
 		p.pointForce[j]  = F;
-		// rigid sides: force and moment (formulation §5); flexible sides are gathered by VgcmIntegrator (F23, F24)
+		if (!std::isfinite(F[0] + F[1])) {
+#pragma omp critical(vgcmNonFinite)
+			if (!nonFinite || std::make_pair(I->getId1(), I->getId2()) < std::make_pair(nonFinite1, nonFinite2)) {
+				nonFinite  = true;
+				nonFinite1 = I->getId1();
+				nonFinite2 = I->getId2();
+			}
+		}
+		// rigid sides: force and moment (formulation §5), summed over the points; flexible sides are gathered by
+		// VgcmIntegrator (F23, F24)
 		if (!A.flexible) {
 			const Vector2r r0 = x - Vector2r(sA.pos[0], sA.pos[1]);
-			scene->forces.addForce(bA->id, Vector3r(-F[0], -F[1], 0));
-			scene->forces.addTorque(bA->id, Vector3r(0, 0, -(r0[0] * F[1] - r0[1] * F[0])));
+			fA -= F;
+			tA -= r0[0] * F[1] - r0[1] * F[0];
 		}
 		if (!B.flexible) {
 			const Vector2r r0 = x - Vector2r(sB.pos[0], sB.pos[1]);
-			scene->forces.addForce(bB->id, Vector3r(F[0], F[1], 0));
-			scene->forces.addTorque(bB->id, Vector3r(0, 0, r0[0] * F[1] - r0[1] * F[0]));
+			fB += F;
+			tB += r0[0] * F[1] - r0[1] * F[0];
 		}
 	}
+	if (!A.flexible) {
+		scene->forces.addForce(bA->id, Vector3r(fA[0], fA[1], 0));
+		scene->forces.addTorque(bA->id, Vector3r(0, 0, tA));
+	}
+	if (!B.flexible) {
+		scene->forces.addForce(bB->id, Vector3r(fB[0], fB[1], 0));
+		scene->forces.addTorque(bB->id, Vector3r(0, 0, tB));
+	}
+	return true;
+}
+
+bool Law2_VgcmGeom_VgcmPhys_Vgcm::firstNonFinite(Body::id_t& id1, Body::id_t& id2)
+{
+	if (!nonFinite) return false;
+	id1       = nonFinite1;
+	id2       = nonFinite2;
+	nonFinite = false;
 	return true;
 }
 

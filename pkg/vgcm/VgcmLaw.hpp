@@ -30,7 +30,8 @@ public:
 	void preSave(Law2_VgcmGeom_VgcmPhys_Vgcm&) { mergeCracks(); }
 	OpenMPAccumulator<Real> damageWork;
 	OpenMPAccumulator<Real> frictionWork;
-	OpenMPAccumulator<int>  stiffnessChanges; // points broken (their stiffness no longer acts in tension)
+	//! true (and the ids, smallest pair first) if a contact force was not finite since the last call; resets
+	bool firstNonFinite(Body::id_t& id1, Body::id_t& id2);
 
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Law2_VgcmGeom_VgcmPhys_Vgcm, LawFunctor,
@@ -60,6 +61,8 @@ public:
 private:
 	std::vector<std::vector<Crack>> threadCracks; // one buffer per OpenMP thread
 	std::vector<Crack>              overflow;     // threads beyond the count seen at construction
+	bool                            nonFinite = false;
+	Body::id_t                      nonFinite1 = -1, nonFinite2 = -1;
 };
 REGISTER_SERIALIZABLE(Law2_VgcmGeom_VgcmPhys_Vgcm);
 
