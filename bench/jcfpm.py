@@ -21,8 +21,8 @@ Bonds: at the first step the interaction range is enlarged (aabbEnlargeFactor =
 interactionDetectionFactor = RANGE = 1.5) and every interaction found becomes a
 cohesive JCFpm bond (cohesiveTresholdIteration = 1); the factors are then reset
 to 1, as in YADE's JCFpm examples.  A random disk packing has only ~4 contacts
-per disk; RANGE = 1.5 is what it takes to reach ~5000 bonds (~6 per disk, the
-neighbour count of the Voronoi specimen); 1.1 gives ~3900, 1.3 ~4450.
+per disk; RANGE = 1.5 is what it takes to reach ~5000 bonds (~6 per disk);
+1.1 gives ~3900, 1.3 ~4450.
 
 Loading: uniaxial compression; the bottom row of disks (centres within one
 maximal radius of y = 0) is fixed, the top row moves down at constant velocity
@@ -33,7 +33,7 @@ timed with time.perf_counter(); the median, min and max ms per step are
 reported (wall clock, O.numThreads threads).  The steps are run by a Python loop
 of O.step() rather than O.run(steps, True): the latter waits for the background
 run by polling every 40 ms, so its wall time is rounded up to a multiple of
-40 ms (up to +0.13 ms/step on a 300-step block); the loop costs ~1 us/step."""
+40 ms (up to +0.13 ms/step on a 300-step block); the loop adds < 1 us/step."""
 import json
 import math
 import statistics

@@ -2,7 +2,7 @@
 """Check bench/ref/kernel.cpp against the YADE step: same node positions after M steps.
 
     build/bin/yade -n -x bench/ref/check.py [--steps M] [--warmup W] [--rate V] [--pressure P]
-                                           [--kernel EXE] [--file PATH]
+                      [--threads T] [--damping A] [--kernel EXE] [--file PATH]
 
 The default flexible specimen (bench/ref/export_flat.py default_scene) is loaded by
 prescribed faces as in vgcm.protocols.compression: bottom face y held, one bottom vertex x
@@ -11,8 +11,10 @@ pressure P on the lateral faces (default 1 MPa, VgcmCell.nodeExtForce).  YADE ru
 (default 100) so that the contacts are loaded, the scene is exported, the kernel runs M steps
 (default 200, one block; EXE is compiled with the documented g++ line if missing or older than
 kernel.cpp), YADE runs the same M steps, and the node positions are compared: the figure is
-max |x_kernel - x_yade| / max |x_yade(M) - x_yade(0)|.  Mass refreshes in YADE that the kernel
-cannot see (collider-made interactions change VgcmIntegrator's stiffness signature) are reported."""
+max |x_kernel - x_yade| / max |x_yade(M) - x_yade(0)|.  T: the kernel's OMP_NUM_THREADS (default 1;
+the result does not depend on it).  A: damping set after the build (masses kept), to see how the
+local damping amplifies round-off in a kernel built with -DVGCM_REF_FMA.  What the kernel cannot
+follow is reported: contacts created by the collider (they also refresh YADE's masses), cracks."""
 import argparse
 import os
 import subprocess

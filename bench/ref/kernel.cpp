@@ -16,9 +16,9 @@
 // damped centred differences.  The arithmetic is written operation by operation as Eigen evaluates the
 // YADE expressions (pkg_vgcm is built without FMA), and floating-point contraction is switched off here
 // so that -march=native does not fuse a*b+c: the kernel reproduces YADE's numbers bit for bit.
-// -DVGCM_REF_FMA allows contraction (equal to YADE to round-off only); -DVGCM_REF_TRIG takes the CST
-// rotation through atan2/cos/sin as the committed VgcmCst.hpp (HEAD ec9680a) does, instead of the working
-// tree's cos = (F00+F11)/h, sin = (F10-F01)/h.
+// -DVGCM_REF_FMA allows contraction (then equal to YADE to round-off only, and the damping's sign(v)
+// amplifies round-off: ~5e-4 of the displacement after 200 steps); -DVGCM_REF_TRIG takes the CST rotation
+// through atan2/cos/sin as VgcmCst.hpp did before a8b3529, instead of cos = (F00+F11)/h, sin = (F10-F01)/h.
 #ifndef VGCM_REF_FMA
 #pragma GCC optimize("fp-contract=off")
 #endif
@@ -202,7 +202,7 @@ inline void cst(Scene& s, int64_t t, double cE)
 	const double h = std::sqrt(c * c + sn * sn);
 	if (h > 0) c /= h, sn /= h;
 	else c = 1, sn = 0;
-#else // HEAD ec9680a: through the angle
+#else // before a8b3529: through the angle
 	const double ang = std::atan2(F10 - F01, F00 + F11);
 	const double c = std::cos(ang), sn = std::sin(ang);
 #endif

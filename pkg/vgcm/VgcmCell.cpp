@@ -92,7 +92,7 @@ std::vector<Real> VgcmCell::triangleAngles() const
 
 void Bo1_VgcmCell_Aabb::go(const shared_ptr<Shape>& cm, shared_ptr<Bound>& bv, const Se3r& se3, const Body*)
 {
-	const Real r = static_cast<VgcmCell*>(cm.get())->radius * (aabbEnlargeFactor > 0 ? aabbEnlargeFactor : 1.);
+	const Real r = static_cast<VgcmCell*>(cm.get())->radius * (aabbEnlargeFactor > 0 ? aabbEnlargeFactor : 1.) + margin;
 	if (!bv) bv = shared_ptr<Bound>(new Aabb);
 	Aabb* aabb = static_cast<Aabb*>(bv.get());
 	aabb->min  = se3.position - Vector3r(r, r, r);

@@ -92,6 +92,7 @@ public:
 	YADE_CLASS_BASE_DOC_ATTRS(Bo1_VgcmCell_Aabb, BoundFunctor,
 		"Functor creating :yref:`Aabb` from :yref:`VgcmCell`: the box of its generating circle (z extent = radius).",
 		((Real,aabbEnlargeFactor,((void)"deactivated",-1),,"Relative enlargement of the box; deactivated if negative."))
+		((Real,margin,0,,"Absolute enlargement of the box on every side [m] (set by :yref:`VgcmCollider` from its margin)."))
 	);
 	// clang-format on
 };

@@ -105,8 +105,7 @@ bool Ig2_VgcmCell_VgcmCell_VgcmGeom::go(
 		geom->shapeB.assign(geom->offsets.size(), Vector3r::Zero());
 		I->geom = geom;
 		g       = geom.get();
-	} else if (!g->laguerre && un < 0 && !force)
-		return false; // a cohesionless circle contact ends when the circles part
+	} // a cohesionless circle contact ends when the circles part: the law then asks YADE to erase it
 	g->normal   = n;
 	g->overlap  = un;
 	g->refPoint = xa + (A.radius - 0.5 * un - g->dv) * n; // (F9)

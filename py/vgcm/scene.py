@@ -88,12 +88,12 @@ def build(asm, material=None, model="flexible", points=3, threads=1, damping=0.7
     damping       local non-viscous damping alpha (F3), in [0, 1)
     mass_scaling  True: Gershgorin mass scaling and O.dt = 1 (quasi-static); False: real masses and
                   O.dt = 0.72 x the critical step (0.9 x VgcmIntegrator.dtSafety)
-    new_contacts  detect contacts between cells that were not Laguerre neighbours (collider); False
-                  runs no collider at all
+    new_contacts  detect contacts between cells that were not Laguerre neighbours (VgcmCollider, margin
+                  2 % of the smallest radius); False runs no collider at all
     flexible      optional per-cell booleans: a mixed scene (flexible where True, rigid elsewhere);
                   default: all cells as the model says
     Body id = cell index.  Returns a dict of the engines: 'law', 'integrator', 'loop'."""
-    from yade.wrapper import (Omega, ForceResetter, InsertionSortCollider, InteractionLoop,
+    from yade.wrapper import (Omega, ForceResetter, VgcmCollider, InteractionLoop,
                               Ig2_VgcmCell_VgcmCell_VgcmGeom, Ip2_VgcmMat_VgcmMat_VgcmPhys,
                               Law2_VgcmGeom_VgcmPhys_Vgcm, VgcmIntegrator, Bo1_VgcmCell_Aabb)
     from yade import utils
@@ -124,9 +124,8 @@ def build(asm, material=None, model="flexible", points=3, threads=1, damping=0.7
     integrator = VgcmIntegrator(damping=damping, massScaling=mass_scaling, label="vgcmIntegrator")
     engines = [ForceResetter()]
     if new_contacts:
-        # verletDist > 0 needs NewtonIntegrator's velocity bookkeeping, which VgcmIntegrator replaces:
-        # the collider sorts every step (its cost is measured in bench/)
-        engines.append(InsertionSortCollider([Bo1_VgcmCell_Aabb()], verletDist=0.0))
+        # boxes enlarged by a margin; the sort runs only when a cell may have left its box
+        engines.append(VgcmCollider([Bo1_VgcmCell_Aabb()], margin=0.02 * float(asm.cells["radius"].min()), label="vgcmCollider"))
     O.engines = engines + [loop, integrator]
     for a, b in zip(asm.edges["a"], asm.edges["b"]):            # the Laguerre contacts, bonded
         utils.createInteraction(int(a), int(b))
