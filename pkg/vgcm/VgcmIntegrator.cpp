@@ -138,6 +138,40 @@ long VgcmIntegrator::contactsCreated() const
 	return n;
 }
 
+long VgcmIntegrator::contactsEnded() const
+{
+	long n = 0;
+	for (const auto& e : scene->engines)
+		if (auto* loop = dynamic_cast<InteractionLoop*>(e.get()))
+			for (const auto& f : loop->lawDispatcher->functors)
+				if (auto* law = dynamic_cast<Law2_VgcmGeom_VgcmPhys_Vgcm*>(f.get())) n += law->ended.get();
+	return n;
+}
+
+const std::vector<VgcmIntegrator::ContactSide>& VgcmIntegrator::contactsOf(const Body& b, long created, long ended)
+{
+	// valid while no contact began (Ip2 count) or ended (law count; YADE resets such interactions) and the body's
+	// interaction map kept its size (Python or the collider erased none)
+	CellContacts& cc = contactCache[size_t(b.id)];
+	if (cc.created == created && cc.ended == ended && cc.intrs == b.intrs.size()) return cc.sides;
+	cc.sides.clear();
+	for (const auto& kv : b.intrs) {
+		const Interaction* I = kv.second.get();
+		if (!I->isReal() || I->geom->getClassIndex() != VgcmGeom::getClassIndexStatic()
+		    || I->phys->getClassIndex() != VgcmPhys::getClassIndexStatic())
+			continue;
+		const auto& g   = *static_cast<const VgcmGeom*>(I->geom.get());
+		const auto& p   = *static_cast<const VgcmPhys*>(I->phys.get());
+		const bool  isA = I->getId1() == b.id;
+		cc.sides.push_back({ I->geom, I->phys, (isA ? g.shapeA : g.shapeB).data(), p.pointForce.data(), int(p.pointForce.size()),
+		                     isA ? g.triA : g.triB, isA });
+	}
+	cc.created = created;
+	cc.ended   = ended;
+	cc.intrs   = b.intrs.size();
+	return cc.sides;
+}
+
 void VgcmIntegrator::action()
 {
 	// masses follow the stiffness: refresh when contacts are created (the Ip2 functor counts them; erased ones
@@ -146,7 +180,9 @@ void VgcmIntegrator::action()
 	const auto cells   = cellsOf(scene);
 	const long created = contactsCreated();
 	if (massDt != scene->dt || nCells != long(cells.size()) || (createdSeen >= 0 && created != createdSeen)) refreshMasses();
-	createdSeen = created;
+	createdSeen      = created;
+	const long ended = contactsEnded();
+	if (contactCache.size() != scene->bodies->size()) contactCache.assign(scene->bodies->size(), CellContacts());
 	checkContacts();
 	scene->forces.sync();
 	const Real        dt = scene->dt, alpha = damping;
@@ -181,16 +217,15 @@ void VgcmIntegrator::action()
 		const auto& refs = c.triangleRefs();
 		for (int i = 0; i < nn; i++)
 			c.nodeForce[i] = c.nodeExtForce.empty() ? Vector2r::Zero() : c.nodeExtForce[i];
-		forEachContact(*cr.body, [&](const VgcmGeom& g, const VgcmPhys& p, bool isA) { // (F23, F24)
+		for (const auto& cs : contactsOf(*cr.body, created, ended)) { // (F23, F24)
 			int n[3];
-			c.triangleNodes(isA ? g.triA : g.triB, n[0], n[1], n[2]);
-			const auto& N = isA ? g.shapeA : g.shapeB;
-			for (size_t j = 0; j < p.pointForce.size(); j++) {
-				const Vector2r F = isA ? Vector2r(-p.pointForce[j]) : p.pointForce[j];
+			c.triangleNodes(cs.tri, n[0], n[1], n[2]);
+			for (int j = 0; j < cs.np; j++) {
+				const Vector2r F = cs.isA ? Vector2r(-cs.F[j]) : cs.F[j];
 				for (int a = 0; a < 3; a++)
-					c.nodeForce[n[a]] += N[j][a] * F;
+					c.nodeForce[n[a]] += cs.N[j][a] * F;
 			}
-		});
+		}
 		const Real E = cr.mat->feYoung, nu = cr.mat->fePoisson, th = cr.mat->thickness;
 		for (int t = 0; t < nv; t++) { // (F2) co-rotational CST internal forces
 			int a, b, d;

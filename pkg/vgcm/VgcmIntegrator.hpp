@@ -22,6 +22,25 @@ public:
 	void refreshMasses();
 	//! contacts created so far by the scene's Ip2_VgcmMat_VgcmMat_VgcmPhys functors
 	long contactsCreated() const;
+	//! circle contacts ended so far by the scene's Law2_VgcmGeom_VgcmPhys_Vgcm functors
+	long contactsEnded() const;
+	//! one side of a real contact, as the node-force gather needs it (F23, F24)
+	struct ContactSide {
+		shared_ptr<IGeom> geom; // held: the raw pointers below stay valid
+		shared_ptr<IPhys> phys;
+		const Vector3r*   N;   // shape-function values of the points in the side's triangle
+		const Vector2r*   F;   // point forces on body 2
+		int               np, tri;
+		bool              isA;
+	};
+	struct CellContacts {
+		std::vector<ContactSide> sides;
+		long                     created = -1, ended = -1;
+		size_t                   intrs   = 0;
+	};
+	std::vector<CellContacts> contactCache; // not serialized: per body id, rebuilt when contacts begin or end
+	//! the real contacts of a flexible cell (cached)
+	const std::vector<ContactSide>& contactsOf(const Body& b, long created, long ended);
 	long createdSeen = -1; // not serialized: contactsCreated() when the masses were last checked
 	//! stop with the contact's ids if the law met a non-finite force
 	void checkContacts();

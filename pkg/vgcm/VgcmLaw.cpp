@@ -14,7 +14,10 @@ bool Law2_VgcmGeom_VgcmPhys_Vgcm::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& i
 {
 	VgcmGeom&      g  = *static_cast<VgcmGeom*>(ig.get());
 	VgcmPhys&      p  = *static_cast<VgcmPhys*>(ip.get());
-	if (!g.laguerre && g.overlap < 0) return false; // a circle contact ends when the circles part (YADE erases it)
+	if (!g.laguerre && g.overlap < 0) { // a circle contact ends when the circles part (YADE resets it)
+		ended += 1;
+		return false;
+	}
 	const Body*    bA = Body::byId(I->getId1(), scene).get();
 	const Body*    bB = Body::byId(I->getId2(), scene).get();
 	const auto&    A  = *static_cast<const VgcmCell*>(bA->shape.get());

@@ -28,6 +28,7 @@ public:
 	//! elastic energy stored in the contact springs: sum over points of F_N^2/(2 k_n) + F_S^2/(2 k_s)
 	Real elasticEnergy();
 	void preSave(Law2_VgcmGeom_VgcmPhys_Vgcm&) { mergeCracks(); }
+	OpenMPAccumulator<int>  ended; // circle contacts ended (returned false: YADE resets them)
 	OpenMPAccumulator<Real> damageWork;
 	OpenMPAccumulator<Real> frictionWork;
 	//! true (and the ids, smallest pair first) if a contact force was not finite since the last call; resets
