@@ -37,3 +37,7 @@ def disc():
 def small():
     """A small specimen for repeated generation (20 x 30 mm)."""
     return vgcm.generate(width=0.02, height=0.03, seed=7)
+
+
+def pytest_configure(config):
+    config.addinivalue_line("markers", "slow: a long run (minutes); deselect with -m 'not slow'")

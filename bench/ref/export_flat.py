@@ -2,8 +2,7 @@
 """Export the current flexible VGCM scene as one flat binary file for bench/ref/kernel.cpp.
 
     build/bin/yade -n -x bench/ref/export_flat.py OUT.bin [WARMUP_STEPS]
-        builds the default flexible specimen (out/bench_specimen.npz if cached, else
-        vgcm.generate()), loads it with the random velocity field of bench/step.py, runs
+        builds the default flexible specimen (the scripts' assembly cache), loads it with a random velocity field, runs
         WARMUP_STEPS (default 100) steps and writes OUT.bin.
     from export_flat import export; export(path)      # any current flexible, brittle scene
 
@@ -139,12 +138,12 @@ def node_positions():
 
 
 def default_scene(threads=None):
-    """The default flexible specimen (bench/step.py's cached one if present), built in YADE."""
+    """The default flexible specimen (from the scripts' assembly cache), built in YADE."""
     import vgcm
+    from vgcm import cli
     from yade.wrapper import Omega
     O = Omega()
-    cache = "out/bench_specimen.npz"
-    asm = vgcm.Assembly.load(cache) if os.path.exists(cache) else vgcm.generate()
+    asm = cli.specimen(cli.parameters("uniaxial", []))
     mat = vgcm.material(**vgcm.TABLE1["flexible-brittle"])
     vgcm.build(asm, mat, model="flexible", threads=O.numThreads if threads is None else threads)
     return asm, mat
@@ -156,7 +155,7 @@ if __name__ == "__main__":
         sys.exit("usage: yade -n -x bench/ref/export_flat.py OUT.bin [WARMUP_STEPS]")
     O = Omega()
     default_scene()
-    rng = np.random.default_rng(0)      # bench/step.py's load: contacts carry forces
+    rng = np.random.default_rng(0)      # a random velocity field: the contacts carry forces
     for b in O.bodies:
         b.shape.nodeVel = [tuple(1e-8 * rng.standard_normal(2))] * len(b.shape.nodes)
     O.run(int(sys.argv[2]) if len(sys.argv) > 2 else 100, True)

@@ -56,7 +56,19 @@ namespace {
 	}
 }
 
-void VgcmIntegrator::refreshMasses()
+namespace {
+	// factor on a rigid body's velocity keeping its momentum when the mass goes from m0 to m1 (blocked
+	// components keep their prescribed velocity: the factor is applied to the free ones only)
+	Vector3r keepMomentum(unsigned blocked, Real m0, Real m1, bool)
+	{
+		const Real f = m0 / m1;
+		return Vector3r((blocked & State::DOF_X) ? 1 : f, (blocked & State::DOF_Y) ? 1 : f, 1);
+	}
+}
+
+void VgcmIntegrator::refreshMasses() { refreshMasses(false); }
+
+void VgcmIntegrator::refreshMasses(bool lowerDt)
 {
 	if (!(damping >= 0 && damping < 1)) throw std::invalid_argument("VgcmIntegrator.damping must lie in [0, 1), got " + std::to_string(damping));
 	if (!(massSafety > 0 && massSafety <= 1)) throw std::invalid_argument("VgcmIntegrator.massSafety must lie in (0, 1], got " + std::to_string(massSafety));
@@ -81,9 +93,12 @@ void VgcmIntegrator::refreshMasses()
 			});
 			if (kt > 0 && cr.body->isDynamic()) {
 				const Real f = 0.25 * (1 + damping) * (dt / massSafety) * (dt / massSafety);
-				if (massScaling) {
-					cr.body->state->mass       = f * kt;
-					cr.body->state->inertia[2] = f * kr;
+				if (massScaling) { // momentum kept: v m_old / m_new (a heavier mass must not add kinetic energy)
+					State& st = *cr.body->state;
+					if (st.mass > 0 && f * kt > 0) st.vel = st.vel.cwiseProduct(keepMomentum(st.blockedDOFs, st.mass, f * kt, true));
+					if (st.inertia[2] > 0 && f * kr > 0 && !(st.blockedDOFs & State::DOF_RZ)) st.angVel[2] *= st.inertia[2] / (f * kr);
+					st.mass       = f * kt;
+					st.inertia[2] = f * kr;
 				}
 				dtMin = std::min(dtMin, 2 * std::sqrt(cr.body->state->mass / ((1 + damping) * kt)));
 				if (kr > 0) dtMin = std::min(dtMin, 2 * std::sqrt(cr.body->state->inertia[2] / ((1 + damping) * kr)));
@@ -111,6 +126,13 @@ void VgcmIntegrator::refreshMasses()
 			dtMin = std::min(dtMin, 2 * std::sqrt(m[i] / kEff));
 			total += m[i];
 		}
+		if (massScaling && c.nodeMass.size() == size_t(nn)) // momentum kept on the free components (F25 masses changed)
+			for (int i = 0; i < nn; i++) {
+				const int blocked = c.nodeBlocked.empty() ? 0 : c.nodeBlocked[i];
+				if (!(c.nodeMass[i] > 0) || c.nodeMass[i] == m[i]) continue;
+				for (int a = 0; a < 2; a++)
+					if (!(blocked & (1 << a))) c.nodeVel[i][a] *= c.nodeMass[i] / m[i];
+			}
 		c.nodeMass          = m;
 		cr.body->state->mass = total;
 		if (c.nodeForce.size() != size_t(nn)) c.nodeForce.assign(nn, Vector2r::Zero());
@@ -120,7 +142,13 @@ void VgcmIntegrator::refreshMasses()
 	massDt      = dt;
 	createdSeen = contactsCreated();
 	nCells     = long(cells.size());
-	if (!massScaling && dt > dtSafety * criticalDt) {
+	if (!massScaling && dt > dtSafety * criticalDt && lowerDt) {
+		// contacts made the system stiffer: O.dt follows (the loading velocity [m/s] is kept)
+		scene->dt = 0.9 * dtSafety * criticalDt;
+		massDt    = scene->dt;
+		LOG_INFO("VgcmIntegrator: new contacts lowered the critical step to " << criticalDt << ": O.dt = " << scene->dt);
+	}
+	if (!massScaling && dt > dtSafety * criticalDt && !lowerDt) {
 		std::ostringstream o;
 		o << "VgcmIntegrator: O.dt = " << dt << " is above dtSafety x critical step = " << dtSafety << " x " << criticalDt
 		  << " (real masses, no mass scaling): the explicit scheme would be unstable. Lower O.dt or set massScaling=True.";
@@ -136,6 +164,22 @@ long VgcmIntegrator::contactsCreated() const
 			for (const auto& f : loop->physDispatcher->functors)
 				if (auto* ip2 = dynamic_cast<Ip2_VgcmMat_VgcmMat_VgcmPhys*>(f.get())) n += ip2->getCreated();
 	return n;
+}
+
+Real VgcmIntegrator::takeContactForceSum(Real& springs)
+{
+	Real sum = 0;
+	springs  = 0;
+	for (const auto& e : scene->engines)
+		if (auto* loop = dynamic_cast<InteractionLoop*>(e.get()))
+			for (const auto& f : loop->lawDispatcher->functors)
+				if (auto* law = dynamic_cast<Law2_VgcmGeom_VgcmPhys_Vgcm*>(f.get())) {
+					sum += law->forceSum.get();
+					springs += law->springEnergy.get();
+					law->forceSum.reset();
+					law->springEnergy.reset();
+				}
+	return sum;
 }
 
 long VgcmIntegrator::contactsEnded() const
@@ -179,14 +223,17 @@ void VgcmIntegrator::action()
 	// cracks do not change the masses. After O.load the count restarts: the saved masses are kept.
 	const auto cells   = cellsOf(scene);
 	const long created = contactsCreated();
-	if (massDt != scene->dt || nCells != long(cells.size()) || (createdSeen >= 0 && created != createdSeen)) refreshMasses();
+	// 1. a non-finite state (e.g. set from Python) is named before the contacts spread it
+	checkStates(cells, "at the start of iteration");
+	if (massDt != scene->dt || nCells != long(cells.size())) refreshMasses(false);
+	else if (createdSeen >= 0 && created != createdSeen) refreshMasses(adaptDt);
 	createdSeen      = created;
 	const long ended = contactsEnded();
 	if (contactCache.size() != scene->bodies->size()) contactCache.assign(scene->bodies->size(), CellContacts());
 	checkContacts();
 	scene->forces.sync();
 	const Real        dt = scene->dt, alpha = damping;
-	std::vector<Real> ek(cells.size(), 0), ee(cells.size(), 0), wd(cells.size(), 0);
+	std::vector<Real> ek(cells.size(), 0), ep(cells.size(), 0), ee(cells.size(), 0), wd(cells.size(), 0), fu(cells.size(), 0);
 	std::vector<int>  badNode(cells.size(), -2); // -2: finite; -1: the rigid body; >= 0: that node
 #ifdef YADE_OPENMP
 #pragma omp parallel for schedule(static)
@@ -198,17 +245,20 @@ void VgcmIntegrator::action()
 		if (!c.flexible) { // rigid cell: x, y, theta from O.forces
 			const Vector3r F = scene->forces.getForce(cr.body->id), T = scene->forces.getTorque(cr.body->id);
 			if (cr.body->isDynamic()) {
+				Vector2r fFree = Vector2r::Zero();
 				for (int a = 0; a < 2; a++) {
 					if (st.blockedDOFs & (a == 0 ? State::DOF_X : State::DOF_Y)) continue;
 					wd[ic] += stepVelocity(st.vel[a], F[a], st.mass, alpha, dt);
+					fFree[a] = F[a];
 				}
+				fu[ic] = fFree.norm();
 				if (!(st.blockedDOFs & State::DOF_RZ)) wd[ic] += stepVelocity(st.angVel[2], T[2], st.inertia[2], alpha, dt);
 			}
 			st.vel[2] = st.angVel[0] = st.angVel[1] = 0;
 			st.pos += st.vel * dt;
 			st.ori = Quaternionr(AngleAxisr(st.angVel[2] * dt, Vector3r::UnitZ())) * st.ori;
 			st.ori.normalize();
-			ek[ic] = 0.5 * st.mass * st.vel.squaredNorm() + 0.5 * st.inertia[2] * st.angVel[2] * st.angVel[2];
+			ek[ic] = ep[ic] = 0.5 * st.mass * st.vel.squaredNorm() + 0.5 * st.inertia[2] * st.angVel[2] * st.angVel[2];
 			if (!(std::isfinite(st.pos[0] + st.pos[1] + st.vel[0] + st.vel[1] + st.angVel[2]))) badNode[ic] = -1;
 			continue;
 		}
@@ -240,10 +290,16 @@ void VgcmIntegrator::action()
 			const int      blocked = anyBlocked ? c.nodeBlocked[i] : 0;
 			Vector2r&      v       = c.nodeVel[i];
 			const Vector2r vOld    = v;
+			Vector2r       fFree   = Vector2r::Zero();
 			for (int a = 0; a < 2; a++)
-				if (!(blocked & (1 << a))) wd[ic] += stepVelocity(v[a], c.nodeForce[i][a], c.nodeMass[i], alpha, dt);
+				if (!(blocked & (1 << a))) {
+					wd[ic] += stepVelocity(v[a], c.nodeForce[i][a], c.nodeMass[i], alpha, dt);
+					fFree[a] = c.nodeForce[i][a];
+				}
+			fu[ic] += fFree.norm();
 			c.nodes[i] += v * dt;
 			ek[ic] += 0.5 * c.nodeMass[i] * vOld.dot(v);
+			ep[ic] += 0.5 * c.nodeMass[i] * v.squaredNorm();
 			if (!std::isfinite(c.nodes[i][0] + c.nodes[i][1] + v[0] + v[1]) && badNode[ic] == -2) badNode[ic] = i;
 		}
 		const Vector2r x = c.circleCenter(), v = c.nodeVel[nv];
@@ -253,11 +309,16 @@ void VgcmIntegrator::action()
 		c.kineticEnergy = ek[ic];
 	}
 	kinetic = elastic = 0;
+	Real free = 0;
 	for (size_t ic = 0; ic < cells.size(); ic++) { // serial sums: same numbers for any thread count
 		kinetic += ek[ic];
 		elastic += ee[ic];
 		dampingWork += wd[ic];
+		free += fu[ic];
 	}
+	Real       springs = 0;
+	const Real contact = takeContactForceSum(springs);
+	unbalanced         = contact > 0 ? free / contact : 0;
 	for (size_t ic = 0; ic < cells.size(); ic++)
 		if (badNode[ic] != -2) {
 			std::ostringstream o;
@@ -267,7 +328,27 @@ void VgcmIntegrator::action()
 			  << ", critical step " << criticalDt << ", massScaling " << massScaling << ")";
 			throw std::runtime_error(o.str());
 		}
-	checkEnergy(cells, ek);
+	checkEnergy(cells, ep, springs);
+}
+
+void VgcmIntegrator::checkStates(const std::vector<CellRef>& cells, const char* when)
+{
+	for (const auto& cr : cells) {
+		const State& st  = *cr.body->state;
+		int          bad = -2;
+		if (cr.cell->flexible) {
+			for (size_t i = 0; i < cr.cell->nodes.size() && bad == -2; i++)
+				if (!std::isfinite(cr.cell->nodes[i][0] + cr.cell->nodes[i][1] + cr.cell->nodeVel[i][0] + cr.cell->nodeVel[i][1])) bad = int(i);
+		} else if (!std::isfinite(st.pos[0] + st.pos[1] + st.vel[0] + st.vel[1] + st.angVel[2]))
+			bad = -1;
+		if (bad == -2) continue;
+		std::ostringstream o;
+		o << "VgcmIntegrator: body " << cr.body->id;
+		if (bad >= 0) o << " (node " << bad << ")";
+		o << " has a non-finite position or velocity " << when << " " << scene->iter << " (O.dt = " << scene->dt << ", critical step "
+		  << criticalDt << ", massScaling " << massScaling << ")";
+		throw std::runtime_error(o.str());
+	}
 }
 
 void VgcmIntegrator::checkContacts()
@@ -287,33 +368,39 @@ void VgcmIntegrator::checkContacts()
 				}
 }
 
-void VgcmIntegrator::checkEnergy(const std::vector<CellRef>& cells, const std::vector<Real>& ek)
+void VgcmIntegrator::checkEnergy(const std::vector<CellRef>& cells, const std::vector<Real>& ek, Real springs)
 {
-	// energy blow-up: the kinetic energy grew geometrically, by blowupFactor^(1/4) in each quarter of the last
-	// blowupWindow steps (a motion started from rest, a loading ramp or a crack burst does not: they do not keep growing)
+	// energy blow-up: the mechanical energy (kinetic sum 1/2 m |v|^2, mesh and contact springs) grew geometrically,
+	// by blowupFactor^(1/4) in each quarter of the last blowupWindow steps. Loading only adds the work of the
+	// boundaries, cracks, friction and damping take energy out: an unstable mode is the only thing that multiplies it
+	// (a motion started from rest, a loading ramp or a crack burst does not keep doing so).
 	if (blowupWindow <= 0) return;
-	const long w = 4 * ((blowupWindow + 3) / 4);
-	if (kineticHistory.size() != size_t(w)) kineticHistory.assign(w, -1);
+	Real kin = 0;
+	for (Real e : ek)
+		kin += e;
+	const Real total = kin + elastic + springs;
+	const long w     = 4 * ((blowupWindow + 3) / 4);
+	if (energyHistory.size() != size_t(w)) energyHistory.assign(w, -1);
 	const long n     = long(scene->iter);
-	Real&      slot  = kineticHistory[size_t(n % w)]; // holds the value of step n - w
+	Real&      slot  = energyHistory[size_t(n % w)]; // holds the value of step n - w
 	const Real quart = std::pow(blowupFactor, 0.25);
 	bool       grows = true;
-	Real       next  = kinetic;
+	Real       next  = total;
 	for (long q = 1; q <= 4 && grows; q++) {
-		const Real prev = q == 4 ? slot : kineticHistory[size_t((n - q * w / 4) % w)];
+		const Real prev = q == 4 ? slot : energyHistory[size_t((n - q * w / 4) % w)];
 		grows           = prev > 0 && next > quart * prev;
 		next            = prev;
 	}
-	if (grows) {
-		const size_t       worst = size_t(std::max_element(ek.begin(), ek.end()) - ek.begin());
-		std::ostringstream o;
-		o << "VgcmIntegrator: the kinetic energy grew geometrically from " << slot << " J to " << kinetic << " J over the last " << w
-		  << " steps (blowupFactor = " << blowupFactor << ") at iteration " << scene->iter
-		  << ": the run is unstable; the most energetic body is " << cells[worst].body->id << " (O.dt = " << scene->dt << ", critical step "
-		  << criticalDt << ", massScaling " << massScaling << ")";
-		throw std::runtime_error(o.str());
-	}
-	slot = kinetic;
+	const Real old = slot;
+	slot           = total;
+	if (!grows) return;
+	const size_t       worst = size_t(std::max_element(ek.begin(), ek.end()) - ek.begin());
+	std::ostringstream o;
+	o << "VgcmIntegrator: the mechanical energy grew geometrically from " << old << " J to " << total << " J (kinetic " << kin
+	  << ", mesh " << elastic << ", contacts " << springs << ") over the last " << w << " steps (blowupFactor = " << blowupFactor
+	  << ") at iteration " << scene->iter << ": the run is unstable; the most energetic body is " << cells[worst].body->id
+	  << " (O.dt = " << scene->dt << ", critical step " << criticalDt << ", massScaling " << massScaling << ")";
+	throw std::runtime_error(o.str());
 }
 
 } // namespace yade

@@ -20,8 +20,14 @@ public:
 	void action() override;
 	//! recompute node masses (scaled or real) and the critical step; throws if O.dt is above it
 	void refreshMasses();
+	//! the same; lowerDt: without mass scaling, lower O.dt instead of stopping when the critical step fell (new contacts)
+	void refreshMasses(bool lowerDt);
+	//! stop naming the body (and node) if a position or velocity is not finite
+	void checkStates(const std::vector<CellRef>& cells, const char* when);
 	//! contacts created so far by the scene's Ip2_VgcmMat_VgcmMat_VgcmPhys functors
 	long contactsCreated() const;
+	//! sum of the contact point force magnitudes of this step (the laws'; resets them)
+	Real takeContactForceSum(Real& springs);
 	//! circle contacts ended so far by the scene's Law2_VgcmGeom_VgcmPhys_Vgcm functors
 	long contactsEnded() const;
 	//! one side of a real contact, as the node-force gather needs it (F23, F24)
@@ -44,9 +50,9 @@ public:
 	long createdSeen = -1; // not serialized: contactsCreated() when the masses were last checked
 	//! stop with the contact's ids if the law met a non-finite force
 	void checkContacts();
-	//! stop if the kinetic energy blew up (blowupFactor over blowupWindow steps)
-	void checkEnergy(const std::vector<CellRef>& cells, const std::vector<Real>& ek);
-	std::vector<Real> kineticHistory; // not serialized: the last blowupWindow kinetic energies
+	//! stop if the mechanical energy blew up (blowupFactor over blowupWindow steps)
+	void checkEnergy(const std::vector<CellRef>& cells, const std::vector<Real>& ek, Real springs);
+	std::vector<Real> energyHistory; // not serialized: the last blowupWindow mechanical energies
 
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(VgcmIntegrator, GlobalEngine,
@@ -76,10 +82,12 @@ public:
 		((Real,damping,0.7,,"$\\alpha$: local non-viscous damping coefficient (F3), in [0, 1)."))
 		((bool,massScaling,true,,"Gershgorin mass scaling for quasi-static runs (formulation §7); False: real masses and a checked time step."))
 		((Real,massSafety,0.9,,"Mass scaling: $\\Delta t$ as a fraction $s$ of the Gershgorin critical step, in (0, 1]; $m = 0.25 (1+\\alpha) K_t (\\Delta t/s)^2$."))
+		((bool,adaptDt,true,,"Without mass scaling: when new contacts lower the critical step below O.dt / :yref:`dtSafety<VgcmIntegrator.dtSafety>`, O.dt is lowered to 0.9 x dtSafety x the new critical step (the velocities in m/s are kept), as codes with an automatic step do; False: the run stops with an error. An O.dt set too large by the user always stops the run."))
 		((Real,dtSafety,0.8,,"Without mass scaling: the largest admissible O.dt as a fraction of :yref:`criticalDt<VgcmIntegrator.criticalDt>`, in (0, 1]."))
-		((Real,blowupFactor,1e8,,"Stability guard: the run stops with an error if the kinetic energy grows geometrically by this factor over :yref:`blowupWindow<VgcmIntegrator.blowupWindow>` steps, by its fourth root in each quarter of them (an unstable mode keeps growing; a motion started from rest, a loading ramp or a crack burst does not), > 1."))
-		((int,blowupWindow,200,,"Stability guard: steps over which :yref:`blowupFactor<VgcmIntegrator.blowupFactor>` is checked (rounded up to a multiple of 4); 0 disables the energy check (non-finite positions, velocities and contact forces always stop the run)."))
+		((Real,blowupFactor,1e4,,"Stability guard: the run stops with an error if the mechanical energy (kinetic $\\sum \\tfrac12 m |v|^2$, inner meshes, contact springs) grows geometrically by this factor over :yref:`blowupWindow<VgcmIntegrator.blowupWindow>` steps, by its fourth root in each quarter of them: loading adds only the boundaries' work and cracks, friction and damping remove energy, so only an unstable mode multiplies it, > 1."))
+		((int,blowupWindow,8,,"Stability guard: steps over which :yref:`blowupFactor<VgcmIntegrator.blowupFactor>` is checked (rounded up to a multiple of 4); 0 disables the energy check (non-finite positions, velocities and contact forces always stop the run). A mode just above the stability limit grows too slowly to be seen and ends as a non-finite value, which is caught."))
 		((Real,criticalDt,0,Attr::readonly,"Critical time step $\\min_i 2\\sqrt{m_i/((1+\\alpha)K_{t,i})}$ of the current masses [s]."))
+		((Real,unbalanced,0,Attr::readonly,"Unbalanced force ratio of the last step, as YADE's ``unbalancedForce``: $\\sum_i |F_i|$ over the free nodes of flexible cells and the dynamic rigid cells (the undamped resultant of the free components) divided by $\\sum_J |F^{[J]}|$ over all contact points; 0 without contact forces. Quasi-static loading keeps it small (``vgcm.protocols.Loading.servo``)."))
 		((Real,kinetic,0,Attr::readonly,"Kinetic energy $\\sum \\tfrac12 m\\, v^{n-1/2}\\cdot v^{n+1/2}$ after the last step (with the integrator's masses) [J]; with :yref:`elastic<VgcmIntegrator.elastic>` exactly conserved by the scheme for a linear undamped system."))
 		((Real,elastic,0,Attr::readonly,"Elastic energy of the inner meshes at the start of the last step [J]."))
 		((Real,dampingWork,0,Attr::readonly,"Work done by the damping forces since the start [J] (<= 0)."))
@@ -87,7 +95,7 @@ public:
 		((long,nCells,-1,Attr::readonly,"Number of cells the masses were computed for (internal)."))
 		,
 		/* ctor */,
-		.def("refreshMasses", &VgcmIntegrator::refreshMasses, "Recompute the node masses (scaled or real) and :yref:`criticalDt<VgcmIntegrator.criticalDt>` now.")
+		.def("refreshMasses", static_cast<void (VgcmIntegrator::*)()>(&VgcmIntegrator::refreshMasses), "Recompute the node masses (scaled or real) and :yref:`criticalDt<VgcmIntegrator.criticalDt>` now.")
 	);
 	// clang-format on
 	DECLARE_LOGGER;

@@ -26,7 +26,7 @@ bool Law2_VgcmGeom_VgcmPhys_Vgcm::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& i
 	const Vector2r n  = g.normal, t(-n[1], n[0]);
 	const Real     dt = scene->dt;
 	Vector2r       fA = Vector2r::Zero(), fB = Vector2r::Zero(); // rigid sides: resultant force and moment
-	Real           tA = 0, tB = 0;
+	Real           tA = 0, tB = 0, fsum = 0, esum = 0;
 	for (size_t j = 0; j < g.points.size(); j++) {
 		const Vector2r& x  = g.points[j];
 		const Vector2r  vr = vgcm::sideVelocity(B, sB, g.triB, g.shapeB[j], x) - vgcm::sideVelocity(A, sA, g.triA, g.shapeA[j], x); // (F12)
@@ -62,6 +62,8 @@ bool Law2_VgcmGeom_VgcmPhys_Vgcm::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& i
 		}
 		const Vector2r F = s.fn * n + s.fs * t; // (F22) force on B
 		p.pointForce[j]  = F;
+		fsum += F.norm();
+		esum += 0.5 * s.fn * s.fn / p.kn[j] + (p.eta > 0 ? 0.5 * s.fs * s.fs / (p.eta * p.kn[j]) : Real(0));
 		if (!std::isfinite(F[0] + F[1])) {
 #pragma omp critical(vgcmNonFinite)
 			if (!nonFinite || std::make_pair(I->getId1(), I->getId2()) < std::make_pair(nonFinite1, nonFinite2)) {
@@ -83,6 +85,8 @@ bool Law2_VgcmGeom_VgcmPhys_Vgcm::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& i
 			tB += r0[0] * F[1] - r0[1] * F[0];
 		}
 	}
+	forceSum += fsum;
+	springEnergy += esum;
 	if (!A.flexible) {
 		scene->forces.addForce(bA->id, Vector3r(fA[0], fA[1], 0));
 		scene->forces.addTorque(bA->id, Vector3r(0, 0, tA));

@@ -29,6 +29,8 @@ public:
 	Real elasticEnergy();
 	void preSave(Law2_VgcmGeom_VgcmPhys_Vgcm&) { mergeCracks(); }
 	OpenMPAccumulator<int>  ended; // circle contacts ended (returned false: YADE resets them)
+	OpenMPAccumulator<Real> forceSum;     // sum of |F| over the points since VgcmIntegrator last took it (each step)
+	OpenMPAccumulator<Real> springEnergy; // sum of F_N^2/2k_n + F_S^2/2k_s over the points, the same way
 	OpenMPAccumulator<Real> damageWork;
 	OpenMPAccumulator<Real> frictionWork;
 	//! true (and the ids, smallest pair first) if a contact force was not finite since the last call; resets

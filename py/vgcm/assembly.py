@@ -119,16 +119,22 @@ def generate(shape="rectangle", width=0.08, height=0.16, dmin=0.002, dmax=0.004,
 
 def from_circles(centers, radii, outline_pts, thickness=0.08, inner_margin=0.05, snap=0.0, params=None):
     """An Assembly from given circles (centres (N, 2), radii (N,)) and a convex CCW outline:
-    Laguerre tessellation, cell meshes and contacts (formulation §2, steps 4-6)."""
+    Laguerre tessellation, cell meshes and contacts (formulation §2, steps 4-6).
+
+    snap [m]: power vertices closer than this are merged (generate uses snap * dmin).  Exactly
+    co-circular seeds (a square grid) leave edges of round-off length (~1e-18 m) unless snap merges
+    them; an edge shorter than ROUND_OFF x the outline size is refused (its triangle is round-off:
+    measured, a run with an 8.7e-19 m edge ends in a non-finite force).
+    Bad input raises ValueError naming the parameter and its allowed range."""
     import time
     from . import mesh
-    centers, radii = np.asarray(centers, float).reshape(-1, 2), np.asarray(radii, float)
-    ol = np.array(outline_pts, float)
+    centers, radii, ol = _checked_circles(centers, radii, outline_pts, thickness, inner_margin, snap)
     t1 = time.perf_counter()
     verts, labels, hidden, n_hidden_points = mesh.tessellate(centers, radii, ol, snap)
     t2 = time.perf_counter()
     cells, nodes, node_cell, tris, edges, boundary = mesh.build(centers, radii, verts, labels, thickness, inner_margin)
     t3 = time.perf_counter()
+    _check_round_off(edges, boundary, ol, snap)
     info = {"n_circles": int(len(radii)), "hidden": [int(h) for h in hidden],
             "hidden_points": n_hidden_points, "inner_moved": int(cells["inner_moved"].sum()),
             "time_tessellation": t2 - t1, "time_mesh": t3 - t2,
@@ -136,3 +142,49 @@ def from_circles(centers, radii, outline_pts, thickness=0.08, inner_margin=0.05,
     params = dict(params or {"shape": "custom", "thickness": thickness})
     return Assembly(params, info, cells=cells, nodes=nodes, node_cell=node_cell, triangles=tris,
                     edges=edges, boundary=boundary, outline=ol, circles=np.column_stack([centers, radii]))
+
+
+ROUND_OFF = 1e-12    # relative to the outline size: ~5000 ulp of the coordinates
+
+
+def _check_round_off(edges, boundary, outline_pts, snap):
+    """ValueError naming snap if a contact or boundary edge is at the round-off of the coordinates."""
+    limit = ROUND_OFF * float(np.ptp(outline_pts, axis=0).max())
+    for what, e in (("contact", edges), ("boundary", boundary)):
+        if len(e) and e["length"].min() < limit:
+            i = int(np.argmin(e["length"]))
+            where = f"cells {e['a'][i]} and {e['b'][i]}" if what == "contact" else f"cell {e['cell'][i]}"
+            raise ValueError(f"snap must be >= {limit:.3g} m for these circles, got snap={snap!r}: the {what} edge of {where} "
+                             f"is {e['length'][i]:.3g} m long, below {ROUND_OFF:g} x the outline size (co-circular seeds?)")
+
+
+def _checked_circles(centers, radii, outline_pts, thickness, inner_margin, snap):
+    """The inputs of `from_circles` as arrays; ValueError naming the parameter and its allowed range."""
+    def array(name, value, shape):
+        try:
+            a = np.asarray(value, float)
+        except (TypeError, ValueError):
+            raise ValueError(f"{name} must be an array of numbers of shape {shape}, got {value!r}") from None
+        return a
+
+    c = array("centers", centers, "(N, 2)")
+    if c.ndim != 2 or c.shape[1] != 2 or len(c) < 1:
+        raise ValueError(f"centers must have shape (N, 2) with N >= 1, got shape {c.shape}")
+    r = array("radii", radii, "(N,)")
+    if r.shape != (len(c),):
+        raise ValueError(f"radii must have shape (N,) = ({len(c)},) like centers, got shape {r.shape}")
+    ol = array("outline_pts", outline_pts, "(M, 2)")
+    if ol.ndim != 2 or ol.shape[1] != 2 or len(ol) < 3:
+        raise ValueError(f"outline_pts must have shape (M, 2) with M >= 3 (a convex CCW polygon), got shape {ol.shape}")
+    for name, a in (("centers", c), ("outline_pts", ol)):
+        if not np.all(np.isfinite(a)):
+            raise ValueError(f"{name} must be finite, got a non-finite value at row {int(np.nonzero(~np.isfinite(a))[0][0])}")
+    bad = np.nonzero(~(np.isfinite(r) & (r > 0)))[0]
+    if len(bad):
+        raise ValueError(f"radii must be finite and > 0, got radii[{int(bad[0])}] = {r[bad[0]]!r}")
+    for name, value, ok, allowed in (("thickness", thickness, lambda v: v > 0, "> 0 [m]"),
+                                     ("inner_margin", inner_margin, lambda v: 0 < v < 0.5, "in (0, 0.5)"),
+                                     ("snap", snap, lambda v: v >= 0, ">= 0 [m]")):
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.number)) or not np.isfinite(value) or not ok(value):
+            raise ValueError(f"{name} must be a finite number {allowed}, got {value!r}")
+    return c, r, ol

@@ -10,7 +10,10 @@ Parameters come from `PARAMETERS` (defaults), then the yade-batch table line
 literals; bare words are strings).  Choosing `model` and `law` selects the
 Table-1 set of formulation §9 (rigid models: K_n = 109.83e8 kPa/m; bilinear:
 its own mu, sigma_t, tau, G_f); any keyword of `vgcm.material` given
-explicitly (not None) overrides the set."""
+explicitly (not None) overrides the set.
+
+`flexible_band` makes a mixed scene (`flexible_mask`): flexible cells in a
+central horizontal band, rigid cells elsewhere (docs/tradeoffs.md)."""
 import ast
 import hashlib
 import json
@@ -33,6 +36,13 @@ PARAMETERS = dict(
     threads=0,                 # OpenMP threads; 0: as many as yade runs (yade -j N)
     damping=0.7,               # local non-viscous damping alpha
     mass_scaling=True,         # Gershgorin mass scaling with O.dt = 1 (else real masses)
+    # mixed scene.  None: every cell as the model says.  A float f in (0, 1]: the cells whose area
+    # centroid lies within the central horizontal band of height f x the specimen height (|y - y_mid|
+    # <= f H / 2; Brazilian disc: H = D, the band around the horizontal diameter, containing the disc
+    # centre where the splitting crack starts; the platen contacts stay outside it for f < 1) are
+    # flexible, the others rigid.  Needs model 'flexible' or 'pcm-flexible': the material is then the
+    # flexible Table-1 set, so K_n = 211.56e8 kPa/m is used for every contact, rigid ones included.
+    flexible_band=None,
     rate=RATE,                 # loading displacement per step [m]
     ramp_steps=Loading.ramp_steps,
     peak_drop=Loading.peak_drop,
@@ -41,6 +51,7 @@ PARAMETERS = dict(
     max_strain=Loading.max_strain,
     max_steps=Loading.max_steps,
     sample_every=Loading.sample_every,
+    servo=Loading.servo,       # quasi-static servo on the unbalanced force ratio; 0: constant rate
     progress=Loading.progress,  # seconds between progress lines; 0: silent
     modulus_range=(0.05, 0.25),  # E, nu: regression over this range of the peak load (vgcm.macro)
     dmin=0.002, dmax=0.004,    # grain diameters [m]
@@ -112,12 +123,42 @@ def check(p):
     c = p.get("confinements")
     if c is not None and not (isinstance(c, (tuple, list)) and len(c) >= 2 and all(isinstance(x, (int, float)) and x >= 0 for x in c)):
         raise ValueError(f"confinements must list two or more pressures >= 0 [Pa], got {c!r}")
+    check_band(p)
     loading(p)
+
+
+def check_band(p):
+    """ValueError unless p['flexible_band'] is None or a number in (0, 1] with a flexible model."""
+    f = p.get("flexible_band")
+    if f is None:
+        return
+    if isinstance(f, bool) or not isinstance(f, (int, float)) or not 0 < f <= 1:
+        raise ValueError(f"flexible_band must be None (the model decides everywhere) or a fraction of the specimen "
+                         f"height in (0, 1], got {f!r}")
+    from .scene import MODELS
+    if p.get("model") in MODELS and not MODELS[p["model"]][0]:
+        raise ValueError(f"flexible_band needs model='flexible' or 'pcm-flexible' (the flexible Table-1 set, valid for "
+                         f"both cell kinds), got model={p['model']!r}")
+
+
+def flexible_mask(asm, p):
+    """Per-cell booleans of the mixed scene of p['flexible_band'] (None: no mask, the model decides).
+
+    Flexible: the cells whose area centroid lies within the central horizontal band of height
+    f x H, H the specimen's height (the disc's diameter), centred on mid-height."""
+    import numpy as np
+    check_band(p)
+    f = p.get("flexible_band")
+    if f is None:
+        return None
+    lo, hi = asm.outline[:, 1].min(), asm.outline[:, 1].max()
+    y = asm.cells["centroid"][:, 1]
+    return np.abs(y - 0.5 * (lo + hi)) <= 0.5 * f * (hi - lo)
 
 
 def loading(p):
     kw = {k: p[k] for k in ("rate", "ramp_steps", "peak_drop", "stop_fraction", "post_peak_strain", "max_strain", "max_steps",
-                            "sample_every", "progress")}
+                            "sample_every", "servo", "progress")}
     if "iso_steps" in p:
         kw["iso_steps"] = p["iso_steps"]
     return Loading(**kw)
@@ -149,4 +190,4 @@ def scene(asm, mat, p):
     from .scene import build
     threads = p["threads"] or Omega().numThreads
     return build(asm, mat, model=p["model"], points=p["points"], threads=threads, damping=p["damping"],
-                 mass_scaling=p["mass_scaling"])
+                 mass_scaling=p["mass_scaling"], flexible=flexible_mask(asm, p))

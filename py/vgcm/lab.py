@@ -49,7 +49,10 @@ def _summary(res, p):
 
 
 def _one(test, asm, mat, p, confinement=0.0):
+    from yade.wrapper import Omega
     h = cli.scene(asm, mat, p)
+    O = Omega()
+    h["flexible_cells"] = sum(1 for c in range(len(asm.cells)) if O.bodies[c].shape.flexible)
     load = cli.loading(p)
     if test == "brazilian":
         plat = protocols.add_platens(asm, mat)
@@ -66,23 +69,27 @@ def run(test, p):
     mat, matkw = cli.make_material(p)
     out = p["OUT"]
     os.makedirs(out, exist_ok=True)
+    t_spec = time.time()
     asm = cli.specimen(p, disc=(test == "brazilian"))
+    t_spec = time.time() - t_spec
     title = f"{test}: {p['model']}, {p['law']}, seed {p['seed']}, {len(asm.cells)} cells"
     if test != "envelope":
         res, h = _one(test, asm, mat, p, confinement=p.get("confinement", 0.0) if test == "biaxial" else 0.0)
         data = _summary(res, p)
+        data.update(flexible_cells=h["flexible_cells"], loading_time_s=res.wall_time_s)
         _outputs(test, out, res, asm, p, h["law"], title)
     else:
         confs = sorted(float(s) for s in p["confinements"])
         if not confs or confs[0] != 0:
             raise ValueError(f"confinements must start with 0 (the uniaxial test fixes sigma_c), got {p['confinements']!r}")
-        runs, steps = [], 0
+        runs, steps, t_load = [], 0, 0.0
         for s3 in confs:
             res, h = _one("biaxial" if s3 > 0 else "uniaxial", asm, mat, p, confinement=s3)
             r = _summary(res, p)
             r["confinement"] = s3
             runs.append(r)
             steps += res.steps
+            t_load += res.wall_time_s
             name = f"envelope_p{s3 / 1e6:g}MPa"
             report.write_csv(os.path.join(out, name + ".csv"), res.curves)
             if p["plots"]:
@@ -95,10 +102,13 @@ def run(test, p):
         data = {"E": runs[0]["E"], "nu": runs[0]["nu"], "modulus_method": runs[0]["modulus_method"], "sigma_c": sc, "peak_stress": sc, "peak_strain": runs[0]["peak_strain"],
                 "c": mc["c"], "phi_deg": mc["phi_deg"], "mc_k": mc["k"], "hb_m": hb["hb_m"], "hb_rms": hb["rms"],
                 "confinements": s3s, "sigma1": s1s, "runs": runs, "steps": steps,
-                "cracks": runs[0]["cracks"]}
+                "cracks": runs[0]["cracks"], "flexible_cells": h["flexible_cells"], "loading_time_s": t_load}
         if p["plots"]:
             report.plot_envelope(os.path.join(out, "envelope.png"), s3s, s1s, mc, hb, sc, title)
-    data.update(test=test, cells=len(asm.cells), material=matkw, params=p, wall_time_s=time.time() - t0)
+    # wall_time_s: the whole run; specimen_time_s: generating (or loading from the cache) the assembly,
+    # loading_time_s: the protocol's engine loop (without scene building and output files)
+    data.update(test=test, cells=len(asm.cells), material=matkw, params=p, specimen_time_s=t_spec,
+                wall_time_s=time.time() - t0)
     report.write_json(os.path.join(out, test + ".json"), data)
     return data
 
@@ -108,6 +118,9 @@ def describe(data):
     m = lambda k: f"{data[k] / 1e6:.2f} MPa" if data.get(k) is not None else "-"
     lines = [f"{data['test']}: {data['params']['model']}, {data['params']['law']}, {data['cells']} cells, "
              f"{data['steps']} steps, {data['wall_time_s']:.1f} s"]
+    if data["params"].get("flexible_band") is not None:
+        lines.append(f"  mixed scene: {data['flexible_cells']} flexible cells (central band "
+                     f"{data['params']['flexible_band']:g} x height), {data['cells'] - data['flexible_cells']} rigid")
     if data.get("E") is not None:
         lines.append(f"  E = {data['E'] / 1e9:.2f} GPa, nu = {data['nu']:.3f} ({data['modulus_method']})")
     for k in ("peak_stress", "tensile_strength_direct", "tensile_strength_indirect", "sigma_c", "c"):

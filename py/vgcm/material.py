@@ -2,6 +2,9 @@
 """VGCM2D materials (formulation §9): `material()` builds a validated
 `yade.wrapper.VgcmMat`; `TABLE1` holds the parameter sets of the source."""
 
+import math
+import numbers
+
 KPA = 1e3
 
 #: Table 1 of the source.  K_n in Pa/m (211.56e8 kPa/m = 2.1156e13 Pa/m).
@@ -13,6 +16,10 @@ TABLE1 = {
     "rigid-bilinear": dict(kn=109.83e8 * KPA, eta=0.285, mu=0.50, sigma_t=11.5e6, tau=33.25e6,
                            gfn=66.1, gfs=2078.7, law="bilinear"),
 }
+#: allowed ranges, as VgcmMat.validate checks them
+_RANGES = dict(kn="> 0 [Pa/m]", eta=">= 0", mu=">= 0", sigma_t=">= 0 [Pa]", tau=">= 0 [Pa]", fe_young="> 0 [Pa]",
+               fe_poisson="in [0, 0.5)", density="> 0 [kg/m^3]", thickness="> 0 [m]", gfn=">= sigma_t^2/(2 kn) [N/m]",
+               gfs=">= tau^2/(2 eta kn) [N/m]")
 #: inner mesh of the flexible model (plane stress)
 FE_DEFAULTS = dict(fe_young=51.6e9, fe_poisson=0.23, density=2650.0, thickness=0.08)
 
@@ -35,6 +42,17 @@ def material(kn=TABLE1["flexible-brittle"]["kn"], eta=0.285, mu=0.40, sigma_t=13
     Raises ValueError naming the parameter and its allowed range.
     Table 1 sets: material(**vgcm.TABLE1['rigid-bilinear'])."""
     from yade.wrapper import VgcmMat
+    values = dict(kn=kn, eta=eta, mu=mu, sigma_t=sigma_t, tau=tau, fe_young=fe_young, fe_poisson=fe_poisson,
+                  density=density, thickness=thickness, gfn=gfn, gfs=gfs)
+    for name, value in values.items():        # before the C++ converter, which names no parameter
+        if value is None and name in ("gfn", "gfs"):
+            continue
+        if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
+            raise ValueError(f"{name} must be a finite number {_RANGES[name]}, got {value!r}")
+    if not isinstance(label, str):
+        raise ValueError(f"label must be a string, got {label!r}")
+    kn, eta, mu, sigma_t, tau, fe_young, fe_poisson, density, thickness = (
+        float(v) for v in (kn, eta, mu, sigma_t, tau, fe_young, fe_poisson, density, thickness))
     if law not in ("brittle", "bilinear"):
         raise ValueError(f"law must be 'brittle' or 'bilinear', got {law!r}")
     if law == "bilinear":
@@ -45,7 +63,7 @@ def material(kn=TABLE1["flexible-brittle"]["kn"], eta=0.285, mu=0.40, sigma_t=13
         for name, value in (("gfn", gfn), ("gfs", gfs)):
             if value is not None:
                 raise ValueError(f"{name} applies to law='bilinear' only; brittle contacts carry no softening")
-    m = VgcmMat(kn=kn, eta=eta, mu=mu, sigmaT=sigma_t, tau=tau, gfn=gfn or 0.0, gfs=gfs or 0.0, law=law,
+    m = VgcmMat(kn=kn, eta=eta, mu=mu, sigmaT=sigma_t, tau=tau, gfn=float(gfn or 0.0), gfs=float(gfs or 0.0), law=law,
                 feYoung=fe_young, fePoisson=fe_poisson, density=density, thickness=thickness, label=label)
     try:
         m.validate()

@@ -55,6 +55,11 @@ class Loading:
     iso_steps      biaxial: steps of the linear ramp of the isotropic pressure, >= 1
     iso_tolerance  biaxial: the isotropic phase ends when the axial reaction is within this
                    relative tolerance of p (and at least after iso_steps), in (0, 1)
+    servo          quasi-static servo: 0 = constant rate; > 0: at every sample the loading
+                   speed is rate x clip(2 - u/servo, 0, 1), u = VgcmIntegrator.unbalanced (the
+                   unbalanced force ratio): full speed while u <= servo, held while u >= 2 servo
+                   (after a crack burst the specimen relaxes before it is loaded further); the
+                   speed changes by at most rate x sample_every/ramp_steps per sample, >= 0
     progress       seconds of wall time between progress lines on stdout; 0: silent"""
     rate: float = RATE
     ramp_steps: int = 1000
@@ -66,6 +71,7 @@ class Loading:
     sample_every: int = 20
     iso_steps: int = 2000
     iso_tolerance: float = 0.005
+    servo: float = 0.0
     progress: float = 10.0
 
     def __post_init__(self):
@@ -79,6 +85,7 @@ class Loading:
                   ("sample_every", self.sample_every >= 1, ">= 1"),
                   ("iso_steps", self.iso_steps >= 1, ">= 1"),
                   ("iso_tolerance", 0 < self.iso_tolerance < 1, "in (0, 1)"),
+                  ("servo", self.servo >= 0, ">= 0 (0: constant rate)"),
                   ("progress", self.progress >= 0, ">= 0 [s]"))
         for name, ok, allowed in checks:
             v = getattr(self, name)
@@ -102,6 +109,26 @@ class Result:
 
 
 _ACTIVE = None   # the sampler the PyRunner calls
+
+
+class _Speed:
+    """The loading speed factor in [0, 1] at each sample: the start-up ramp, then (Loading.servo)
+    the unbalanced-force servo; it changes by at most sample_every/ramp_steps per sample."""
+
+    def __init__(self, load, integrator):
+        from yade.wrapper import Omega
+        self.O, self.load, self.integrator = Omega(), load, integrator
+        self.start, self.s = self.O.iter, 0.0
+
+    def __call__(self):
+        L = self.load
+        target = 1.0
+        if L.servo > 0:
+            target = min(1.0, max(0.0, 2.0 - self.integrator.unbalanced / L.servo))
+        ramp = min(1.0, (self.O.iter - self.start) / L.ramp_steps)
+        step = L.sample_every / L.ramp_steps
+        self.s = min(ramp, self.s + step, max(self.s - step, target))
+        return self.s
 
 
 class _Sampler:
@@ -221,10 +248,13 @@ def compression(asm, handles, material, confinement=0.0, tension=False, load=Non
     w0 = faces.mean(RIGHT, "x") - faces.mean(LEFT, "x")
 
     start = O.iter
+    speed = _Speed(load, handles["integrator"])
 
     def measure():
-        if O.iter - start < load.ramp_steps + load.sample_every:     # the ramp, and its last sample at full speed
-            faces.prescribe(TOP, "y", min(1.0, (O.iter - start) / load.ramp_steps) * v)
+        s = speed()
+        if s != speed_set[0]:
+            faces.prescribe(TOP, "y", s * v)
+            speed_set[0] = s
         if p > 0:
             faces.set_pressure({RIGHT: p, LEFT: p})   # follow the current geometry
         h = faces.mean(TOP, "y") - faces.mean(BOTTOM, "y")
@@ -236,7 +266,9 @@ def compression(asm, handles, material, confinement=0.0, tension=False, load=Non
         row = {"eps_a": ea, "eps_l": el, "eps_v": ea + el, "sigma_a": sa, "sigma_l": sl, "q": sa - p,
                "sigma_top": ft[1] / (w * t), "sigma_bottom": -fb[1] / (w * t)}
         row["load"] = -sa if tension else sa - p
+        row["speed"], row["unbalanced"] = s, handles["integrator"].unbalanced
         return row
+    speed_set = [0.0]
     sampler = _Sampler(name, load, measure, "load", "eps_a", law)
     wall = _run(sampler, load.sample_every, load.max_steps)
     sampler.stop = sampler.stop or f"step budget {load.max_steps}"
@@ -317,15 +349,16 @@ def brazilian(asm, handles, material, platens, load=None):
     O.bodies[top].state.vel = (0, 0, 0)
     O.bodies[bottom].state.vel = (0, 0, 0)
     y0 = O.bodies[top].state.pos[1] - O.bodies[bottom].state.pos[1]
-    start = O.iter
+    speed = _Speed(load, handles["integrator"])
 
     def measure():
-        O.bodies[top].state.vel = (0, -v * min(1.0, (O.iter - start) / load.ramp_steps), 0)
+        s = speed()
+        O.bodies[top].state.vel = (0, -v * s, 0)
         ft, fb = O.forces.f(top), O.forces.f(bottom)
         P = 0.5 * (ft[1] - fb[1])
         delta = y0 - (O.bodies[top].state.pos[1] - O.bodies[bottom].state.pos[1])
         return {"delta": delta, "eps_a": delta / dia, "P": P, "sigma_t": 2 * P / (math.pi * dia * t),
-                "P_top": ft[1], "P_bottom": -fb[1]}
+                "P_top": ft[1], "P_bottom": -fb[1], "speed": s, "unbalanced": handles["integrator"].unbalanced}
     sampler = _Sampler("brazilian", load, measure, "sigma_t", "eps_a", handles["law"])
     wall = _run(sampler, load.sample_every, load.max_steps)
     sampler.stop = sampler.stop or f"step budget {load.max_steps}"

@@ -1,0 +1,136 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""docs/performance.md from the results of bench/run.sh (plain python3, no yade).
+
+    python3 bench/report.py bench/results docs/performance.md
+
+Writes the measured tables between the markers <!-- bench:begin --> and <!-- bench:end -->
+of the document (the text around them is kept; a missing document is created)."""
+import glob
+import json
+import os
+import re
+import subprocess
+import sys
+
+BEGIN, END = "<!-- bench:begin -->", "<!-- bench:end -->"
+MODELS = ("pcm-rigid", "rigid", "flexible", "pcm-flexible")
+
+
+def _load(res):
+    def best(table, key, d, t):                     # each configuration's fastest round
+        if key not in table or t < table[key][0]:
+            table[key] = (t, d)
+    steps, jc, ref = {}, {}, {}
+    for f in glob.glob(os.path.join(res, "steps-*.json")):
+        d = json.load(open(f))
+        best(steps, (d["model"], d["specimen"], d["threads"]), d, d["ms_per_step_median"])
+    for f in glob.glob(os.path.join(res, "jcfpm-j*.json")):
+        d = json.load(open(f))
+        best(jc, d["threads"], d, d["ms_per_step_median"])
+    for f in glob.glob(os.path.join(res, "ref-j*.txt")):
+        m = re.search(r"threads (\d+) .* median ([\d.]+) ms/step \(min ([\d.]+) \.\. max ([\d.]+)\)", open(f).read())
+        if m:
+            best(ref, int(m[1]), tuple(float(x) for x in m.groups()[1:]), float(m[2]))
+    rounds = max([1] + [int(re.search(r"-r(\d+)\.", f)[1]) for f in glob.glob(os.path.join(res, "*-r*.*"))])
+    steps, jc, ref = ({k: v[1] for k, v in t.items()} for t in (steps, jc, ref))
+    check = open(os.path.join(res, "ref-check.txt")).read().strip() if os.path.exists(os.path.join(res, "ref-check.txt")) else ""
+    growth = json.load(open(os.path.join(res, "growth.json"))) if os.path.exists(os.path.join(res, "growth.json")) else None
+    return steps, jc, ref, check, growth, rounds
+
+
+def _ms(d):
+    return f"{d['ms_per_step_median']:.3f} ({d['ms_per_step_min']:.3f}–{d['ms_per_step_max']:.3f})"
+
+
+def _machine():
+    cpu = ""
+    try:
+        cpu = next(l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name"))
+    except (OSError, StopIteration):
+        pass
+    try:
+        rev = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
+    except OSError:
+        rev = "?"
+    return f"{os.cpu_count()} cores, {cpu}; commit {rev}"
+
+
+def tables(res):
+    steps, jc, ref, check, growth, rounds = _load(res)
+    out = [f"Measured with `bench/run.sh` ({_machine()}). Medians over timed blocks of steps "
+           f"(min–max in brackets), the fastest of {rounds} round-robin rounds per configuration (the host is shared and its "
+           "speed drifts by tens of % over minutes); ns per cell-step = step time / cells, per node-step = step time / nodes (flexible cells).", ""]
+    out += ["### Step cost", "",
+            "| model | specimen | cells | nodes | contacts | 1 thread ms/step | 2 threads ms/step | speed-up | ns/cell-step | ns/node-step |",
+            "|---|---|---|---|---|---|---|---|---|---|"]
+    for spec in ("rect", "disc"):
+        for m in MODELS:
+            a, b = steps.get((m, spec, 1)), steps.get((m, spec, 2))
+            if not a:
+                continue
+            t1 = a["ms_per_step_median"]
+            sp = f"{t1 / b['ms_per_step_median']:.2f}" if b else "–"
+            node = f"{1e6 * t1 / a['nodes']:.0f}" if a["nodes"] else "–"
+            out.append(f"| {m} | {spec} | {a['cells']} | {a['nodes']} | {a['contacts']} | {_ms(a)} | {_ms(b) if b else '–'} | {sp} | "
+                       f"{1e6 * t1 / a['cells']:.0f} | {node} |")
+    out.append("")
+    if jc:
+        out += ["### Peer: YADE's JCFpm (bench/jcfpm.py)", "",
+                "| threads | particles | bonds | ms/step | ns/particle-step |", "|---|---|---|---|---|"]
+        for t in sorted(jc):
+            d = jc[t]
+            out.append(f"| {t} | {d['particles']} | {d['bonds']} | {_ms(d)} | {d['ns_per_particle_step']:.0f} |")
+        out.append("")
+    if ref:
+        out += ["### Flat-array reference kernel (bench/ref/kernel.cpp, same flexible-step math, no YADE)", "",
+                "| threads | ms/step | YADE flexible / kernel |", "|---|---|---|"]
+        for t in sorted(ref):
+            y = steps.get(("flexible", "rect", t))
+            ratio = f"{y['ms_per_step_median'] / ref[t][0]:.2f}" if y else "–"
+            out.append(f"| {t} | {ref[t][0]:.3f} ({ref[t][1]:.3f}–{ref[t][2]:.3f}) | {ratio} |")
+        out += ["", "Agreement (bench/ref/check.py): " + " ".join(l.replace("check: ", "") for l in check.splitlines()[-1:]), ""]
+    # targets of the performance issue
+    rows = []
+    def st(m, t=1):
+        d = steps.get((m, "rect", t))
+        return d["ms_per_step_median"] if d else None
+    if jc.get(1) and st("flexible"):
+        j = jc[1]["ms_per_step_median"]
+        rows.append(("flexible step ≤ 2 × JCFpm's", f"{st('flexible') / j:.2f} ×", st("flexible") / j <= 2))
+        rows.append(("rigid VGCM step ≤ 1 × JCFpm's", f"{st('rigid') / j:.2f} ×", st("rigid") / j <= 1))
+    if st("flexible") and st("rigid"):
+        rows.append(("flexible / rigid ≤ 2.5 (same assembly)", f"{st('flexible') / st('rigid'):.2f}", st("flexible") / st("rigid") <= 2.5))
+    for m in ("flexible", "rigid"):
+        if st(m) and st(m, 2):
+            rows.append((f"2-thread speed-up ≥ 1.6 ({m})", f"{st(m) / st(m, 2):.2f}", st(m) / st(m, 2) >= 1.6))
+    if jc.get(1) and jc.get(2):
+        rows.append(("(JCFpm 2-thread speed-up, for reference)", f"{jc[1]['ms_per_step_median'] / jc[2]['ms_per_step_median']:.2f}", None))
+    if ref.get(1) and st("flexible"):
+        rows.append(("YADE flexible step ≤ 2 × reference kernel", f"{st('flexible') / ref[1][0]:.2f} ×", st("flexible") / ref[1][0] <= 2))
+    if rows:
+        out += ["### Targets", "", "| target | measured | met |", "|---|---|---|"]
+        out += [f"| {a} | {b} | {'–' if c is None else ('yes' if c else '**no**')} |" for a, b, c in rows]
+        out.append("")
+    if growth:
+        out += [f"### Growth: whole uniaxial test ({growth['model']}, rate {growth['rate']:.4g} m/step, bench/growth.py)", "",
+                "| cells | steps | wall [s] | ms/step | σ_c [MPa] |", "|---|---|---|---|---|"]
+        for r in growth["rows"]:
+            out.append(f"| {r['cells']} | {r['steps']} | {r['wall_s']:.1f} | {r['ms_per_step']:.3f} | {r['sigma_c'] / 1e6:.1f} |")
+        out += ["", f"Fit: time ∝ N^{growth['exponent_time']:.2f}, step cost ∝ N^{growth['exponent_step']:.2f}, "
+                    f"steps ∝ N^{growth['exponent_steps']:.2f}.", ""]
+    return "\n".join(out)
+
+
+def main(res, doc):
+    body = f"{BEGIN}\n{tables(res)}\n{END}"
+    text = open(doc).read() if os.path.exists(doc) else f"# Performance\n\n{BEGIN}\n{END}\n"
+    if BEGIN not in text:
+        text += f"\n{BEGIN}\n{END}\n"
+    text = re.sub(re.escape(BEGIN) + ".*?" + re.escape(END), lambda _: body, text, flags=re.S)
+    with open(doc, "w") as f:
+        f.write(text)
+    print(f"report: {doc}")
+
+
+if __name__ == "__main__":
+    main(*sys.argv[1:3])

@@ -1,0 +1,177 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""The speed/accuracy study (docs/tradeoffs.md): the summarizer scripts/tradeoffs.py on synthetic results,
+its tables, and the mixed scene of the `flexible_band` parameter (validation; the CLI path on small specimens)."""
+import importlib.util
+import json
+import os
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import vgcm
+from vgcm import cli, lab
+
+ROOT = Path(__file__).resolve().parents[1]
+BUILD = Path(os.environ.get("VGCM_BUILD_DIR", ROOT / "build"))
+YADE = BUILD / "bin" / "yade"
+SMALL = ["width=0.02", "height=0.04", "diameter=0.03", "progress=0", "vtk=False", "plots=False", "rate=3.90625e-8",
+         "ramp_steps=200", "sample_every=5", "max_steps=1500"]
+
+
+def _module():
+    spec = importlib.util.spec_from_file_location("tradeoffs", ROOT / "scripts" / "tradeoffs.py")
+    m = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(m)
+    return m
+
+
+T = _module()
+BASE = dict(T.SETUPS["reduced"]["base"], law="brittle", porosity=0.1, modulus_range=[0.05, 0.25], ramp_steps=1000,
+            peak_drop=0.05, stop_fraction=0.7, post_peak_strain=1.5, max_strain=0.02, sample_every=20, plots=False,
+            vtk=False)
+
+
+def _write(folder, name, seed, params, uni, bra, spec_time=1.0):
+    """Synthetic OUT folder: uniaxial.json (E, nu, sigma_c, run time) and brazilian.json (sigma_t,ind, run time)."""
+    d = folder / name
+    d.mkdir(parents=True)
+    p = dict(BASE, **params, seed=seed, OUT=str(d))
+    E, nu, sc, tu = uni
+    st, tb = bra
+    (d / "uniaxial.json").write_text(json.dumps(dict(test="uniaxial", params=p, E=E, nu=nu, peak_stress=sc, steps=1000,
+                                                     cells=400, flexible_cells=400, wall_time_s=tu + spec_time,
+                                                     specimen_time_s=spec_time)))
+    (d / "brazilian.json").write_text(json.dumps(dict(test="brazilian", params=p, tensile_strength_indirect=st,
+                                                      peak_stress=st, steps=500, cells=160, flexible_cells=160,
+                                                      wall_time_s=tb + spec_time, specimen_time_s=spec_time)))
+
+
+@pytest.fixture
+def batch(tmp_path):
+    """Baseline (seeds 1-3), damping 0.9 (seeds 1-3, stronger), rate 1/256 (seed 1 only), a folder misnamed."""
+    f = tmp_path / "runs"
+    for s, (E, nu, sc, st) in zip((1, 2, 3), ((24e9, 0.22, 100e6, 8e6), (25e9, 0.24, 110e6, 9e6), (26e9, 0.26, 120e6, 10e6))):
+        _write(f, f"baseline-s{s}", s, {}, (E, nu, sc, 10.0 + s), (st, 2.0))
+        _write(f, f"damping-0.9-s{s}", s, {"damping": 0.9}, (E, nu, sc * 1.5, 10.0 + s), (st * 1.5, 2.0))
+    _write(f, "rate-1in256-s1", 1, {"rate": T.SOURCE_RATE / 256}, (24e9, 0.22, 90e6, 160.0), (7e6, 32.0))
+    _write(f, "whatever-s2", 2, {"points": 5}, (30e9, 0.2, 100e6, 20.0), (9e6, 4.0))     # classified by params
+    return f
+
+
+def test_means_spreads_and_changes(batch):
+    a = T.Analysis(T.load(batch))
+    assert a.setup == "reduced"
+    b = a.base
+    assert b["E"][0] == pytest.approx(25e9) and b["E"][1] == pytest.approx(1e9) and b["E"][2] == 3   # sample std, ddof 1
+    assert b["nu"][1] == pytest.approx(0.02)
+    assert b["uniaxial"]["time"][0] == pytest.approx(12.0)        # wall - specimen time, mean of 11, 12, 13
+    damp = {r["value"]: r for r in a.knobs["damping"]}
+    assert set(damp) == {(0.3,), (0.5,), (0.7,), (0.9,)} and damp[(0.7,)]["baseline"]
+    s = damp[(0.9,)]["stats"]
+    assert s["peak_stress"][0] == pytest.approx(165e6) and s["peak_stress"][1] == pytest.approx(15e6)
+    pct, resolved = T.change(s["peak_stress"], b["peak_stress"])
+    assert pct == pytest.approx(50.0) and resolved                  # 55 MPa > 2 sqrt((15^2 + 10^2)/3) = 20.8 MPa
+    assert T.change(s["E"], b["E"]) == (pytest.approx(0.0), False)
+    assert T.cost(s) / T.cost(b) == pytest.approx(1.0)
+    rate = {r["value"]: r for r in a.knobs["rate"]}
+    slow = rate[(T.SOURCE_RATE / 256,)]["stats"]
+    assert slow["uniaxial"]["n"] == 1 and slow["E"][1] is None
+    assert T.cost(slow) / T.cost(b) == pytest.approx(192.0 / 14.0)
+    assert T.change(slow["tensile_strength_indirect"], b["tensile_strength_indirect"])[0] == pytest.approx(-22.2222, rel=1e-4)
+    pts = {r["value"]: r for r in a.knobs["points"]}
+    assert pts[(5,)]["stats"]["E"][0] == pytest.approx(30e9)       # the misnamed folder: its params say points 5
+    assert [r["value"][0] for r in a.knobs["rate"]] == sorted(T.SETUPS["reduced"]["rates"], reverse=True)
+
+
+def test_recommendations_from_the_numbers(batch):
+    a = T.Analysis(T.load(batch))
+    # damping: reference = the slowest rate (sigma_c 90, sigma_t 7 MPa, E 24 GPa, nu 0.22, one seed);
+    # baseline: largest change sigma_t,ind 9 vs 7 (+28.6 %); damping 0.9: 13.5 vs 7 (+92.9 %)
+    r, e, ratio, ok = a.pick("damping", 50.0)
+    assert r["value"] == (0.7,) and e == pytest.approx(100 * 2 / 7) and ok and ratio == pytest.approx(1.0)
+    r, e, ratio, ok = a.pick("damping", 2.0)
+    assert r["value"] == (0.7,) and not ok                           # none within 2 %: the closest
+    # rate: the cheaper baseline (1/16) is within 30 % of the slowest rate, the 1/256 run itself is exact
+    assert a.pick("rate", 30.0)[0]["value"] == (T.SOURCE_RATE / 16,)
+    r, e, ratio, ok = a.pick("rate", 2.0)
+    assert r["value"] == (T.SOURCE_RATE / 256,) and e == 0 and ok and ratio == pytest.approx(192 / 14)
+    text = T.document(a, "runs/x")
+    assert "25.00 ± 1.00" in text and "165.0 ± 15.0 (+50.0 %†)" in text
+    assert "**missing**" in text and "**incomplete**" in text        # damping 0.3; rate 1/256 with one seed
+    assert "quick screening" in text and "publication" in text
+
+
+def test_missing_lines_of_the_table(batch, tmp_path):
+    a = T.Analysis(T.load(batch))
+    table = tmp_path / "t.txt"
+    table.write_text("# c\n!SCRIPT seed OUT\nscripts/uniaxial.py 1 '%s'\nscripts/brazilian.py 1 '%s'\n"
+                     % (batch / "baseline-s1", batch / "damping-0.3-s1"))
+    assert T.missing(a, str(table)) == [f"{batch / 'damping-0.3-s1'} (brazilian)"]
+
+
+def test_tables_are_generated_and_parse():
+    """The committed tables are those the knob definitions give; YADE reads them: one line per (value, seed, test)."""
+    from yade.utils import TableParamReader
+    assert T.SOURCE_RATE == vgcm.protocols.SOURCE_RATE and T.RATE == vgcm.protocols.RATE
+    for setup, s in T.SETUPS.items():
+        path = ROOT / s["table"]
+        assert path.read_text() == T.table_text(setup), f"regenerate {s['table']}: python3 scripts/tradeoffs.py --tables"
+        rows = TableParamReader(str(path)).paramDict()
+        n_values = sum(len(T.knob_values(k, setup)) - 1 for k in T.KNOBS) + 1      # the baseline once
+        assert len(rows) == n_values * len(T.SEEDS) * len(T.TESTS) == 102
+        outs = [(r["!SCRIPT"], r["OUT"]) for r in rows.values()]
+        assert len(set(outs)) == len(outs)
+        for r in rows.values():
+            p = {k: eval(v) for k, v in r.items() if k not in ("!SCRIPT", "description")}
+            assert set(p) <= set(cli.PARAMETERS)
+            assert p["OUT"].startswith(s["out"] + "/")
+            cli.check(dict(cli.PARAMETERS, **p))
+
+
+@pytest.mark.parametrize("value", [0, 0.0, -0.2, 1.5, True, "0.3", float("nan"), (0.3,)])
+def test_flexible_band_refused_before_any_work(monkeypatch, tmp_path, value):
+    def forbidden(*a, **k):
+        raise AssertionError("the specimen was generated before the input was checked")
+    monkeypatch.setattr(cli, "specimen", forbidden)
+    p = dict(cli.PARAMETERS, flexible_band=value, OUT=str(tmp_path / "o"))
+    with pytest.raises(ValueError, match=r"flexible_band must be None .* in \(0, 1\]"):
+        lab.run("uniaxial", p)
+
+
+@pytest.mark.parametrize("model", ["rigid", "pcm-rigid"])
+def test_flexible_band_needs_a_flexible_model(model):
+    with pytest.raises(ValueError, match="flexible_band needs model='flexible'"):
+        cli.check(dict(cli.PARAMETERS, flexible_band=0.3, model=model))
+
+
+def test_flexible_mask_is_the_central_band(small):
+    m = cli.flexible_mask(small, dict(flexible_band=0.5, model="flexible"))
+    y = small.cells["centroid"][:, 1]
+    lo, hi = small.outline[:, 1].min(), small.outline[:, 1].max()
+    assert m.dtype == bool and m.sum() == np.sum(np.abs(y - (lo + hi) / 2) <= 0.25 * (hi - lo))
+    assert 0 < m.sum() < len(m)
+    assert cli.flexible_mask(small, dict(flexible_band=1.0, model="flexible")).all()
+    assert cli.flexible_mask(small, dict(flexible_band=None, model="flexible")) is None
+
+
+@pytest.mark.parametrize("test", ["uniaxial", "brazilian"])
+def test_mixed_scene_from_the_command_line(tmp_path, test):
+    """`scripts/<test>.py flexible_band=0.4`: the scene has the band's flexible cells and rigid ones elsewhere."""
+    cache = tmp_path / "cache"
+    r = subprocess.run([str(YADE), "-n", "-x", str(ROOT / "scripts" / f"{test}.py")] + SMALL +
+                       ["flexible_band=0.4", f"OUT={tmp_path}/o", f"assembly_cache={cache}", "seed=2"],
+                       cwd=tmp_path, capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    d = json.loads((tmp_path / "o" / f"{test}.json").read_text())
+    (npz,) = cache.glob("*.npz")
+    asm = vgcm.Assembly.load(str(npz))
+    y = asm.cells["centroid"][:, 1]
+    lo, hi = asm.outline[:, 1].min(), asm.outline[:, 1].max()
+    expected = int(np.sum(np.abs(y - (lo + hi) / 2) <= 0.2 * (hi - lo)))
+    assert d["cells"] == len(asm.cells) and d["params"]["flexible_band"] == 0.4
+    assert d["flexible_cells"] == expected and 0 < expected < d["cells"]
+    assert d["material"]["kn"] == pytest.approx(211.56e11)                     # the flexible Table-1 set for all
+    assert f"mixed scene: {expected} flexible cells" in r.stdout
+    assert d["loading_time_s"] > 0 and 0 <= d["specimen_time_s"] < d["wall_time_s"]
