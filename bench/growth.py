@@ -13,18 +13,15 @@ import math
 import os
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))   # yade -x: the bench folder
+from common import parse_args  # noqa: E402
+
 import numpy as np
 
 
 def _args(argv):
     from vgcm.protocols import RATE
-    a = dict(cells="200,400,800,1600,3200,6400", model="flexible", rate=RATE, out="")
-    for arg in argv:
-        k, _, v = arg.partition("=")
-        if k not in a:
-            raise SystemExit(f"bench/growth.py: unknown parameter {k!r}; known: {sorted(a)}")
-        a[k] = type(a[k])(v)
-    return a
+    return parse_args(argv, dict(cells="200,400,800,1600,3200,6400", model="flexible", rate=RATE, out=""), "bench/growth.py")
 
 
 def main():

@@ -9,19 +9,17 @@ loading at the default rate (so the contacts carry load and the collider sees
 moving bodies); after 300 warm-up steps each block of `steps` steps is timed
 with time.perf_counter around O.run(steps, True)."""
 import json
+import os
 import statistics
 import sys
 import time
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))   # yade -x: the bench folder
+from common import parse_args  # noqa: E402
+
 
 def _args(argv):
-    out = dict(model="flexible", specimen="rect", steps=200, blocks=7, out="", warmup=300)
-    for a in argv:
-        k, _, v = a.partition("=")
-        if k not in out:
-            raise SystemExit(f"bench/steps.py: unknown parameter {k!r}; known: {sorted(out)}")
-        out[k] = type(out[k])(v)
-    return out
+    return parse_args(argv, dict(model="flexible", specimen="rect", steps=200, blocks=7, out="", warmup=300), "bench/steps.py")
 
 
 def measure(model, specimen, steps, blocks, warmup):
@@ -66,5 +64,4 @@ if __name__ == "__main__":
     if a["out"]:
         with open(a["out"], "w") as f:
             json.dump(r, f, indent=1)
-    import os
     os._exit(0)

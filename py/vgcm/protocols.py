@@ -58,8 +58,9 @@ class Loading:
     servo          quasi-static servo: 0 = constant rate; > 0: at every sample the loading
                    speed is rate x clip(2 - u/servo, 0, 1), u = VgcmIntegrator.unbalanced (the
                    unbalanced force ratio): full speed while u <= servo, held while u >= 2 servo
-                   (after a crack burst the specimen relaxes before it is loaded further); the
-                   speed changes by at most rate x sample_every/ramp_steps per sample, >= 0
+                   (after a crack burst the specimen relaxes before it is loaded further); it acts
+                   after the start-up ramp, and the speed changes by at most
+                   rate x sample_every/ramp_steps per sample, >= 0
     progress       seconds of wall time between progress lines on stdout; 0: silent"""
     rate: float = RATE
     ramp_steps: int = 1000
@@ -122,10 +123,10 @@ class _Speed:
 
     def __call__(self):
         L = self.load
-        target = 1.0
-        if L.servo > 0:
-            target = min(1.0, max(0.0, 2.0 - self.integrator.unbalanced / L.servo))
         ramp = min(1.0, (self.O.iter - self.start) / L.ramp_steps)
+        target = 1.0
+        if L.servo > 0 and ramp >= 1:     # from rest the ratio means nothing: the servo acts after the ramp
+            target = min(1.0, max(0.0, 2.0 - self.integrator.unbalanced / L.servo))
         step = L.sample_every / L.ramp_steps
         self.s = min(ramp, self.s + step, max(self.s - step, target))
         return self.s
