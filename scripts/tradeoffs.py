@@ -56,8 +56,9 @@ KNOB_TITLES = {"model": "Model", "points": "Lobatto points per edge", "grain": "
                "flexible_band": "Flexible cells only in a central band (mixed scene)"}
 KNOB_SHORT = {"model": "model", "points": "points", "grain": "D_min–D_max", "rate": "rate", "mass_scaling": "mass scaling",
               "damping": "α", "flexible_band": "flexible cells"}
-#: knobs that cost nothing (the step count is set by the rate): their pick is the value nearest the quasi-static answer
-FREE_KNOBS = ("mass_scaling", "damping")
+#: the time-integration knobs: every measured run of them is a full setting (rate, alpha, mass scaling) with an error
+#: against the same reference (the slowest rate), so they are recommended jointly, as one setting
+TIME_KNOBS = ("rate", "damping", "mass_scaling")
 KNOB_KEYS = sorted({k for keys, _, _ in KNOBS.values() for k in keys})
 #: parameters that must equal the baseline's in every run of a batch (else the run is not one-knob)
 FIXED_KEYS = ("law", "width", "height", "diameter", "porosity", "modulus_range", "ramp_steps", "peak_drop", "stop_fraction",
@@ -228,8 +229,16 @@ def classify(runs):
 
 
 def run_time(d):
-    """Seconds of a run without generating (or loading) its specimen: scene, loading, output files."""
+    """Seconds of a run without generating (or loading) its specimen: scene, loading, output files.
+    CPU seconds (cpu_time_s - specimen_cpu_s) when the JSON has them, else wall seconds."""
+    if d.get("cpu_time_s") is not None:
+        return d["cpu_time_s"] - d.get("specimen_cpu_s", 0.0)
     return d["wall_time_s"] - d.get("specimen_time_s", 0.0)
+
+
+def wall_only(runs):
+    """Whether some of the runs have no CPU time (older JSON): their run time is wall time."""
+    return any(d.get("cpu_time_s") is None for d in runs)
 
 
 def stats(values):
@@ -246,7 +255,7 @@ def group_stats(runs):
     for test in TESTS:
         rs = [d for d in runs if d["test"] == test]
         out[test] = {"n": len(rs), "seeds": sorted(d["params"]["seed"] for d in rs),
-                     "time": stats([run_time(d) for d in rs]), "steps": stats([d["steps"] for d in rs]),
+                     "time": stats([run_time(d) for d in rs]), "wall": wall_only(rs), "steps": stats([d["steps"] for d in rs]),
                      "cells": stats([d["cells"] for d in rs]),
                      "flexible_cells": stats([d.get("flexible_cells") for d in rs])}
     for key, test, *_ in QUANTITIES:
@@ -322,17 +331,32 @@ class Analysis:
                 return "the baseline", self.base
             r = min(rows, key=lambda r: r["value"][0])
             return f"the slowest rate ({fraction(r['value'][0])})", r["stats"]
-        r = next((r for r in self.knobs[knob] if _same(list(r["value"]), list(ref))), None)
-        return label(knob, ref), (r["stats"] if r else self.base)
+        r = next((r for r in self.knobs[knob] if _same(list(r["value"]), list(ref)) and r["stats"]["uniaxial"]["n"]), None)
+        return (label(knob, ref), r["stats"]) if r else (f"the baseline ({label(knob, ref)} not measured)", self.base)
 
     def pick(self, knob, tol):
         """The value a profile with tolerance tol [%] should use: the cheapest measured value whose largest
         change vs the reference is within tol (among values within 10 % of that cost, the most accurate);
         if none is within tol, the most accurate one.  Returns (row, error, cost ratio, within tol)."""
-        _, ref = self.reference(knob)
+        return self._pick(self.knobs[knob], self.reference(knob)[1], tol)
+
+    def pick_time(self, tol):
+        """The joint pick of the time-integration knobs (TIME_KNOBS): among all their measured settings
+        (each run is a rate, an alpha and a mass scaling), as `pick`, against the slowest rate.
+        Returns (row, error, cost ratio, within tol); row['setting'] = {'rate': .., 'damping': .., 'mass_scaling': ..}."""
+        rows, seen = [], False
+        for knob in TIME_KNOBS:
+            for r in self.knobs[knob]:
+                if r["baseline"] and seen:
+                    continue
+                seen |= r["baseline"]
+                rows.append(dict(r, setting={k: (r["value"][0] if k == knob else self.bp[k]) for k in TIME_KNOBS}))
+        return self._pick(rows, self.reference("rate")[1], tol)
+
+    def _pick(self, rows, ref, tol):
         base_cost = cost(self.base)
         cand = []
-        for r in self.knobs[knob]:
+        for r in rows:
             e, c = error(r["stats"], ref), cost(r["stats"])
             if e is None or c is None:
                 continue
@@ -383,7 +407,7 @@ def knob_table(a, knob):
             cells += " (flex. " + "/".join(f"{x['flexible_cells'][0]:.0f}" if x["flexible_cells"][0] is not None else "—"
                                          for x in (u, b)) + ")"
         steps = f"{u['steps'][0]:.0f}" if u["steps"][0] is not None else "—"
-        t = [f"{x['time'][0]:.1f}" if x["time"][0] is not None else "—" for x in (u, b)]
+        t = [f"{x['time'][0]:.1f}" + (" ʷ" if x["wall"] else "") if x["time"][0] is not None else "—" for x in (u, b)]
         c = cost(s)
         ratio = f"{c / base_cost:.2f}" if c is not None and base_cost else "—"
         q = []
@@ -393,53 +417,61 @@ def knob_table(a, knob):
     return "\n".join(rows)
 
 
+def time_label(setting):
+    return (f"rate {fraction(setting['rate'])}, α = {setting['damping']:g}, mass scaling "
+            f"{'on' if setting['mass_scaling'] else 'off'}")
+
+
 def recommendations(a):
-    """The per-knob picks of each profile and a combined table, as markdown, from the measured figures."""
+    """The picks of each profile, per knob (the time-integration knobs jointly) and as one combined table,
+    as markdown, from the measured figures.  Returns (per-knob table, combined table, picks)."""
     lines = ["| knob | reference | " + " | ".join(f"{name} (≤ {tol:g} %)" for name, tol in PROFILES) + " |",
              "|---|---|" + "---|" * len(PROFILES)]
     combo = {name: {} for name, _ in PROFILES}
-    for knob in KNOBS:
-        ref_label, _ = a.reference(knob)
+    for knob in [k for k in KNOBS if k not in TIME_KNOBS] + ["time"]:
+        ref_label = a.reference("rate" if knob == "time" else knob)[0]
         cells = []
         for name, tol in PROFILES:
-            p = a.pick(knob, tol)
+            p = a.pick_time(tol) if knob == "time" else a.pick(knob, tol)
             if p is None:
                 cells.append("— (no data)")
                 continue
             r, e, ratio, ok = p
-            combo[name][knob] = (r, e, ratio, ok)
-            txt = f"{label(knob, r['value'])}: {e:.1f} %, {ratio:.2f}× time"
+            combo[name][knob] = p
+            txt = (time_label(r["setting"]) if knob == "time" else label(knob, r["value"])) + f": {e:.1f} %, {ratio:.2f}× time"
             cells.append(txt if ok else f"none within {tol:g} %; closest: {txt}")
-        lines.append(f"| {KNOB_TITLES[knob]} | {ref_label} | " + " | ".join(cells) + " |")
+        title = ("Time integration (rate, α, mass scaling: every measured setting of the three)" if knob == "time"
+                 else KNOB_TITLES[knob])
+        lines.append(f"| {title} | {ref_label} | " + " | ".join(cells) + " |")
     per_knob = "\n".join(lines)
-    ck = list(KNOBS)
-    rows = ["| profile | " + " | ".join(KNOB_SHORT[k] for k in ck) + " | ≈ time × baseline |",
-            "|---|" + "---|" * (len(ck) + 1)]
-    notes = set()
+    cols = ["model", "points", "grain", "rate", "damping", "mass_scaling", "flexible_band"]
+    rows = ["| profile | " + " | ".join(KNOB_SHORT[k] for k in cols) + " | ≈ time × baseline | largest change vs reference |",
+            "|---|" + "---|" * (len(cols) + 2)]
+    flagged = False
     for name, tol in PROFILES:
         picks = combo[name]
-        vals, ratio = [], 1.0
-        for k in ck:
-            if k not in picks:
+        vals, ratio, worst = [], 1.0, 0.0
+        for k in cols:
+            key = "time" if k in TIME_KNOBS else k
+            if key not in picks:
                 vals.append("—")
                 continue
-            r, e, rt, ok = picks[k]
-            if not ok and k in FREE_KNOBS:        # no value reaches tol at the baseline rate: keep the default
-                v = next(x for x in a.knobs[k] if x["baseline"])
-                vals.append(label(k, v["value"]) + " ¹")
-                notes.add(1)
-                continue
-            vals.append(label(k, r["value"]) + ("" if ok else " (!)"))
-            if not ok:
-                notes.add(2)
-            ratio *= rt if rt else 1.0
-        rows.append(f"| **{name}** | " + " | ".join(vals) + f" | {ratio:.2f} |")
-    rows.append("")
-    rows.append("≈ time: the product of the picks' time ratios (one knob at a time; check a combined setting once).")
-    if 1 in notes:
-        rows.append("¹ no value of this knob is within the tolerance of the quasi-static answer at the baseline rate (the "
-                    "rate sets the accuracy there) and it was not measured at slower rates: the Table-1 default stays.")
-    if 2 in notes:
+            r, e, rt, ok = picks[key]
+            if key == "time":
+                v = r["setting"][k]
+                vals.append((fraction(v) if k == "rate" else (("on" if v else "off") if k == "mass_scaling" else f"{v:g}"))
+                            + ("" if ok else " (!)"))
+            else:
+                vals.append(label(k, r["value"]) + ("" if ok else " (!)"))
+            flagged |= not ok
+            if k not in TIME_KNOBS[1:]:
+                ratio *= rt if rt else 1.0
+                worst = max(worst, e)
+        rows.append(f"| **{name}** | " + " | ".join(vals) + f" | {ratio:.2f} | {worst:.1f} % |")
+    rows += ["", "≈ time: the product of the time ratios of the picks (the model/points/grain/band picks and the "
+             "time-integration setting, each measured with the others at the baseline); largest change: the largest "
+             "of their changes against their references — one knob at a time, so check a combined setting once."]
+    if flagged:
         rows.append("(!) no measured value within the tolerance: the closest one.")
     return per_knob, "\n".join(rows), combo
 
@@ -464,15 +496,66 @@ def findings(a):
                          f"{qlabel} {big[1][0]:+.1f} %{' (resolved)' if big[1][1] else ' (within the seed scatter)'}")
         if parts:
             out.append(f"* **{KNOB_TITLES[knob]}** vs the baseline — " + "; ".join(parts) + ".")
+    out += rate_findings(a)
     return "\n".join(out)
 
 
-def batch_wall(runs):
-    """Wall time of the batch: first start (file time - run wall time) to last finish [s]."""
-    if not runs:
-        return None
-    start = min(d["_mtime"] - d["wall_time_s"] for d in runs)
-    return max(d["_mtime"] for d in runs) - start
+QLABEL = {q[0]: q[2].split(" [")[0] for q in QUANTITIES}
+
+
+def rate_findings(a):
+    """Sentences on the rate convergence: change between consecutive measured rates, and how far the
+    baseline is from the slowest rate (the bias carried by every knob measured at the baseline rate)."""
+    rows = [r for r in a.knobs["rate"] if r["stats"]["uniaxial"]["n"] and r["stats"]["brazilian"]["n"]]
+    rows.sort(key=lambda r: -r["value"][0])
+    out = []
+    if len(rows) >= 2:
+        steps = []
+        for r0, r1 in zip(rows, rows[1:]):
+            ch = ", ".join(f"{QLABEL[k]} {change(r1['stats'][k], r0['stats'][k])[0]:+.1f} %" for k in ("peak_stress",
+                                                                                                 "tensile_strength_indirect"))
+            steps.append(f"{fraction(r0['value'][0])} → {fraction(r1['value'][0])}: {ch}")
+        out.append("* **Rate convergence** (between consecutive measured rates): " + "; ".join(steps) + ".")
+        slow = rows[-1]
+        if not any(r["baseline"] for r in [slow]):
+            ch = ", ".join(f"{QLABEL[k]} {change(a.base[k], slow['stats'][k])[0]:+.1f} %" for k, *_ in QUANTITIES)
+            out.append(f"* **The baseline's rate bias**: the baseline ({fraction(a.bp['rate'])}) against the slowest rate "
+                       f"({fraction(slow['value'][0])}): {ch}.  Every other knob is measured at the baseline rate, so its "
+                       "change of a rate-sensitive quantity includes its effect on this bias.")
+    return out
+
+
+def in_short(a):
+    """A short paragraph of the main trade-offs, with the measured figures."""
+    base_cost = cost(a.base)
+    if not base_cost:
+        return ""
+    parts = []
+    rates = [r for r in a.knobs["rate"] if cost(r["stats"]) is not None]
+    if len(rates) >= 2:
+        fast, slow = max(rates, key=lambda r: r["value"][0]), min(rates, key=lambda r: r["value"][0])
+        ch = {k: change(fast["stats"][k], slow["stats"][k])[0] for k in ("peak_stress", "tensile_strength_indirect")}
+        parts.append(f"the loading rate dominates both the cost and the error: {fraction(fast['value'][0])} costs "
+                     f"{cost(fast['stats']) / cost(slow['stats']):.2f}× the time of {fraction(slow['value'][0])} and "
+                     f"changes σ_c by {ch['peak_stress']:+.0f} % and σ_t,ind by {ch['tensile_strength_indirect']:+.0f} %")
+    p = a.pick_time(PROFILES[0][1])
+    if p is not None and p[3]:
+        parts.append(f"the cheapest time-integration setting within {PROFILES[0][1]:g} % of the slowest rate is "
+                     f"{time_label(p[0]['setting'])} ({p[1]:.1f} %, {p[2]:.2f}× the baseline's time)")
+    for knob in ("model", "grain", "flexible_band", "points"):
+        rows = [r for r in a.knobs[knob] if not r["baseline"] and cost(r["stats"]) is not None]
+        if not rows:
+            continue
+        r = min(rows, key=lambda r: cost(r["stats"]))
+        ch = [(k, change(r["stats"][k], a.base[k])[0]) for k, *_ in QUANTITIES]
+        ch = [(k, c) for k, c in ch if c is not None]
+        if not ch:
+            continue
+        k, c = max(ch, key=lambda kc: abs(kc[1]))
+        what = {"model": "model", "grain": "grain size", "flexible_band": "mixed scene", "points": "point count"}[knob]
+        parts.append(f"the cheapest {what}, {label(knob, r['value'])}, costs "
+                     f"{cost(r['stats']) / base_cost:.2f}× the baseline's time but changes {QLABEL[k]} by {c:+.0f} %")
+    return ("**In short** (this batch): " + "; ".join(parts) + ".") if parts else ""
 
 
 def missing(a, table):
@@ -505,10 +588,12 @@ different specimens of the same statistics), each with the uniaxial test (E, ν,
 test (σ_t,ind).  Values are **mean ± sample standard deviation** (ddof = 1) over the seeds; the bracket
 is the change of the mean vs the baseline's mean, in %, with † when it exceeds twice the standard
 error of the difference (√(s²/n + s₀²/n₀)), i.e. when three seeds resolve it.  Run time: mean over
-the seeds of `wall_time_s − specimen_time_s` of the JSON (scene building, loading, CSV output; without
-generating or loading the assembly, which is cached), the jobs running two at a time (`-j 2`, one
-thread each) on a 2-core machine that others may share — read ratios, not seconds.  "time × baseline":
-summed uniaxial + Brazilian run time over the baseline's.  U: uniaxial, B: Brazilian."""
+the seeds of the **CPU seconds** of the run without its specimen (`cpu_time_s − specimen_cpu_s` of
+the JSON: scene building, loading, CSV output; generating or loading the assembly, which is cached,
+excluded) — CPU rather than wall time because the jobs run two at a time (`-j 2`, one thread each)
+on a 2-core machine that others share; ʷ marks a mean that includes wall seconds
+(`wall_time_s − specimen_time_s`, from a JSON without CPU time).  "time × baseline": summed
+uniaxial + Brazilian run time over the baseline's.  U: uniaxial, B: Brazilian."""
 
 STATIC_BAND = """\
 ## The mixed scene: `flexible_band`
@@ -531,23 +616,34 @@ prints the count.  Use: flexible grains where the failure happens, cheap rigid o
 STATIC_EXPLAIN = """\
 How to read the recommendations (and their limits):
 
-* Each knob's pick is made on its own (one-knob-at-a-time data); "≈ time × baseline" of a profile is
-  the product of the picks' time ratios and the largest single-knob change a lower bound of the
-  combined error — combine with care and check a combined setting once against the publication one.
+* The picks come from one-knob-at-a-time data: "≈ time × baseline" of a profile multiplies the picks'
+  time ratios, and its largest change is a lower bound of the combined error — check a combined
+  setting once against the publication one.
 * The reference of the accuracy: for the *model* and the *mixed scene*, the full flexible model; for
   the Lobatto points, 5 points; for the grain size, the calibrated 2–4 mm (another grain size is
   another material: Table 1 was calibrated at 2–4 mm, so a coarser grain is a screening shortcut, a
-  finer one needs a recalibration, not just more cells); for the rate, damping and mass scaling (the
-  time integration), the baseline at the slowest rate of the table, the best available estimate of
-  the quasi-static answer.  Damping and mass scaling do not change the step count (the rate is per
-  step and the stop rule is in strain), so they buy no speed here: their pick is the value closest to
-  the quasi-static answer.
+  finer one needs a recalibration, not just more cells); for the time integration (rate, damping,
+  mass scaling), the baseline at the slowest rate of the table, the best available estimate of the
+  quasi-static answer.  The time-integration knobs are picked *jointly*: each of their runs is a full
+  setting (e.g. α = 0.3 at the baseline rate) with its own distance from that reference, so the pick
+  is a measured setting, not a combination.  Damping and mass scaling cost the same per step; they
+  change the step count only through the strain at which the stop rule fires.
 * Mass scaling off (real masses) at the same displacement per step is a *faster* loading in wave
   terms, not the same test with other masses: with real masses O.dt is set by the smallest
   triangles (1.25e-8 s measured on a 20 × 40 mm specimen, 0.9 × the stability limit), and a P wave
   (c = √(E/ρ) ≈ 3.1 km/s) needs about 2 000 steps over 80 mm, against ~200 with the scaled masses
   (docs/protocols.md: ~400 over 160 mm).  So real masses need roughly 10× the steps for the same
   distance from quasi-static: they are the costly option, whatever the row above says about time per run.
+* The mixed scene has one material, so its rigid–rigid contacts carry the flexible K_n without the
+  grain compliance that K_n was calibrated with: expect its E well above the flexible one (table
+  above); the strengths, decided in the flexible band, move less.  A usable mixed scene needs the
+  rigid K_n on rigid–rigid contacts (a per-contact-kind material), not available yet.
+* The rate results carry over to the full-size specimen at the same rate per step (the distance from
+  quasi-static depends on the rate per step, not on the size: see the set-up).  The "slowest rate"
+  reference is the slowest *measured*, itself not necessarily converged for the flexible model
+  (docs/protocols.md: on the full specimen σ_c still drifts by 2–3 % per halving at 1/64–1/128).
+* `pcm-flexible` is the flexible model with one Lobatto point per edge: its rows equal those of
+  points = 1 (same numbers; the run times differ by the timing noise).
 * The rigid models are not approximations of the flexible one with the same answer: with their own
   Table-1 set they are calibrated to the same E, so their change in E is small and their strengths
   differ by what the model is; a screening with a rigid model ranks parameter sets, it does not
@@ -555,9 +651,9 @@ How to read the recommendations (and their limits):
 * **Calibration** runs must use the same settings as the runs they calibrate for: the settings shift
   E, ν and the strengths (tables above), so a set calibrated at a screening setting is calibrated for
   that setting.  The calibration column is the cheapest setting within 5 % of the reference.
-* The quasi-static check of `docs/protocols.md` on the full-size specimen: the flexible σ_c still
-  drifts by 2–3 % per halving of the rate at the default 1/64; a half-size specimen at a given rate is
-  as quasi-static as the full one at half that rate (the wave transit is half as long)."""
+* Seeds: three specimens resolve changes of a few per cent in E, ν and σ_c, but σ_t,ind of the small
+  disc (160 cells) scatters by ~10 % between seeds: its changes below ~15 % are mostly unresolved
+  (no †)."""
 
 
 def document(a, folder, table=None):
@@ -565,7 +661,7 @@ def document(a, folder, table=None):
     bp = a.bp
     per_knob, combined, _ = recommendations(a)
     miss = missing(a, table)
-    wall = batch_wall(a.runs)
+    cpu = sum(run_time(d) for d in a.runs)
     reduced_cmd = ("build/bin/yade-batch -j 2 scripts/tables/tradeoffs-reduced.txt && "
                    "python3 scripts/tradeoffs.py runs/tradeoffs-reduced docs/tradeoffs.md --table scripts/tables/tradeoffs-reduced.txt")
     full_cmd = ("build/bin/yade-batch -j 2 scripts/tables/tradeoffs.txt && "
@@ -575,11 +671,12 @@ def document(a, folder, table=None):
         "<!-- The speed/accuracy trade-offs of the lab tests, generated by scripts/tradeoffs.py: do not edit by hand. -->",
         "# Speed against accuracy: what each knob costs and changes",
         "",
-        "Regenerate this page (from the repository root; about 20–40 min on 2 cores):",
+        "Regenerate this page (from the repository root; the batch took 19 min on this 2-core machine, "
+        "partly alongside other jobs):",
         "",
         "```sh", reduced_cmd, "```", "",
-        "The full-size variant (80 × 160 mm, D 80 mm disc, the default rate 1/64; many hours: a flexible uniaxial "
-        "run at the default rate alone takes ~6.5 min, the slowest rate 1/128 twice that):",
+        "The full-size variant (80 × 160 mm, D 80 mm disc, the default rate 1/64; an estimated 4 hours on 2 cores: "
+        "a flexible uniaxial run at the default rate alone takes ~6.5 min, at the slowest rate 1/128 ~25 min):",
         "",
         "```sh", full_cmd, "```", "",
         "`python3 scripts/tradeoffs.py FOLDER OUTPUT.md [--table TABLE]` only reads the JSON files "
@@ -590,7 +687,7 @@ def document(a, folder, table=None):
         "",
         f"This page: **{folder}** ({'the ' + a.setup + ' table' if a.setup else 'an unrecognised baseline'}), "
         f"{len(a.runs)} finished runs"
-        + (f", batch wall time {wall / 60:.1f} min (first start to last finish, from the JSON files)" if wall else "") + ".",
+        + (f", {cpu / 60:.1f} CPU minutes in all (runs without their specimens)" if cpu else "") + ".",
         "",
         f"Baseline (the Table-1 default): model {bp['model']}, law {bp['law']}, {bp['points']} Lobatto points, "
         f"D {bp['dmin'] * 1e3:g}–{bp['dmax'] * 1e3:g} mm, damping α = {bp['damping']:g}, mass scaling "
@@ -612,11 +709,14 @@ def document(a, folder, table=None):
         keys = KNOBS[knob][0]
         fb, rb = (label(knob, tuple(SETUPS[n]["base"][k] for k in keys)) for n in ("full", "reduced"))
         out.append(f"| {KNOB_TITLES[knob]} | {vals} | {fb} | {rb} |")
-    out += ["", "The reduced table runs at 4× the default rate: on a specimen of half the height that is about as "
-            "far from quasi-static as the full specimen at 2× the default rate (the table's slowest rate, 1/256, "
-            "is the reference of the time-integration knobs).  Each table has one line per (knob value, seed, test); "
+    out += ["", "The reduced table runs at 4× the default rate on a quarter of the cells.  How far a run is from "
+            "quasi-static depends on the rate per step, hardly on the specimen size (the strain added per wave transit "
+            "is the rate per step times the steps per metre of a transit, a constant): 1/16 → 1/64 lowers the flexible "
+            "σ_c by 6.8 % on the full specimen (docs/protocols.md, 142.8 → 133.0 MPa) and by about as much on the "
+            "reduced one (below).  The slowest rate of a table is the reference of the time-integration knobs.  Each table has one line per (knob value, seed, test); "
             "the baseline runs once per seed and serves every knob.  No PNG/VTK output (`plots=False vtk=False`).",
             "", STATIC_INTRO.format(seeds=", ".join(map(str, SEEDS))), ""]
+    out += [STATIC_BAND, ""]
     out += ["## Baseline", "", "| test | seeds | cells | steps | run time [s] |", "|---|---|---|---|---|"]
     for test in TESTS:
         t = a.base[test]
@@ -634,8 +734,8 @@ def document(a, folder, table=None):
             "largest change of E, ν, σ_c, σ_t,ind against the knob's reference is within the profile's tolerance "
             "(quick screening 15 %, calibration 5 %, publication 2 %, the quasi-static criterion of "
             "`docs/protocols.md`); \"none within\" (and (!) below) when no measured value is.  Figures: that "
-            "largest change and the time ratio to the baseline.", "", per_knob, "", combined, "", STATIC_EXPLAIN, ""]
-    out += [STATIC_BAND, ""]
+            "largest change and the time ratio to the baseline.", "", in_short(a), "", per_knob, "", combined, "",
+            STATIC_EXPLAIN, ""]
     if a.other:
         out += ["## Unclassified runs", "", "Runs whose parameters are not one knob away from the baseline (ignored):", ""]
         out += [f"* {d['_folder']}/{d['test']}.json" for d in a.other] + [""]

@@ -97,6 +97,12 @@ def test_recommendations_from_the_numbers(batch):
     assert a.pick("rate", 30.0)[0]["value"] == (T.SOURCE_RATE / 16,)
     r, e, ratio, ok = a.pick("rate", 2.0)
     assert r["value"] == (T.SOURCE_RATE / 256,) and e == 0 and ok and ratio == pytest.approx(192 / 14)
+    # time integration, jointly: baseline (28.6 %, 14 s), damping 0.9 (92.9 %, 14 s), rate 1/256 (0 %, 192 s)
+    r, e, ratio, ok = a.pick_time(30.0)
+    assert r["setting"] == {"rate": T.SOURCE_RATE / 16, "damping": 0.7, "mass_scaling": True} and ok
+    r, e, ratio, ok = a.pick_time(2.0)
+    assert r["setting"]["rate"] == T.SOURCE_RATE / 256 and e == 0 and ok and ratio == pytest.approx(192 / 14)
+    assert "rate 1/256, α = 0.7, mass scaling on" in T.recommendations(a)[0]
     text = T.document(a, "runs/x")
     assert "25.00 ± 1.00" in text and "165.0 ± 15.0 (+50.0 %†)" in text
     assert "**missing**" in text and "**incomplete**" in text        # damping 0.3; rate 1/256 with one seed
@@ -175,3 +181,11 @@ def test_mixed_scene_from_the_command_line(tmp_path, test):
     assert d["material"]["kn"] == pytest.approx(211.56e11)                     # the flexible Table-1 set for all
     assert f"mixed scene: {expected} flexible cells" in r.stdout
     assert d["loading_time_s"] > 0 and 0 <= d["specimen_time_s"] < d["wall_time_s"]
+    assert 0 <= d["specimen_cpu_s"] < d["cpu_time_s"]
+
+
+def test_run_time_prefers_cpu_seconds():
+    d = dict(wall_time_s=30.0, specimen_time_s=5.0)
+    assert T.run_time(d) == 25.0 and T.wall_only([d])
+    d.update(cpu_time_s=12.0, specimen_cpu_s=2.0)
+    assert T.run_time(d) == 10.0 and not T.wall_only([d])

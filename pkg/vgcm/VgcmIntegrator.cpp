@@ -223,18 +223,16 @@ void VgcmIntegrator::action()
 	// cracks do not change the masses. After O.load the count restarts: the saved masses are kept.
 	const auto cells   = cellsOf(scene);
 	const long created = contactsCreated();
-	// 1. a non-finite state (e.g. set from Python) is named before the contacts spread it
-	checkStates(cells, "at the start of iteration");
 	if (massDt != scene->dt || nCells != long(cells.size())) refreshMasses(false);
 	else if (createdSeen >= 0 && created != createdSeen) refreshMasses(adaptDt);
 	createdSeen      = created;
 	const long ended = contactsEnded();
 	if (contactCache.size() != scene->bodies->size()) contactCache.assign(scene->bodies->size(), CellContacts());
-	checkContacts();
 	scene->forces.sync();
 	const Real        dt = scene->dt, alpha = damping;
 	std::vector<Real> ek(cells.size(), 0), ep(cells.size(), 0), ee(cells.size(), 0), wd(cells.size(), 0), fu(cells.size(), 0);
-	std::vector<int>  badNode(cells.size(), -2); // -2: finite; -1: the rigid body; >= 0: that node
+	std::vector<int>  badNode(cells.size(), -2); // after the step: -2 finite; -1 the rigid body; >= 0 that node
+	std::vector<int>  badStart(cells.size(), -2); // the same before the step (e.g. a state set from Python)
 #ifdef YADE_OPENMP
 #pragma omp parallel for schedule(static)
 #endif
@@ -242,6 +240,7 @@ void VgcmIntegrator::action()
 		const CellRef& cr = cells[ic];
 		VgcmCell&      c  = *cr.cell;
 		State&         st = *cr.body->state;
+		badStart[ic]      = nonFiniteNode(cr);
 		if (!c.flexible) { // rigid cell: x, y, theta from O.forces
 			const Vector3r F = scene->forces.getForce(cr.body->id), T = scene->forces.getTorque(cr.body->id);
 			if (cr.body->isDynamic()) {
@@ -319,36 +318,34 @@ void VgcmIntegrator::action()
 	Real       springs = 0;
 	const Real contact = takeContactForceSum(springs);
 	unbalanced         = contact > 0 ? free / contact : 0;
+	// a non-finite state is named where it was before the step, before the contacts and nodes it spread to
 	for (size_t ic = 0; ic < cells.size(); ic++)
-		if (badNode[ic] != -2) {
-			std::ostringstream o;
-			o << "VgcmIntegrator: body " << cells[ic].body->id;
-			if (badNode[ic] >= 0) o << " (node " << badNode[ic] << ")";
-			o << " has a non-finite position or velocity at iteration " << scene->iter << ": the run is unstable (O.dt = " << dt
-			  << ", critical step " << criticalDt << ", massScaling " << massScaling << ")";
-			throw std::runtime_error(o.str());
-		}
+		if (badStart[ic] != -2) throwNonFinite(cells[ic], badStart[ic], "at the start of iteration");
+	checkContacts();
+	for (size_t ic = 0; ic < cells.size(); ic++)
+		if (badNode[ic] != -2) throwNonFinite(cells[ic], badNode[ic], "at iteration");
 	checkEnergy(cells, ep, springs);
 }
 
-void VgcmIntegrator::checkStates(const std::vector<CellRef>& cells, const char* when)
+int VgcmIntegrator::nonFiniteNode(const CellRef& cr)
 {
-	for (const auto& cr : cells) {
-		const State& st  = *cr.body->state;
-		int          bad = -2;
-		if (cr.cell->flexible) {
-			for (size_t i = 0; i < cr.cell->nodes.size() && bad == -2; i++)
-				if (!std::isfinite(cr.cell->nodes[i][0] + cr.cell->nodes[i][1] + cr.cell->nodeVel[i][0] + cr.cell->nodeVel[i][1])) bad = int(i);
-		} else if (!std::isfinite(st.pos[0] + st.pos[1] + st.vel[0] + st.vel[1] + st.angVel[2]))
-			bad = -1;
-		if (bad == -2) continue;
-		std::ostringstream o;
-		o << "VgcmIntegrator: body " << cr.body->id;
-		if (bad >= 0) o << " (node " << bad << ")";
-		o << " has a non-finite position or velocity " << when << " " << scene->iter << " (O.dt = " << scene->dt << ", critical step "
-		  << criticalDt << ", massScaling " << massScaling << ")";
-		throw std::runtime_error(o.str());
-	}
+	const State& st = *cr.body->state;
+	if (!cr.cell->flexible) return std::isfinite(st.pos[0] + st.pos[1] + st.vel[0] + st.vel[1] + st.angVel[2]) ? -2 : -1;
+	const auto& x = cr.cell->nodes;
+	const auto& v = cr.cell->nodeVel;
+	for (size_t i = 0; i < x.size(); i++)
+		if (!std::isfinite(x[i][0] + x[i][1] + v[i][0] + v[i][1])) return int(i);
+	return -2;
+}
+
+void VgcmIntegrator::throwNonFinite(const CellRef& cr, int node, const char* when)
+{
+	std::ostringstream o;
+	o << "VgcmIntegrator: body " << cr.body->id;
+	if (node >= 0) o << " (node " << node << ")";
+	o << " has a non-finite position or velocity " << when << " " << scene->iter << ": the run is unstable (O.dt = " << scene->dt
+	  << ", critical step " << criticalDt << ", massScaling " << massScaling << ")";
+	throw std::runtime_error(o.str());
 }
 
 void VgcmIntegrator::checkContacts()

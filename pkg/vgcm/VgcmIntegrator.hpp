@@ -22,8 +22,10 @@ public:
 	void refreshMasses();
 	//! the same; lowerDt: without mass scaling, lower O.dt instead of stopping when the critical step fell (new contacts)
 	void refreshMasses(bool lowerDt);
-	//! stop naming the body (and node) if a position or velocity is not finite
-	void checkStates(const std::vector<CellRef>& cells, const char* when);
+	//! the first node of a cell with a non-finite position or velocity; -1: the rigid cell's state; -2: none
+	static int nonFiniteNode(const CellRef& cr);
+	//! stop naming the body (and node) whose position or velocity is not finite
+	void throwNonFinite(const CellRef& cr, int node, const char* when);
 	//! contacts created so far by the scene's Ip2_VgcmMat_VgcmMat_VgcmPhys functors
 	long contactsCreated() const;
 	//! sum of the contact point force magnitudes of this step (the laws'; resets them)

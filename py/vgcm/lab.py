@@ -62,16 +62,16 @@ def _one(test, asm, mat, p, confinement=0.0):
 
 def run(test, p):
     """Run `test` with parameters p (cli.parameters); writes OUT/<test>.* and returns the JSON dict."""
-    t0 = time.time()
+    t0, c0 = time.time(), time.process_time()
     if test not in cli.EXTRA:
         raise ValueError(f"test must be one of {sorted(cli.EXTRA)}, got {test!r}")
     cli.check(p)                                    # bad input fails before any work
     mat, matkw = cli.make_material(p)
     out = p["OUT"]
     os.makedirs(out, exist_ok=True)
-    t_spec = time.time()
+    t_spec, c_spec = time.time(), time.process_time()
     asm = cli.specimen(p, disc=(test == "brazilian"))
-    t_spec = time.time() - t_spec
+    t_spec, c_spec = time.time() - t_spec, time.process_time() - c_spec
     title = f"{test}: {p['model']}, {p['law']}, seed {p['seed']}, {len(asm.cells)} cells"
     if test != "envelope":
         res, h = _one(test, asm, mat, p, confinement=p.get("confinement", 0.0) if test == "biaxial" else 0.0)
@@ -106,9 +106,11 @@ def run(test, p):
         if p["plots"]:
             report.plot_envelope(os.path.join(out, "envelope.png"), s3s, s1s, mc, hb, sc, title)
     # wall_time_s: the whole run; specimen_time_s: generating (or loading from the cache) the assembly,
-    # loading_time_s: the protocol's engine loop (without scene building and output files)
+    # loading_time_s: the protocol's engine loop (without scene building and output files);
+    # cpu_time_s, specimen_cpu_s: the same in CPU seconds of this process (all its threads; less
+    # sensitive than wall time to other jobs sharing the cores)
     data.update(test=test, cells=len(asm.cells), material=matkw, params=p, specimen_time_s=t_spec,
-                wall_time_s=time.time() - t0)
+                specimen_cpu_s=c_spec, cpu_time_s=time.process_time() - c0, wall_time_s=time.time() - t0)
     report.write_json(os.path.join(out, test + ".json"), data)
     return data
 
