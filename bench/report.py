@@ -35,7 +35,11 @@ def _load(res):
     steps, jc, ref = ({k: v[1] for k, v in t.items()} for t in (steps, jc, ref))
     check = open(os.path.join(res, "ref-check.txt")).read().strip() if os.path.exists(os.path.join(res, "ref-check.txt")) else ""
     growth = json.load(open(os.path.join(res, "growth.json"))) if os.path.exists(os.path.join(res, "growth.json")) else None
-    return steps, jc, ref, check, growth, rounds
+    compare = {}
+    for f in glob.glob(os.path.join(res, "compare-j*.json")):
+        d = json.load(open(f))
+        compare[d["threads"]] = d
+    return steps, jc, ref, check, growth, rounds, compare
 
 
 def _ms(d):
@@ -56,7 +60,7 @@ def _machine():
 
 
 def tables(res):
-    steps, jc, ref, check, growth, rounds = _load(res)
+    steps, jc, ref, check, growth, rounds, compare = _load(res)
     out = [f"Measured with `bench/run.sh` ({_machine()}). Medians over timed blocks of steps "
            f"(min–max in brackets), the fastest of {rounds} round-robin rounds per configuration (the host is shared and its "
            "speed drifts by tens of % over minutes); ns per cell-step = step time / cells, per node-step = step time / nodes (flexible cells).", ""]
@@ -89,16 +93,34 @@ def tables(res):
             ratio = f"{y['ms_per_step_median'] / ref[t][0]:.2f}" if y else "–"
             out.append(f"| {t} | {ref[t][0]:.3f} ({ref[t][1]:.3f}–{ref[t][2]:.3f}) | {ratio} |")
         out += ["", "Agreement (bench/ref/check.py): " + " ".join(l.replace("check: ", "") for l in check.splitlines()[-1:]), ""]
-    # targets of the performance issue
+    if compare:
+        out += ["### Ratios in one process (bench/compare.py: JCFpm and the VGCM scenes stepped in alternating blocks)", "",
+                "| threads | JCFpm ms/step | rigid ms/step | flexible ms/step | rigid / JCFpm | flexible / JCFpm | flexible / rigid |",
+                "|---|---|---|---|---|---|---|"]
+        r3 = lambda v: f"{v[0]:.2f} ({v[1]:.2f}–{v[2]:.2f})"
+        for t in sorted(compare):
+            d = compare[t]
+            ms = d["ms_per_step"]
+            out.append(f"| {t} | {ms['jcfpm'][0]:.3f} | {ms['rigid'][0]:.3f} | {ms['flexible'][0]:.3f} | "
+                       f"{r3(d['ratio_to_jcfpm']['rigid'])} | {r3(d['ratio_to_jcfpm']['flexible'])} | {r3(d['flexible_over_rigid'])} |")
+        out += ["", f"Medians over {compare[min(compare)]['rounds']} rounds of {compare[min(compare)]['steps']} steps per scene "
+                    "(min–max of the per-round ratios in brackets).", ""]
+    # targets of the performance issue (the one-process ratios where measured: they survive the host's drift)
     rows = []
+    c1 = compare.get(1)
     def st(m, t=1):
         d = steps.get((m, "rect", t))
         return d["ms_per_step_median"] if d else None
-    if jc.get(1) and st("flexible"):
+    if c1:
+        fj, rj, fr = c1["ratio_to_jcfpm"]["flexible"][0], c1["ratio_to_jcfpm"]["rigid"][0], c1["flexible_over_rigid"][0]
+        rows += [("flexible step ≤ 2 × JCFpm's (1 thread, one process)", f"{fj:.2f} ×", fj <= 2),
+                 ("rigid VGCM step ≤ 1 × JCFpm's (1 thread, one process)", f"{rj:.2f} ×", rj <= 1),
+                 ("flexible / rigid ≤ 2.5 (same assembly, one process)", f"{fr:.2f}", fr <= 2.5)]
+    elif jc.get(1) and st("flexible"):
         j = jc[1]["ms_per_step_median"]
         rows.append(("flexible step ≤ 2 × JCFpm's", f"{st('flexible') / j:.2f} ×", st("flexible") / j <= 2))
         rows.append(("rigid VGCM step ≤ 1 × JCFpm's", f"{st('rigid') / j:.2f} ×", st("rigid") / j <= 1))
-    if st("flexible") and st("rigid"):
+    if not c1 and st("flexible") and st("rigid"):
         rows.append(("flexible / rigid ≤ 2.5 (same assembly)", f"{st('flexible') / st('rigid'):.2f}", st("flexible") / st("rigid") <= 2.5))
     for m in ("flexible", "rigid"):
         if st(m) and st(m, 2):

@@ -2,8 +2,11 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # vgcm — all benchmarks, then docs/performance.md from their results.
 #   bench/run.sh            step costs (4 models x rect/disc x 1/2 threads), JCFpm peer,
-#                           reference kernel (timing + bit-for-bit check), growth series
-#   bench/run.sh --no-growth   the same without the growth series (minutes instead of an hour)
+#                           reference kernel (timing + bit-for-bit check), one-process ratios to
+#                           JCFpm (bench/compare.py), growth series (bench/growth.py, rate 1/16
+#                           of the source's, 200-3200 cells)
+#   bench/run.sh --no-growth   the same without the growth series (it takes ~8 min; its last
+#                              results stay in bench/results/growth.json)
 # Results: bench/results/ (not committed); run it on an otherwise idle machine.
 # VGCM_BENCH_ROUNDS (default 3): rounds of the whole matrix.
 set -euo pipefail
@@ -11,7 +14,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 yade=${VGCM_BUILD_DIR:-$root/build}/bin/yade
 res=bench/results
-rm -rf "$res" && mkdir -p "$res"
+mkdir -p "$res" && rm -f "$res"/steps-* "$res"/jcfpm-* "$res"/ref-* "$res"/compare-*
 growth=1
 [[ "${1:-}" == "--no-growth" ]] && growth=0
 rounds=${VGCM_BENCH_ROUNDS:-3}
@@ -33,7 +36,11 @@ for r in $(seq 1 $rounds); do
   done
 done
 "$yade" -n -x bench/ref/check.py 2>&1 | grep '^check' | tee $res/ref-check.txt
+# the ratios to the peer, from one process (alternating blocks): they survive the host's drift
+for t in 1 2; do
+  "$yade" -j $t -n -x bench/compare.py out=$res/compare-j$t.json 2>&1 | grep '^compare'
+done
 if (( growth )); then
-  "$yade" -j 1 -n -x bench/growth.py out=$res/growth.json 2>&1 | grep '^growth'
+  "$yade" -j 1 -n -x bench/growth.py cells=200,400,800,1600,3200 rate=3.90625e-8 out=$res/growth.json 2>&1 | grep '^growth'
 fi
 /usr/bin/python3 bench/report.py "$res" docs/performance.md

@@ -1,0 +1,82 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""Step-cost ratios that hold on a drifting host: the VGCM scenes and YADE's JCFpm peer in one
+process, stepped in alternating blocks.
+
+    yade [-j T] -n -x bench/compare.py [steps=200] [rounds=15] [models=rigid,flexible] [out=FILE.json]
+
+Scene 0 is bench/jcfpm.py's (1630 bonded spheres, 2D); then one scene per VGCM model on the
+default rectangle, loaded as in bench/steps.py.  Each round runs `steps` steps of every scene
+(O.step() in a loop, timed with time.perf_counter); the ratios model/JCFpm and flexible/rigid
+are taken within each round, and their medians (with min-max) reported: a slow spell of the
+host hits both sides of a ratio alike."""
+import json
+import os
+import statistics
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))   # yade -x: the bench folder
+from common import parse_args  # noqa: E402
+import jcfpm  # noqa: E402
+
+
+def vgcm_scene(model):
+    from yade import O
+    import vgcm
+    from vgcm import cli
+    p = cli.parameters("uniaxial", [f"model={model}", "plots=False", "vtk=False", "progress=0"])
+    asm = cli.specimen(p)
+    mat, _ = cli.make_material(p)
+    cli.scene(asm, mat, p)
+    faces = vgcm.boundary.Faces(asm, mat.thickness)
+    for axis in ("x", "y"):
+        faces.prescribe(0, axis, 0.0)
+    faces.prescribe(2, "y", -p["rate"])
+
+
+def block(steps):
+    from yade import O
+    t = time.perf_counter()
+    for _ in range(steps):
+        O.step()
+    return 1e3 * (time.perf_counter() - t) / steps
+
+
+def main():
+    from yade import O
+    a = parse_args(sys.argv[1:], dict(steps=200, rounds=15, models="rigid,flexible", out=""), "bench/compare.py")
+    models = a["models"].split(",")
+    jcfpm.build(*jcfpm.packing())                 # scene 0 (O.reset inside: first)
+    scenes = {"jcfpm": 0}
+    for m in models:
+        scenes[m] = O.addScene()
+        O.switchToScene(scenes[m])
+        vgcm_scene(m)
+    for name, i in scenes.items():                 # warm-up
+        O.switchToScene(i)
+        block(300)
+    ms = {name: [] for name in scenes}
+    for _ in range(a["rounds"]):
+        for name, i in scenes.items():
+            O.switchToScene(i)
+            ms[name].append(block(a["steps"]))
+    med = lambda v: (statistics.median(v), min(v), max(v))
+    res = dict(threads=O.numThreads, steps=a["steps"], rounds=a["rounds"],
+               ms_per_step={k: med(v) for k, v in ms.items()},
+               ratio_to_jcfpm={m: med([x / j for x, j in zip(ms[m], ms["jcfpm"])]) for m in models})
+    if "flexible" in ms and "rigid" in ms:
+        res["flexible_over_rigid"] = med([f / r for f, r in zip(ms["flexible"], ms["rigid"])])
+    for k, (m, lo, hi) in res["ms_per_step"].items():
+        print(f"compare: threads {O.numThreads} {k}: {m:.3f} ms/step ({lo:.3f} .. {hi:.3f})")
+    for k, (m, lo, hi) in res["ratio_to_jcfpm"].items():
+        print(f"compare: threads {O.numThreads} {k}/jcfpm: {m:.2f} ({lo:.2f} .. {hi:.2f})")
+    if "flexible_over_rigid" in res:
+        print("compare: threads {} flexible/rigid: {:.2f} ({:.2f} .. {:.2f})".format(O.numThreads, *res["flexible_over_rigid"]))
+    if a["out"]:
+        with open(a["out"], "w") as f:
+            json.dump(res, f, indent=1)
+
+
+if __name__ == "__main__":
+    main()
+    os._exit(0)
