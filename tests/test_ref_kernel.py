@@ -1,0 +1,48 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""The flat-array reference kernel of the benchmarks (bench/ref/kernel.cpp) does the same
+flexible-step math as the YADE engines: same node positions, bit for bit, after a loaded,
+cracking stretch of steps (so its timing compares like with like)."""
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+import pytest
+
+import vgcm
+from vgcm.boundary import Faces, BOTTOM, TOP, LEFT, RIGHT
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "bench", "ref"))
+from export_flat import export, node_positions  # noqa: E402
+
+
+@pytest.mark.skipif(shutil.which("g++") is None, reason="needs g++ to build the reference kernel")
+def test_reference_kernel_is_bit_identical_to_yade():
+    from yade import O
+    tmp = tempfile.mkdtemp()
+    exe = os.path.join(tmp, "kernel")
+    subprocess.run(["g++", "-O3", "-march=native", "-fopenmp", os.path.join(ROOT, "bench", "ref", "kernel.cpp"), "-o", exe],
+                   check=True)
+    asm = vgcm.generate(width=0.02, height=0.04, seed=3)
+    mat = vgcm.material()
+    vgcm.build(asm, mat, model="flexible")
+    f = Faces(asm, mat.thickness)
+    f.prescribe(BOTTOM, "y", 0.0)
+    f.prescribe(TOP, "y", -1e-6)                  # fast: points break during the compared steps
+    f.set_pressure({LEFT: 1e6, RIGHT: 1e6})
+    O.run(1500, True)
+    path = os.path.join(tmp, "scene.bin")
+    export(path)
+    x0 = node_positions()
+    subprocess.run([exe, path, "300", "1"], check=True, capture_output=True, env=dict(os.environ, OMP_NUM_THREADS="1"))
+    law = O.engines[2].lawDispatcher.functors[0]
+    cracks0 = sum(law.crackCounts())
+    O.run(300, True)
+    assert sum(law.crackCounts()) > cracks0        # the compared steps include breaking points
+    x = node_positions()
+    xk = np.fromfile(path + ".out", dtype=np.float64).reshape(-1, 2)
+    assert np.abs(x - x0).max() > 1e-5             # and real motion
+    np.testing.assert_array_equal(xk, x)
