@@ -207,8 +207,8 @@ const std::vector<VgcmIntegrator::ContactSide>& VgcmIntegrator::contactsOf(const
 		const auto& g   = *static_cast<const VgcmGeom*>(I->geom.get());
 		const auto& p   = *static_cast<const VgcmPhys*>(I->phys.get());
 		const bool  isA = I->getId1() == b.id;
-		cc.sides.push_back({ I->geom, I->phys, (isA ? g.shapeA : g.shapeB).data(), p.pointForce.data(), int(p.pointForce.size()),
-		                     isA ? g.triA : g.triB, isA });
+		cc.sides.push_back({ I->geom, I->phys, (isA ? g.shapeA : g.shapeB).data(), p.pointForce.data(), g.points.data(),
+		                     int(p.pointForce.size()), isA ? g.triA : g.triB, isA });
 	}
 	cc.created = created;
 	cc.ended   = ended;
@@ -233,6 +233,8 @@ void VgcmIntegrator::action()
 	std::vector<Real> ek(cells.size(), 0), ep(cells.size(), 0), ee(cells.size(), 0), wd(cells.size(), 0), fu(cells.size(), 0);
 	std::vector<int>  badNode(cells.size(), -2); // after the step: -2 finite; -1 the rigid body; >= 0 that node
 	std::vector<int>  badStart(cells.size(), -2); // the same before the step (e.g. a state set from Python)
+	std::vector<Vector2r> contactForce(cells.size(), Vector2r::Zero()); // rigid cells: resultant of the contact points
+	std::vector<Real>     contactTorque(cells.size(), 0);
 #ifdef YADE_OPENMP
 #pragma omp parallel for schedule(static)
 #endif
@@ -241,8 +243,21 @@ void VgcmIntegrator::action()
 		VgcmCell&      c  = *cr.cell;
 		State&         st = *cr.body->state;
 		badStart[ic]      = nonFiniteNode(cr);
-		if (!c.flexible) { // rigid cell: x, y, theta from O.forces
-			const Vector3r F = scene->forces.getForce(cr.body->id), T = scene->forces.getTorque(cr.body->id);
+		if (!c.flexible) { // rigid cell: x, y, theta from the contact points (formulation §5) and O.forces (external)
+			Vector2r fc = Vector2r::Zero();
+			Real     tc = 0;
+			for (const auto& cs : contactsOf(*cr.body, created, ended))
+				for (int j = 0; j < cs.np; j++) {
+					const Vector2r F  = cs.isA ? Vector2r(-cs.F[j]) : cs.F[j];
+					const Vector2r r0 = cs.x[j] - Vector2r(st.pos[0], st.pos[1]);
+					fc += F;
+					tc += r0[0] * F[1] - r0[1] * F[0];
+				}
+			contactForce[ic]     = fc;
+			contactTorque[ic]    = tc;
+			const Vector3r Fe    = scene->forces.getForce(cr.body->id), Te = scene->forces.getTorque(cr.body->id);
+			const Vector3r F     = Fe + Vector3r(fc[0], fc[1], 0);
+			const Vector3r T     = Te + Vector3r(0, 0, tc);
 			if (cr.body->isDynamic()) {
 				Vector2r fFree = Vector2r::Zero();
 				for (int a = 0; a < 2; a++) {
@@ -307,6 +322,14 @@ void VgcmIntegrator::action()
 		c.elasticEnergy = ee[ic];
 		c.kineticEnergy = ek[ic];
 	}
+	// the rigid cells' contact resultants into O.forces (serial: YADE's parallel ForceContainer shares a cache line
+	// between threads on every add), so that O.forces shows the whole force after the step
+	for (size_t ic = 0; ic < cells.size(); ic++)
+		if (!cells[ic].cell->flexible && (contactForce[ic] != Vector2r::Zero() || contactTorque[ic] != 0)) {
+			scene->forces.addForce(cells[ic].body->id, Vector3r(contactForce[ic][0], contactForce[ic][1], 0));
+			scene->forces.addTorque(cells[ic].body->id, Vector3r(0, 0, contactTorque[ic]));
+		}
+	scene->forces.sync(); // moves them out of the per-thread buffers, which ForceResetter leaves to sync() to clear
 	kinetic = elastic = 0;
 	Real free = 0;
 	for (size_t ic = 0; ic < cells.size(); ic++) { // serial sums: same numbers for any thread count

@@ -36,8 +36,9 @@ public:
 	struct ContactSide {
 		shared_ptr<IGeom> geom; // held: the raw pointers below stay valid
 		shared_ptr<IPhys> phys;
-		const Vector3r*   N;   // shape-function values of the points in the side's triangle
+		const Vector3r*   N;   // shape-function values of the points in the side's triangle (flexible side)
 		const Vector2r*   F;   // point forces on body 2
+		const Vector2r*   x;   // point positions (rigid side: the moment arm)
 		int               np, tri;
 		bool              isA;
 	};
@@ -47,7 +48,7 @@ public:
 		size_t                   intrs   = 0;
 	};
 	std::vector<CellContacts> contactCache; // not serialized: per body id, rebuilt when contacts begin or end
-	//! the real contacts of a flexible cell (cached)
+	//! the real contacts of a cell (cached)
 	const std::vector<ContactSide>& contactsOf(const Body& b, long created, long ended);
 	long createdSeen = -1; // not serialized: contactsCreated() when the masses were last checked
 	//! stop with the contact's ids if the law met a non-finite force

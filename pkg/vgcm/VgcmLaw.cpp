@@ -25,8 +25,7 @@ bool Law2_VgcmGeom_VgcmPhys_Vgcm::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& i
 	const State &  sA = *bA->state, &sB = *bB->state;
 	const Vector2r n  = g.normal, t(-n[1], n[0]);
 	const Real     dt = scene->dt;
-	Vector2r       fA = Vector2r::Zero(), fB = Vector2r::Zero(); // rigid sides: resultant force and moment
-	Real           tA = 0, tB = 0, fsum = 0, esum = 0;
+	Real           fsum = 0, esum = 0;
 	for (size_t j = 0; j < g.points.size(); j++) {
 		const Vector2r& x  = g.points[j];
 		const Vector2r  vr = vgcm::sideVelocity(B, sB, g.triB, g.shapeB[j], x) - vgcm::sideVelocity(A, sA, g.triA, g.shapeA[j], x); // (F12)
@@ -72,29 +71,9 @@ bool Law2_VgcmGeom_VgcmPhys_Vgcm::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& i
 				nonFinite2 = I->getId2();
 			}
 		}
-		// rigid sides: force and moment (formulation §5), summed over the points; flexible sides are gathered by
-		// VgcmIntegrator (F23, F24)
-		if (!A.flexible) {
-			const Vector2r r0 = x - Vector2r(sA.pos[0], sA.pos[1]);
-			fA -= F;
-			tA -= r0[0] * F[1] - r0[1] * F[0];
-		}
-		if (!B.flexible) {
-			const Vector2r r0 = x - Vector2r(sB.pos[0], sB.pos[1]);
-			fB += F;
-			tB += r0[0] * F[1] - r0[1] * F[0];
-		}
 	}
 	forceSum += fsum;
 	springEnergy += esum;
-	if (!A.flexible) {
-		scene->forces.addForce(bA->id, Vector3r(fA[0], fA[1], 0));
-		scene->forces.addTorque(bA->id, Vector3r(0, 0, tA));
-	}
-	if (!B.flexible) {
-		scene->forces.addForce(bB->id, Vector3r(fB[0], fB[1], 0));
-		scene->forces.addTorque(bB->id, Vector3r(0, 0, tB));
-	}
 	return true;
 }
 

@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // vgcm — the contact law of VGCM2D (formulation §3-5), one law for rigid and
 // flexible kinematics: relative velocity at each local point (F12 or rigid
-// motion), incremental springs and strengths (VgcmPointLaw.hpp), force onto the
-// bodies (rigid: force and moment in O.forces) or onto the triangle nodes
-// (flexible: stored per point, gathered by VgcmIntegrator, F23-F24).
+// motion), incremental springs and strengths (VgcmPointLaw.hpp); the point
+// forces are stored per point and gathered by VgcmIntegrator, per cell and
+// race-free: onto the triangle nodes (flexible, F23-F24) or as the resultant
+// force and moment (rigid, §5, then also written to O.forces).
 #pragma once
 #include "VgcmContact.hpp"
 #include <core/Dispatching.hpp>
