@@ -11,3 +11,11 @@ def parse_args(argv, defaults, script):
             raise SystemExit(f"{script}: unknown parameter {k!r}; known: {sorted(out)}")
         out[k] = type(out[k])(v)
     return out
+
+
+def write_json(path, data):
+    """Write the results to `path` (nothing if the path is empty)."""
+    if path:
+        import json
+        with open(path, "w") as f:
+            json.dump(data, f, indent=1)

@@ -9,14 +9,13 @@ default rectangle, loaded as in bench/steps.py.  Each round runs `steps` steps o
 (O.step() in a loop, timed with time.perf_counter); the ratios model/JCFpm and flexible/rigid
 are taken within each round, and their medians (with min-max) reported: a slow spell of the
 host hits both sides of a ratio alike."""
-import json
 import os
 import statistics
 import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))   # yade -x: the bench folder
-from common import parse_args  # noqa: E402
+from common import parse_args, write_json  # noqa: E402
 import jcfpm  # noqa: E402
 
 
@@ -72,9 +71,7 @@ def main():
         print(f"compare: threads {O.numThreads} {k}/jcfpm: {m:.2f} ({lo:.2f} .. {hi:.2f})")
     if "flexible_over_rigid" in res:
         print("compare: threads {} flexible/rigid: {:.2f} ({:.2f} .. {:.2f})".format(O.numThreads, *res["flexible_over_rigid"]))
-    if a["out"]:
-        with open(a["out"], "w") as f:
-            json.dump(res, f, indent=1)
+    write_json(a["out"], res)
 
 
 if __name__ == "__main__":

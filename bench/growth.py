@@ -8,13 +8,12 @@ grain sizes kept) and the whole default uniaxial test runs (vgcm.lab, no plots/V
 loading rate R [m/step] (default: vgcm.protocols.RATE); recorded: cells, steps to the end of
 the test, wall time and the mean step cost.  The fitted exponent b of time ~ N^b is printed:
 b = (step cost ~ N) + (steps ~ height / rate ~ N^(1/2))."""
-import json
 import math
 import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))   # yade -x: the bench folder
-from common import parse_args  # noqa: E402
+from common import parse_args, write_json  # noqa: E402
 
 import numpy as np
 
@@ -44,9 +43,7 @@ def main():
                exponent_step=fit([r["ms_per_step"] for r in rows]), exponent_steps=fit([r["steps"] for r in rows]))
     print(f"growth: time ~ N^{res['exponent_time']:.2f} = (step cost ~ N^{res['exponent_step']:.2f}) x "
           f"(steps ~ N^{res['exponent_steps']:.2f})")
-    if a["out"]:
-        with open(a["out"], "w") as f:
-            json.dump(res, f, indent=1)
+    write_json(a["out"], res)
 
 
 if __name__ == "__main__":

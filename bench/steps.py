@@ -8,14 +8,13 @@ The specimen is the standard one (rect: 80 x 160 mm, 1630 cells; disc: D 80 mm,
 loading at the default rate (so the contacts carry load and the collider sees
 moving bodies); after 300 warm-up steps each block of `steps` steps is timed
 with time.perf_counter around O.run(steps, True)."""
-import json
 import os
 import statistics
 import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))   # yade -x: the bench folder
-from common import parse_args  # noqa: E402
+from common import parse_args, write_json  # noqa: E402
 
 
 def _args(argv):
@@ -61,7 +60,5 @@ if __name__ == "__main__":
     print(f"vgcm {r['model']} {r['specimen']}: threads {r['threads']} cells {r['cells']} nodes {r['nodes']} "
           f"contacts {r['contacts']}  median {r['ms_per_step_median']:.3f} ms/step "
           f"({r['ms_per_step_min']:.3f} .. {r['ms_per_step_max']:.3f})")
-    if a["out"]:
-        with open(a["out"], "w") as f:
-            json.dump(r, f, indent=1)
+    write_json(a["out"], r)
     os._exit(0)
