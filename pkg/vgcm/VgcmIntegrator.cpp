@@ -32,6 +32,23 @@ namespace {
 		return out;
 	}
 
+	// calls f(law) for every VGCM law functor of the scene's InteractionLoops
+	template <class F> void forEachLaw(Scene* scene, F&& f)
+	{
+		for (const auto& e : scene->engines)
+			if (auto* loop = dynamic_cast<InteractionLoop*>(e.get()))
+				for (const auto& g : loop->lawDispatcher->functors)
+					if (auto* law = dynamic_cast<Law2_VgcmGeom_VgcmPhys_Vgcm*>(g.get())) f(*law);
+	}
+	// calls f(ip2) for every VGCM Ip2 functor of the scene's InteractionLoops
+	template <class F> void forEachIp2(Scene* scene, F&& f)
+	{
+		for (const auto& e : scene->engines)
+			if (auto* loop = dynamic_cast<InteractionLoop*>(e.get()))
+				for (const auto& g : loop->physDispatcher->functors)
+					if (auto* ip2 = dynamic_cast<Ip2_VgcmMat_VgcmMat_VgcmPhys*>(g.get())) f(*ip2);
+	}
+
 	// calls f(geom, phys, isA) for every real VGCM contact of body b (isA: b is the contact's body 1)
 	template <class F> void forEachContact(const Body& b, F&& f)
 	{
@@ -59,7 +76,7 @@ namespace {
 namespace {
 	// factor on a rigid body's velocity keeping its momentum when the mass goes from m0 to m1 (blocked
 	// components keep their prescribed velocity: the factor is applied to the free ones only)
-	Vector3r keepMomentum(unsigned blocked, Real m0, Real m1, bool)
+	Vector3r keepMomentum(unsigned blocked, Real m0, Real m1)
 	{
 		const Real f = m0 / m1;
 		return Vector3r((blocked & State::DOF_X) ? 1 : f, (blocked & State::DOF_Y) ? 1 : f, 1);
@@ -95,7 +112,7 @@ void VgcmIntegrator::refreshMasses(bool lowerDt)
 				const Real f = 0.25 * (1 + damping) * (dt / massSafety) * (dt / massSafety);
 				if (massScaling) { // momentum kept: v m_old / m_new (a heavier mass must not add kinetic energy)
 					State& st = *cr.body->state;
-					if (st.mass > 0 && f * kt > 0) st.vel = st.vel.cwiseProduct(keepMomentum(st.blockedDOFs, st.mass, f * kt, true));
+					if (st.mass > 0 && f * kt > 0) st.vel = st.vel.cwiseProduct(keepMomentum(st.blockedDOFs, st.mass, f * kt));
 					if (st.inertia[2] > 0 && f * kr > 0 && !(st.blockedDOFs & State::DOF_RZ)) st.angVel[2] *= st.inertia[2] / (f * kr);
 					st.mass       = f * kt;
 					st.inertia[2] = f * kr;
@@ -159,10 +176,7 @@ void VgcmIntegrator::refreshMasses(bool lowerDt)
 long VgcmIntegrator::contactsCreated() const
 {
 	long n = 0;
-	for (const auto& e : scene->engines)
-		if (auto* loop = dynamic_cast<InteractionLoop*>(e.get()))
-			for (const auto& f : loop->physDispatcher->functors)
-				if (auto* ip2 = dynamic_cast<Ip2_VgcmMat_VgcmMat_VgcmPhys*>(f.get())) n += ip2->getCreated();
+	forEachIp2(scene, [&](const Ip2_VgcmMat_VgcmMat_VgcmPhys& ip2) { n += ip2.getCreated(); });
 	return n;
 }
 
@@ -170,25 +184,19 @@ Real VgcmIntegrator::takeContactForceSum(Real& springs)
 {
 	Real sum = 0;
 	springs  = 0;
-	for (const auto& e : scene->engines)
-		if (auto* loop = dynamic_cast<InteractionLoop*>(e.get()))
-			for (const auto& f : loop->lawDispatcher->functors)
-				if (auto* law = dynamic_cast<Law2_VgcmGeom_VgcmPhys_Vgcm*>(f.get())) {
-					sum += law->forceSum.get();
-					springs += law->springEnergy.get();
-					law->forceSum.reset();
-					law->springEnergy.reset();
-				}
+	forEachLaw(scene, [&](Law2_VgcmGeom_VgcmPhys_Vgcm& law) {
+		sum += law.forceSum.get();
+		springs += law.springEnergy.get();
+		law.forceSum.reset();
+		law.springEnergy.reset();
+	});
 	return sum;
 }
 
 long VgcmIntegrator::contactsEnded() const
 {
 	long n = 0;
-	for (const auto& e : scene->engines)
-		if (auto* loop = dynamic_cast<InteractionLoop*>(e.get()))
-			for (const auto& f : loop->lawDispatcher->functors)
-				if (auto* law = dynamic_cast<Law2_VgcmGeom_VgcmPhys_Vgcm*>(f.get())) n += law->ended.get();
+	forEachLaw(scene, [&](Law2_VgcmGeom_VgcmPhys_Vgcm& law) { n += law.ended.get(); });
 	return n;
 }
 
@@ -373,19 +381,14 @@ void VgcmIntegrator::throwNonFinite(const CellRef& cr, int node, const char* whe
 
 void VgcmIntegrator::checkContacts()
 {
-	for (const auto& e : scene->engines)
-		if (auto* loop = dynamic_cast<InteractionLoop*>(e.get()))
-			for (const auto& f : loop->lawDispatcher->functors)
-				if (auto* law = dynamic_cast<Law2_VgcmGeom_VgcmPhys_Vgcm*>(f.get())) {
-					Body::id_t i1, i2;
-					if (law->firstNonFinite(i1, i2)) {
-						std::ostringstream o;
-						o << "VgcmIntegrator: the contact (" << i1 << ", " << i2 << ") has a non-finite force at iteration " << scene->iter
-						  << ": the run is unstable (O.dt = " << scene->dt << ", critical step " << criticalDt << ", massScaling " << massScaling
-						  << ")";
-						throw std::runtime_error(o.str());
-					}
-				}
+	forEachLaw(scene, [&](Law2_VgcmGeom_VgcmPhys_Vgcm& law) {
+		Body::id_t i1, i2;
+		if (!law.firstNonFinite(i1, i2)) return;
+		std::ostringstream o;
+		o << "VgcmIntegrator: the contact (" << i1 << ", " << i2 << ") has a non-finite force at iteration " << scene->iter
+		  << ": the run is unstable (O.dt = " << scene->dt << ", critical step " << criticalDt << ", massScaling " << massScaling << ")";
+		throw std::runtime_error(o.str());
+	});
 }
 
 void VgcmIntegrator::checkEnergy(const std::vector<CellRef>& cells, const std::vector<Real>& ek, Real springs)
