@@ -68,3 +68,12 @@ def test_servo_follows_its_rule(block):
 def test_servo_must_be_non_negative():
     with pytest.raises(ValueError, match="servo must be >= 0"):
         protocols.Loading(servo=-1e-3)
+
+
+@pytest.mark.parametrize("attr, value, message", [("blowupFactor", 1.0, "blowupFactor must be > 1"),
+                                                  ("blowupWindow", -1, "blowupWindow must be >= 0")])
+def test_guard_parameters_are_checked(block, attr, value, message):
+    h = vgcm.build(block, vgcm.material())
+    setattr(h["integrator"], attr, value)
+    with pytest.raises(Exception, match=message):
+        h["integrator"].refreshMasses()
