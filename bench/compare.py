@@ -3,14 +3,22 @@
 process, stepped in alternating blocks.
 
     yade [-j T] -n -x bench/compare.py [steps=200] [rounds=15] [models=rigid,flexible] [out=FILE.json]
+                                       [kernel=EXE kernel_data=FILE]
 
 Scene 0 is bench/jcfpm.py's (1630 bonded spheres, 2D); then one scene per VGCM model on the
 default rectangle, loaded as in bench/steps.py.  Each round runs `steps` steps of every scene
 (O.step() in a loop, timed with time.perf_counter); the ratios model/JCFpm and flexible/rigid
 are taken within each round, and their medians (with min-max) reported: a slow spell of the
-host hits both sides of a ratio alike."""
+host hits both sides of a ratio alike.
+
+With `kernel` (the compiled bench/ref/kernel.cpp) and `kernel_data` (its input, written by
+bench/ref/export_flat.py from the default flexible scene), every round also runs the flat-array
+reference kernel for `steps` steps (a subprocess with as many OpenMP threads; this process waits
+meanwhile), and the ratio flexible/kernel is taken within each round as well."""
 import os
+import re
 import statistics
+import subprocess
 import sys
 import time
 
@@ -41,9 +49,19 @@ def block(steps):
     return 1e3 * (time.perf_counter() - t) / steps
 
 
+def kernel_block(exe, data, steps, threads):
+    """ms/step of the reference kernel over one timed block of `steps` (after as many warm-up steps)."""
+    out = subprocess.run([exe, data, str(steps), "1"], capture_output=True, text=True, check=True,
+                         env=dict(os.environ, OMP_NUM_THREADS=str(threads))).stdout
+    m = re.search(r"median ([0-9.]+) ms/step", out)
+    if not m:
+        raise RuntimeError(f"bench/compare.py: no timing in the kernel's output: {out!r}")
+    return float(m.group(1))
+
+
 def main():
     from yade import O
-    a = parse_args(sys.argv[1:], dict(steps=200, rounds=15, models="rigid,flexible", out=""), "bench/compare.py")
+    a = parse_args(sys.argv[1:], dict(steps=200, rounds=15, models="rigid,flexible", out="", kernel="", kernel_data=""), "bench/compare.py")
     models = a["models"].split(",")
     jcfpm.build(*jcfpm.packing())                 # scene 0 (O.reset inside: first)
     scenes = {"jcfpm": 0}
@@ -55,22 +73,30 @@ def main():
         O.switchToScene(i)
         block(300)
     ms = {name: [] for name in scenes}
+    if a["kernel"]:
+        ms["kernel"] = []
     for _ in range(a["rounds"]):
         for name, i in scenes.items():
             O.switchToScene(i)
             ms[name].append(block(a["steps"]))
+        if a["kernel"]:
+            ms["kernel"].append(kernel_block(a["kernel"], a["kernel_data"], a["steps"], O.numThreads))
     med = lambda v: (statistics.median(v), min(v), max(v))
     res = dict(threads=O.numThreads, steps=a["steps"], rounds=a["rounds"],
                ms_per_step={k: med(v) for k, v in ms.items()},
                ratio_to_jcfpm={m: med([x / j for x, j in zip(ms[m], ms["jcfpm"])]) for m in models})
     if "flexible" in ms and "rigid" in ms:
         res["flexible_over_rigid"] = med([f / r for f, r in zip(ms["flexible"], ms["rigid"])])
+    if "flexible" in ms and "kernel" in ms:
+        res["flexible_over_kernel"] = med([f / k for f, k in zip(ms["flexible"], ms["kernel"])])
     for k, (m, lo, hi) in res["ms_per_step"].items():
         print(f"compare: threads {O.numThreads} {k}: {m:.3f} ms/step ({lo:.3f} .. {hi:.3f})")
     for k, (m, lo, hi) in res["ratio_to_jcfpm"].items():
         print(f"compare: threads {O.numThreads} {k}/jcfpm: {m:.2f} ({lo:.2f} .. {hi:.2f})")
     if "flexible_over_rigid" in res:
         print("compare: threads {} flexible/rigid: {:.2f} ({:.2f} .. {:.2f})".format(O.numThreads, *res["flexible_over_rigid"]))
+    if "flexible_over_kernel" in res:
+        print("compare: threads {} flexible/kernel: {:.2f} ({:.2f} .. {:.2f})".format(O.numThreads, *res["flexible_over_kernel"]))
     write_json(a["out"], res)
 
 

@@ -94,15 +94,17 @@ def tables(res):
             out.append(f"| {t} | {ref[t][0]:.3f} ({ref[t][1]:.3f}–{ref[t][2]:.3f}) | {ratio} |")
         out += ["", "Agreement (bench/ref/check.py): " + " ".join(l.replace("check: ", "") for l in check.splitlines()[-1:]), ""]
     if compare:
-        out += ["### Ratios in one process (bench/compare.py: JCFpm and the VGCM scenes stepped in alternating blocks)", "",
-                "| threads | JCFpm ms/step | rigid ms/step | flexible ms/step | rigid / JCFpm | flexible / JCFpm | flexible / rigid |",
-                "|---|---|---|---|---|---|---|"]
+        out += ["### Ratios in one process (bench/compare.py: JCFpm, the VGCM scenes and the reference kernel stepped in alternating blocks)", "",
+                "| threads | JCFpm ms/step | rigid ms/step | flexible ms/step | kernel ms/step | rigid / JCFpm | flexible / JCFpm | flexible / rigid | flexible / kernel |",
+                "|---|---|---|---|---|---|---|---|---|"]
         r3 = lambda v: f"{v[0]:.2f} ({v[1]:.2f}–{v[2]:.2f})"
         for t in sorted(compare):
             d = compare[t]
             ms = d["ms_per_step"]
-            out.append(f"| {t} | {ms['jcfpm'][0]:.3f} | {ms['rigid'][0]:.3f} | {ms['flexible'][0]:.3f} | "
-                       f"{r3(d['ratio_to_jcfpm']['rigid'])} | {r3(d['ratio_to_jcfpm']['flexible'])} | {r3(d['flexible_over_rigid'])} |")
+            k = f"{ms['kernel'][0]:.3f}" if "kernel" in ms else "–"
+            fk = r3(d["flexible_over_kernel"]) if "flexible_over_kernel" in d else "–"
+            out.append(f"| {t} | {ms['jcfpm'][0]:.3f} | {ms['rigid'][0]:.3f} | {ms['flexible'][0]:.3f} | {k} | "
+                       f"{r3(d['ratio_to_jcfpm']['rigid'])} | {r3(d['ratio_to_jcfpm']['flexible'])} | {r3(d['flexible_over_rigid'])} | {fk} |")
         out += ["", f"Medians over {compare[min(compare)]['rounds']} rounds of {compare[min(compare)]['steps']} steps per scene "
                     "(min–max of the per-round ratios in brackets).", ""]
     # targets of the performance issue (the one-process ratios where measured: they survive the host's drift)
@@ -127,7 +129,10 @@ def tables(res):
             rows.append((f"2-thread speed-up ≥ 1.6 ({m})", f"{st(m) / st(m, 2):.2f}", st(m) / st(m, 2) >= 1.6))
     if jc.get(1) and jc.get(2):
         rows.append(("(JCFpm 2-thread speed-up, for reference)", f"{jc[1]['ms_per_step_median'] / jc[2]['ms_per_step_median']:.2f}", None))
-    if ref.get(1) and st("flexible"):
+    if c1 and "flexible_over_kernel" in c1:
+        fk = c1["flexible_over_kernel"][0]
+        rows.append(("YADE flexible step ≤ 2 × reference kernel (1 thread, one process)", f"{fk:.2f} ×", fk <= 2))
+    elif ref.get(1) and st("flexible"):
         rows.append(("YADE flexible step ≤ 2 × reference kernel", f"{st('flexible') / ref[1][0]:.2f} ×", st("flexible") / ref[1][0] <= 2))
     if rows:
         out += ["### Targets", "", "| target | measured | met |", "|---|---|---|"]

@@ -36,9 +36,9 @@ for r in $(seq 1 $rounds); do
   done
 done
 "$yade" -n -x bench/ref/check.py 2>&1 | grep '^check' | tee $res/ref-check.txt
-# the ratios to the peer, from one process (alternating blocks): they survive the host's drift
+# the ratios to the peer and to the reference kernel, from one process (alternating blocks): they survive the host's drift
 for t in 1 2; do
-  "$yade" -j $t -n -x bench/compare.py out=$res/compare-j$t.json 2>&1 | grep '^compare'
+  "$yade" -j $t -n -x bench/compare.py kernel=$exe kernel_data=/tmp/vgcm_ref_bench.bin out=$res/compare-j$t.json 2>&1 | grep '^compare'
 done
 if (( growth )); then
   "$yade" -j 1 -n -x bench/growth.py cells=200,400,800,1600,3200 rate=3.90625e-8 out=$res/growth.json 2>&1 | grep '^growth'

@@ -48,18 +48,25 @@ def faces_state(asm, faces, r, t):
     return s, (r.extra["height0"] - h) / r.extra["height0"], (r.extra["width0"] - w) / r.extra["width0"]
 
 
-def static_uniaxial(asm, mat, strain=3e-4, settle=10000, **build):
+def static_uniaxial(asm, mat, strain=3e-4, settle=10000, tail=0, **build):
     """The uniaxial protocol (default rate) up to `strain`, then both faces held for `settle` steps:
-    the secant modulus at rest, nu, the mean mesh stress and the residual kinetic energy."""
+    the secant modulus at rest, nu, the mean mesh stress and the residual kinetic energy (with
+    tail > 0 also kinetic_max: the largest kinetic energy over the last `tail` steps, sampled every
+    10 steps — a slow mode's energy at one step depends on its phase)."""
     h = vgcm.build(asm, mat, **build)
     r = protocols.compression(asm, h, mat, load=protocols.Loading(progress=0, max_strain=strain, ramp_steps=200,
                                                                   peak_drop=0.5, sample_every=10))
     f = Faces(asm, mat.thickness)
     f.prescribe(TOP, "y", 0.0)
     f.prescribe(BOTTOM, "y", 0.0)
-    omega().run(settle, True)
+    omega().run(settle - tail, True)
+    kmax = 0.0
+    for _ in range(tail // 10):
+        omega().run(10, True)
+        kmax = max(kmax, h["integrator"].kinetic)
     s, ea, el = faces_state(asm, f, r, mat.thickness)
     return dict(E=s / ea, nu=-el / ea, sigma=s, mean=macro.mean_triangle_stress(asm), kinetic=h["integrator"].kinetic,
+                kinetic_max=kmax,
                 work=0.5 * s * ea * asm.area() * mat.thickness, critical=h["integrator"].criticalDt, reuss=reuss(asm, mat),
                 efe=mat.feYoung)
 
@@ -211,8 +218,8 @@ def test_round_off_edges_of_cocircular_seeds_are_refused():
 def test_nano_edge_settles():
     asm = grid(grow=1 + 5e-8)
     assert asm.edges["length"].min() < 1e-10
-    v = static_uniaxial(asm, vgcm.material(**UNBREAKABLE), settle=30000)
-    assert v["kinetic"] < 1e-4 * v["work"] and 0.995 * v["reuss"] <= v["E"]
+    v = static_uniaxial(asm, vgcm.material(**UNBREAKABLE), settle=30000, tail=4000)
+    assert v["kinetic_max"] < 1e-4 * v["work"] and 0.995 * v["reuss"] <= v["E"]
 
 
 @pytest.mark.xfail(strict=True, reason="snap > width of a thin cell: the collapsed cell's neighbours still refer "
@@ -433,14 +440,16 @@ def jump_existing_contact(block, factor):
     f.prescribe(TOP, "y", -1e-9)
     O = omega()
     O.run(300, True)
-    i = O.interactions[2, 24]
+    mid = np.array((0.005, 0.01))                  # the contact nearest the centre of the 10 x 20 mm block
+    i = min((i for i in O.interactions if i.isReal), key=lambda i: np.hypot(*(np.array(i.geom.refPoint) - mid)))
     i.phys.kn = [k * factor for k in i.phys.kn]
     return O, h
 
 
 def test_unrefreshed_stiffness_jump_1e6_is_stopped(block):
     """x1e6 without mass refresh: the energy grows ~1e5 x per step and the run stops (non-finite
-    force) within 50 steps (measured 8; the error names the contact (0, 8), not (2, 24))."""
+    force) within 50 steps (measured 8 with the contact (2, 24); the error named the contact (0, 8), where the
+    force first became non-finite)."""
     O, h = jump_existing_contact(block, 1e6)
     with pytest.raises(RuntimeError, match="unstable"):
         O.run(50, True)

@@ -119,3 +119,21 @@ def test_script_parameters_are_checked_before_any_work():
         with pytest.raises(ValueError, match=key):
             cli.check(dict(base, **{key: bad}))
     cli.check(base)
+
+
+def test_rate_table_means_changes_and_seed_one():
+    """vgcm.report.rate_table: per rate the mean and sample std over seeds, the change of the mean from
+    the next faster rate, and seed 1's own change; the strength key follows the test."""
+    from vgcm import report
+    R = 6.25e-7
+    runs = []
+    for rate, vals in ((R / 64, (100e6, 110e6, 120e6)), (R / 128, (99e6, 108e6, 117e6))):
+        for seed, v in zip((1, 2, 3), vals):
+            runs.append(dict(test="uniaxial", peak_stress=v, steps=1000 * seed, params=dict(rate=rate, seed=seed)))
+    runs.append(dict(test="brazilian", tensile_strength_indirect=8e6, peak_stress=1.0, steps=10, params=dict(rate=R / 64, seed=1)))
+    rows = [r.split("|")[1:-1] for r in report.rate_table(runs).splitlines()[2:]]
+    rows = [[c.strip() for c in r] for r in rows]
+    assert rows[0][:4] == ["brazilian", "1/64", "1", "8.00"]          # sigma_t,ind, not peak_stress
+    assert rows[1][:6] == ["uniaxial", "1/64", "3", "110.00", "10.00", ""]
+    assert rows[2][:8] == ["uniaxial", "1/128", "3", "108.00", "9.00", "-1.8 %", "99.00", "-1.0 %"]
+    assert rows[2][8] == "2000"                                       # mean steps over the seeds

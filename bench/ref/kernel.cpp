@@ -102,19 +102,19 @@ inline double area3(double px, double py, double qx, double qy, double rx, doubl
 	return 0.5 * ((qx - px) * (ry - py) - (qy - py) * (rx - px));
 }
 
-// a contact triangle: corner coordinates and signed area (the same for all the points it holds)
+// a contact triangle: corner coordinates and the inverse of its signed area (the same for all the points it holds)
 struct Tri {
-	double ax, ay, bx, by, cx, cy, A;
+	double ax, ay, bx, by, cx, cy, invA;
 	Tri(const Scene& s, const int32_t* n)
-	        : ax(s.x[n[0]]), ay(s.y[n[0]]), bx(s.x[n[1]]), by(s.y[n[1]]), cx(s.x[n[2]]), cy(s.y[n[2]]), A(area3(ax, ay, bx, by, cx, cy))
+	        : ax(s.x[n[0]]), ay(s.y[n[0]]), bx(s.x[n[1]]), by(s.y[n[1]]), cx(s.x[n[2]]), cy(s.y[n[2]]), invA(1 / area3(ax, ay, bx, by, cx, cy))
 	{
 	}
 	// (F13) shape functions of (X, Y), with the [fix] N_k = Area(i,j,x)/Area(i,j,k)
 	void shape(double X, double Y, double* N) const
 	{
-		N[0] = area3(bx, by, cx, cy, X, Y) / A;
-		N[1] = area3(cx, cy, ax, ay, X, Y) / A;
-		N[2] = area3(ax, ay, bx, by, X, Y) / A;
+		N[0] = area3(bx, by, cx, cy, X, Y) * invA;
+		N[1] = area3(cx, cy, ax, ay, X, Y) * invA;
+		N[2] = area3(ax, ay, bx, by, X, Y) * invA;
 	}
 };
 

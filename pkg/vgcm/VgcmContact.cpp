@@ -109,18 +109,21 @@ bool Ig2_VgcmCell_VgcmCell_VgcmGeom::go(
 	g->normal   = n;
 	g->overlap  = un;
 	g->refPoint = xa + (A.radius - 0.5 * un - g->dv) * n; // (F9)
-	for (size_t j = 0; j < g->offsets.size(); j++) {
-		const Vector2r x = g->refPoint + g->offsets[j] * t; // (F10)
-		g->points[j]     = x;
-		int a, b, c;
-		if (A.flexible) {
-			A.triangleNodes(g->triA, a, b, c);
-			g->shapeA[j] = vgcm::shapeFunctions(A.nodes[a], A.nodes[b], A.nodes[c], x); // (F13)
-		}
-		if (B.flexible) {
-			B.triangleNodes(g->triB, a, b, c);
-			g->shapeB[j] = vgcm::shapeFunctions(B.nodes[a], B.nodes[b], B.nodes[c], x);
-		}
+	const size_t np = g->offsets.size();
+	for (size_t j = 0; j < np; j++)
+		g->points[j] = g->refPoint + g->offsets[j] * t; // (F10)
+	int a, b, c;
+	if (A.flexible) { // (F13) shape functions in the triangle holding the points
+		A.triangleNodes(g->triA, a, b, c);
+		const vgcm::TriangleShape tri(A.nodes[a], A.nodes[b], A.nodes[c]);
+		for (size_t j = 0; j < np; j++)
+			g->shapeA[j] = tri.at(g->points[j]);
+	}
+	if (B.flexible) {
+		B.triangleNodes(g->triB, a, b, c);
+		const vgcm::TriangleShape tri(B.nodes[a], B.nodes[b], B.nodes[c]);
+		for (size_t j = 0; j < np; j++)
+			g->shapeB[j] = tri.at(g->points[j]);
 	}
 	return true;
 }

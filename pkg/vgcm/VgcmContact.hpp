@@ -145,6 +145,20 @@ namespace vgcm {
 		const Real A = area(a, b, c);
 		return Vector3r(area(b, c, x) / A, area(c, a, x) / A, area(a, b, x) / A);
 	}
+	//! (F13) the same for several points of one triangle: its signed area inverted once
+	struct TriangleShape {
+		Vector2r a, b, c;
+		Real     invA;
+		TriangleShape(const Vector2r& a_, const Vector2r& b_, const Vector2r& c_)
+		        : a(a_)
+		        , b(b_)
+		        , c(c_)
+		        , invA(1 / area(a_, b_, c_))
+		{
+		}
+		static Real area(const Vector2r& p, const Vector2r& q, const Vector2r& r) { return 0.5 * ((q - p)[0] * (r - p)[1] - (q - p)[1] * (r - p)[0]); }
+		Vector3r    at(const Vector2r& x) const { return Vector3r(area(b, c, x) * invA, area(c, a, x) * invA, area(a, b, x) * invA); }
+	};
 	//! circle centre of a cell
 	inline Vector2r cellCenter(const VgcmCell& c, const State& st) { return c.flexible ? c.circleCenter() : Vector2r(st.pos[0], st.pos[1]); }
 	//! velocity of the material point x of a side: triangle shape functions (F12) or rigid motion

@@ -238,11 +238,18 @@ void VgcmIntegrator::action()
 	if (contactCache.size() != scene->bodies->size()) contactCache.assign(scene->bodies->size(), CellContacts());
 	scene->forces.sync();
 	const Real        dt = scene->dt, alpha = damping;
-	std::vector<Real> ek(cells.size(), 0), ep(cells.size(), 0), ee(cells.size(), 0), wd(cells.size(), 0), fu(cells.size(), 0);
-	std::vector<int>  badNode(cells.size(), -2); // after the step: -2 finite; -1 the rigid body; >= 0 that node
-	std::vector<int>  badStart(cells.size(), -2); // the same before the step (e.g. a state set from Python)
-	std::vector<Vector2r> contactForce(cells.size(), Vector2r::Zero()); // rigid cells: resultant of the contact points
-	std::vector<Real>     contactTorque(cells.size(), 0);
+	// per-cell results of the parallel loop (scratch kept between steps: no allocation per step)
+	const size_t nc = cells.size();
+	auto&        S  = scratch;
+	for (auto* v : { &S.ek, &S.ep, &S.ee, &S.wd, &S.fu, &S.torque })
+		v->assign(nc, 0);
+	S.badNode.assign(nc, -2);  // after the step: -2 finite; -1 the rigid body; >= 0 that node
+	S.badStart.assign(nc, -2); // the same before the step (e.g. a state set from Python), checked in the update loops
+	                           // below as each node is read (no extra pass)
+	S.force.assign(nc, Vector2r::Zero()); // rigid cells: resultant and moment of the contact points
+	auto &ek = S.ek, &ep = S.ep, &ee = S.ee, &wd = S.wd, &fu = S.fu, &contactTorque = S.torque;
+	auto &badNode = S.badNode, &badStart = S.badStart;
+	auto& contactForce = S.force;
 #ifdef YADE_OPENMP
 #pragma omp parallel for schedule(static)
 #endif
@@ -250,7 +257,6 @@ void VgcmIntegrator::action()
 		const CellRef& cr = cells[ic];
 		VgcmCell&      c  = *cr.cell;
 		State&         st = *cr.body->state;
-		badStart[ic]      = nonFiniteNode(cr);
 		if (!c.flexible) { // rigid cell: x, y, theta from the contact points (formulation §5) and O.forces (external)
 			Vector2r fc = Vector2r::Zero();
 			Real     tc = 0;
@@ -261,6 +267,7 @@ void VgcmIntegrator::action()
 					fc += F;
 					tc += r0[0] * F[1] - r0[1] * F[0];
 				}
+			if (!std::isfinite(st.pos[0] + st.pos[1] + st.vel[0] + st.vel[1] + st.angVel[2])) badStart[ic] = -1; // as it came in
 			contactForce[ic]     = fc;
 			contactTorque[ic]    = tc;
 			const Vector3r Fe    = scene->forces.getForce(cr.body->id), Te = scene->forces.getTorque(cr.body->id);
@@ -312,6 +319,7 @@ void VgcmIntegrator::action()
 			const int      blocked = anyBlocked ? c.nodeBlocked[i] : 0;
 			Vector2r&      v       = c.nodeVel[i];
 			const Vector2r vOld    = v;
+			if (!std::isfinite(c.nodes[i][0] + c.nodes[i][1] + v[0] + v[1]) && badStart[ic] == -2) badStart[ic] = i; // as it came in
 			Vector2r       fFree   = Vector2r::Zero();
 			for (int a = 0; a < 2; a++)
 				if (!(blocked & (1 << a))) {
@@ -332,20 +340,24 @@ void VgcmIntegrator::action()
 	}
 	// the rigid cells' contact resultants into O.forces (serial: YADE's parallel ForceContainer shares a cache line
 	// between threads on every add), so that O.forces shows the whole force after the step
+	// (flexible cells leave both zero; their VgcmCell is not read here: at this point it is out of the cache, and that
+	// one load per cell was ~14 % of the flexible step in a profile)
 	for (size_t ic = 0; ic < cells.size(); ic++)
-		if (!cells[ic].cell->flexible && (contactForce[ic] != Vector2r::Zero() || contactTorque[ic] != 0)) {
+		if (contactForce[ic] != Vector2r::Zero() || contactTorque[ic] != 0) {
 			scene->forces.addForce(cells[ic].body->id, Vector3r(contactForce[ic][0], contactForce[ic][1], 0));
 			scene->forces.addTorque(cells[ic].body->id, Vector3r(0, 0, contactTorque[ic]));
 		}
 	scene->forces.sync(); // moves them out of the per-thread buffers, which ForceResetter leaves to sync() to clear
-	kinetic = elastic = 0;
-	Real free = 0;
-	for (size_t ic = 0; ic < cells.size(); ic++) { // serial sums: same numbers for any thread count
-		kinetic += ek[ic];
-		elastic += ee[ic];
-		dampingWork += wd[ic];
+	Real kin = 0, el = 0, damp = 0, free = 0; // locals: the compiler keeps them in registers
+	for (size_t ic = 0; ic < nc; ic++) { // serial sums: same numbers for any thread count
+		kin += ek[ic];
+		el += ee[ic];
+		damp += wd[ic];
 		free += fu[ic];
 	}
+	kinetic = kin;
+	elastic = el;
+	dampingWork += damp;
 	Real       springs = 0;
 	const Real contact = takeContactForceSum(springs);
 	unbalanced         = contact > 0 ? free / contact : 0;
@@ -356,17 +368,6 @@ void VgcmIntegrator::action()
 	for (size_t ic = 0; ic < cells.size(); ic++)
 		if (badNode[ic] != -2) throwNonFinite(cells[ic], badNode[ic], "at iteration");
 	checkEnergy(cells, ep, springs);
-}
-
-int VgcmIntegrator::nonFiniteNode(const CellRef& cr)
-{
-	const State& st = *cr.body->state;
-	if (!cr.cell->flexible) return std::isfinite(st.pos[0] + st.pos[1] + st.vel[0] + st.vel[1] + st.angVel[2]) ? -2 : -1;
-	const auto& x = cr.cell->nodes;
-	const auto& v = cr.cell->nodeVel;
-	for (size_t i = 0; i < x.size(); i++)
-		if (!std::isfinite(x[i][0] + x[i][1] + v[i][0] + v[i][1])) return int(i);
-	return -2;
 }
 
 void VgcmIntegrator::throwNonFinite(const CellRef& cr, int node, const char* when)

@@ -22,8 +22,6 @@ public:
 	void refreshMasses();
 	//! the same; lowerDt: without mass scaling, lower O.dt instead of stopping when the critical step fell (new contacts)
 	void refreshMasses(bool lowerDt);
-	//! the first node of a cell with a non-finite position or velocity; -1: the rigid cell's state; -2: none
-	static int nonFiniteNode(const CellRef& cr);
 	//! stop naming the body (and node) whose position or velocity is not finite
 	void throwNonFinite(const CellRef& cr, int node, const char* when);
 	//! contacts created so far by the scene's Ip2_VgcmMat_VgcmMat_VgcmPhys functors
@@ -56,6 +54,11 @@ public:
 	//! stop if the mechanical energy blew up (blowupFactor over blowupWindow steps)
 	void checkEnergy(const std::vector<CellRef>& cells, const std::vector<Real>& ek, Real springs);
 	std::vector<Real> energyHistory; // not serialized: the last blowupWindow mechanical energies
+	struct Scratch {                 // not serialized: per-cell results of one step, kept to avoid allocations
+		std::vector<Real>     ek, ep, ee, wd, fu, torque;
+		std::vector<int>      badNode, badStart;
+		std::vector<Vector2r> force;
+	} scratch;
 
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(VgcmIntegrator, GlobalEngine,

@@ -26,6 +26,7 @@ bool Law2_VgcmGeom_VgcmPhys_Vgcm::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& i
 	const Vector2r n  = g.normal, t(-n[1], n[0]);
 	const Real     dt = scene->dt;
 	Real           fsum = 0, esum = 0;
+	const Real     invEta = p.eta > 0 ? 1 / p.eta : Real(0); // k_s = eta k_n; eta = 0: no shear spring, no energy
 	for (size_t j = 0; j < g.points.size(); j++) {
 		const Vector2r& x  = g.points[j];
 		const Vector2r  vr = vgcm::sideVelocity(B, sB, g.triB, g.shapeB[j], x) - vgcm::sideVelocity(A, sA, g.triA, g.shapeA[j], x); // (F12)
@@ -62,7 +63,7 @@ bool Law2_VgcmGeom_VgcmPhys_Vgcm::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& i
 		const Vector2r F = s.fn * n + s.fs * t; // (F22) force on B
 		p.pointForce[j]  = F;
 		fsum += F.norm();
-		esum += 0.5 * s.fn * s.fn / p.kn[j] + (p.eta > 0 ? 0.5 * s.fs * s.fs / (p.eta * p.kn[j]) : Real(0));
+		esum += 0.5 * (s.fn * s.fn + s.fs * s.fs * invEta) / p.kn[j]; // F_N^2/2k_n + F_S^2/2k_s, one division
 		if (!std::isfinite(F[0] + F[1])) {
 #pragma omp critical(vgcmNonFinite)
 			if (!nonFinite || std::make_pair(I->getId1(), I->getId2()) < std::make_pair(nonFinite1, nonFinite2)) {

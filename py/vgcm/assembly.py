@@ -88,6 +88,11 @@ class Assembly:
         return to_vtk(self, path)
 
 
+#: bumped whenever `generate` makes a different assembly from the same parameters (the on-disk cache
+#: of vgcm.cli keys on it): 2 = cells numbered along a Morton curve (vgcm.packing.spatial_order)
+GENERATOR_VERSION = 2
+
+
 def generate(shape="rectangle", width=0.08, height=0.16, dmin=0.002, dmax=0.004, porosity=0.10, seed=1,
              diameter=0.08, **options):
     """Generate a specimen (formulation §2): pack, relax in YADE, tessellate, mesh.

@@ -50,8 +50,11 @@ class Faces:
 
     # geometry -----------------------------------------------------------------
     def positions(self, side):
-        """(n, 2) current positions of the vertices of a face."""
-        return np.array([vertex_xy(self._body(c), k) for c, k in self.vertices[side]])
+        """(n, 2) current positions of the vertices of a face (in the order of `vertices[side]`)."""
+        out = []
+        for c, ks in _grouped(self.vertices[side]):   # one read of a cell's nodes for all its face vertices
+            out.extend(vertices_xy(self._body(c), ks))
+        return np.array(out)
 
     def mean(self, side, axis):
         """Mean coordinate (axis 'x' or 'y') of the vertices of a face [m]."""
@@ -112,8 +115,8 @@ class Faces:
 
     def _edge_points(self, side):
         for c, k1, k2 in self.edges[side]:
-            b = self._body(c)
-            yield vertex_xy(b, k1), vertex_xy(b, k2)
+            p1, p2 = vertices_xy(self._body(c), (k1, k2))
+            yield p1, p2
 
     # pressure -----------------------------------------------------------------
     def set_pressure(self, pressures):
@@ -161,14 +164,23 @@ class Faces:
 def vertex_xy(body, k):
     """Current position (2,) of vertex k of a cell body: its node (flexible), or the body-frame
     vertex moved with the body (rigid)."""
+    return vertices_xy(body, [k])[0]
+
+
+def vertices_xy(body, ks):
+    """Current positions [(2,), ...] of the vertices ks of a cell body (see vertex_xy)."""
     sh = body.shape
     if sh.flexible:
-        p = sh.nodes[k]
-        return np.array((p[0], p[1]))
+        nodes = sh.nodes                  # one conversion of the node list
+        return [np.array((nodes[k][0], nodes[k][1])) for k in ks]
     from yade import Vector3
-    v = sh.vertices[k]
-    p = body.state.pos + body.state.ori * Vector3(v[0], v[1], 0)
-    return np.array((p[0], p[1]))
+    vs, st = sh.vertices, body.state
+    pos, ori = st.pos, st.ori
+    out = []
+    for k in ks:
+        p = pos + ori * Vector3(vs[k][0], vs[k][1], 0)
+        out.append(np.array((p[0], p[1])))
+    return out
 
 
 def _grouped(pairs):

@@ -21,6 +21,7 @@ import os
 import sys
 import time
 
+from .assembly import GENERATOR_VERSION
 from .material import TABLE1, FE_DEFAULTS
 from .protocols import Loading, RATE
 
@@ -173,7 +174,7 @@ def specimen(p, disc=False):
     cache = os.path.expanduser(p.get("assembly_cache") or "")
     if not cache:
         return generate(**g)
-    key = hashlib.sha256(json.dumps(g, sort_keys=True).encode()).hexdigest()[:16]
+    key = hashlib.sha256(json.dumps(dict(g, generator=GENERATOR_VERSION), sort_keys=True).encode()).hexdigest()[:16]
     path = os.path.join(cache, f"{g['shape']}-{key}.npz")
     if os.path.exists(path):
         return Assembly.load(path)

@@ -7,7 +7,10 @@
 3. the radii are restored in stages and a cohesionless, frictionless DEM
    relaxation in YADE (spheres in the z = 0 plane, z and rotations blocked,
    fixed facets along the outline, local damping) runs until YADE's unbalanced
-   force is below `GenerationParams.unbalanced`.
+   force is below `GenerationParams.unbalanced`;
+4. the circles are numbered along a Morton (Z-order) curve of their centres
+   (`spatial_order`), so that neighbouring cells get nearby body ids: their
+   data then lie close together in memory (measured: see docs/performance.md).
 """
 from dataclasses import dataclass
 import math
@@ -151,9 +154,28 @@ def relax(p, centers, radii, stages=8, stage_steps=200, check_every=200):
     return Packing(out, np.asarray(radii, float), steps, float(unb))
 
 
+def spatial_order(centers, bits=16):
+    """(4) permutation numbering points (N, 2) along a Morton (Z-order) curve: the coordinates are
+    scaled to integers in [0, 2^bits) over the bounding box and their bits interleaved; ties keep
+    their order."""
+    c = np.asarray(centers, float)
+    if len(c) == 0:
+        return np.zeros(0, int)
+    lo, span = c.min(axis=0), np.ptp(c, axis=0)
+    q = np.floor((c - lo) / np.where(span > 0, span, 1) * (2 ** bits - 1)).astype(np.uint64)
+    key = np.zeros(len(c), np.uint64)
+    for b in range(bits):
+        for axis in (0, 1):
+            key |= ((q[:, axis] >> np.uint64(b)) & np.uint64(1)) << np.uint64(2 * b + axis)
+    return np.argsort(key, kind="stable")
+
+
 def pack(p):
-    """Steps 1-3 for parameters p (deterministic for a given p.seed)."""
+    """Steps 1-4 for parameters p (deterministic for a given p.seed)."""
     rng = np.random.default_rng(p.seed)
     radii = sample_radii(p, rng)
     centers = insert_half_radius(p, radii, rng)
-    return relax(p, centers, radii)
+    pk = relax(p, centers, radii)
+    order = spatial_order(pk.centers)
+    pk.centers, pk.radii = pk.centers[order], pk.radii[order]
+    return pk

@@ -101,7 +101,7 @@ def current_nodes(asm):
     """(Nn, 2) current positions of the assembly's nodes (rigid cells: their vertices moved
     with the body, and the body centre for the inner node)."""
     from yade.wrapper import Omega
-    from .boundary import vertex_xy
+    from .boundary import vertices_xy
     O = Omega()
     out = asm.nodes.copy()
     for c in range(len(asm.cells)):
@@ -110,7 +110,7 @@ def current_nodes(asm):
         if b.shape.flexible:
             out[f:f + k + 1] = [(p[0], p[1]) for p in b.shape.nodes]
         else:
-            out[f:f + k] = [vertex_xy(b, i) for i in range(k)]
+            out[f:f + k] = vertices_xy(b, range(k))
             out[f + k] = (b.state.pos[0], b.state.pos[1])
     return out
 
@@ -276,3 +276,42 @@ def summary_table(jsons):
                 cells.append(f"{v / scale:.4g}")
         rows.append("| " + " | ".join(cells) + " |")
     return "\n".join(rows) + "\n"
+
+
+#: the strength a rate-convergence table follows, per test
+STRENGTH_KEY = {"uniaxial": "peak_stress", "biaxial": "peak_stress", "tension": "tensile_strength_direct",
+                "brazilian": "tensile_strength_indirect"}
+
+
+def rate_table(jsons, key=None, source_rate=6.25e-7):
+    """Markdown table of a rate-convergence batch: per test and loading rate, the mean and sample
+    standard deviation over the seeds of the strength (`key`, default STRENGTH_KEY of the test), the
+    change of the mean from the next faster rate (where both have >= 2 seeds) and, for seed 1 alone,
+    the same change (one assembly, no seed scatter).
+    jsons: result dicts (OUT/<test>.json) with params 'rate' and 'seed'."""
+    import statistics
+    groups, steps_of = {}, {}
+    for d in jsons:
+        k = key or STRENGTH_KEY.get(d.get("test"))
+        if k is None or d.get(k) is None:
+            continue
+        groups.setdefault(d["test"], {}).setdefault(d["params"]["rate"], {})[d["params"]["seed"]] = d[k]
+        steps_of.setdefault(d["test"], {}).setdefault(d["params"]["rate"], {})[d["params"]["seed"]] = d["steps"]
+    lines = ["| test | rate (× source) | seeds | mean [MPa] | std [MPa] | Δ mean | seed 1 [MPa] | Δ seed 1 | steps (mean) |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for test in sorted(groups):
+        prev_mean = prev_one = None
+        prev_n = 0
+        for rate in sorted(groups[test], reverse=True):
+            runs = groups[test][rate]
+            vals = [runs[s] / 1e6 for s in sorted(runs)]
+            mean = statistics.mean(vals)
+            std = statistics.stdev(vals) if len(vals) > 1 else float("nan")
+            one = runs[1] / 1e6 if 1 in runs else None
+            dm = f"{100 * (mean / prev_mean - 1):+.1f} %" if prev_mean and len(vals) > 1 and prev_n > 1 else ""
+            d1 = f"{100 * (one / prev_one - 1):+.1f} %" if one and prev_one else ""
+            steps = statistics.mean(steps_of[test][rate].values())
+            lines.append(f"| {test} | 1/{source_rate / rate:.0f} | {len(vals)} | {mean:.2f} | {'' if std != std else f'{std:.2f}'} | {dm} | "
+                         f"{'' if one is None else f'{one:.2f}'} | {d1} | {steps:.0f} |")
+            prev_mean, prev_one, prev_n = mean, one, len(vals)
+    return "\n".join(lines) + "\n"
