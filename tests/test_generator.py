@@ -257,3 +257,21 @@ def test_plot_and_vtk(small, tmp_path):
     ncells = int(next(l for l in text if l.startswith("CELLS")).split()[1])
     assert npts == len(small.nodes)
     assert ncells == len(small.cells) + len(small.triangles)
+
+
+def test_spatial_order_is_the_morton_curve():
+    """vgcm.packing.spatial_order on a 4 x 4 grid: the Z-order (x bit first), ties stable."""
+    from vgcm.packing import spatial_order
+    g = np.array([(x, y) for y in range(4) for x in range(4)], float)      # row by row
+    order = spatial_order(g, bits=2)
+    z = [(0, 0), (1, 0), (0, 1), (1, 1), (2, 0), (3, 0), (2, 1), (3, 1),
+         (0, 2), (1, 2), (0, 3), (1, 3), (2, 2), (3, 2), (2, 3), (3, 3)]
+    assert [tuple(int(v) for v in g[i]) for i in order] == z
+    assert list(spatial_order(np.zeros((3, 2)))) == [0, 1, 2]
+
+
+def test_neighbouring_cells_get_nearby_ids(rect):
+    """generate numbers the cells along the Morton curve: Laguerre neighbours have nearby ids
+    (measured on the default specimen: median |a - b| 4, mean 26; random numbering gave 480 / 543)."""
+    d = np.abs(rect.edges["a"].astype(int) - rect.edges["b"].astype(int))
+    assert np.median(d) <= 10 and d.mean() < 60
