@@ -81,3 +81,13 @@ def test_yade_batch(tmp_path):
     b = json.loads((tmp_path / "runs" / "fb3" / "uniaxial.json").read_text())
     assert (a["params"]["model"], a["material"]["law"]) == ("rigid", "bilinear")
     assert (b["params"]["seed"], b["material"]["kn"]) == (3, pytest.approx(211.56e11))
+
+
+def test_default_rates_follow_the_quasi_static_check():
+    """The Brazilian test runs 4 x slower than the compression tests by default (sigma_t,ind drifts
+    by 3 % from 1/128 to 1/256 of the source's rate, sigma_c by 1.6 % from 1/64 to 1/128)."""
+    from vgcm import cli, protocols
+    assert cli.parameters("brazilian", [])["rate"] == protocols.BRAZILIAN_RATE == protocols.SOURCE_RATE / 256
+    for test in ("uniaxial", "biaxial", "tension", "envelope"):
+        assert cli.parameters(test, [])["rate"] == protocols.RATE == protocols.SOURCE_RATE / 64
+    assert cli.parameters("brazilian", ["rate=1e-8"])["rate"] == 1e-8

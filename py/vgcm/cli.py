@@ -23,7 +23,7 @@ import time
 
 from .assembly import GENERATOR_VERSION
 from .material import TABLE1, FE_DEFAULTS
-from .protocols import Loading, RATE
+from .protocols import Loading, RATE, BRAZILIAN_RATE
 
 MATERIAL_KEYS = ("kn", "eta", "mu", "sigma_t", "tau", "gfn", "gfs", "fe_young", "fe_poisson", "density", "thickness")
 
@@ -44,7 +44,7 @@ PARAMETERS = dict(
     # flexible, the others rigid.  Needs model 'flexible' or 'pcm-flexible': the material is then the
     # flexible Table-1 set, so K_n = 211.56e8 kPa/m is used for every contact, rigid ones included.
     flexible_band=None,
-    rate=RATE,                 # loading displacement per step [m]
+    rate=RATE,                 # loading displacement per step [m] (Brazilian: BRAZILIAN_RATE, see EXTRA)
     ramp_steps=Loading.ramp_steps,
     peak_drop=Loading.peak_drop,
     stop_fraction=Loading.stop_fraction,
@@ -68,7 +68,7 @@ EXTRA = {
     "uniaxial": {},
     "tension": {},
     "biaxial": {"confinement": 10e6, "iso_steps": Loading.iso_steps},
-    "brazilian": {},
+    "brazilian": {"rate": BRAZILIAN_RATE},   # sigma_t,ind needs a slower rate than sigma_c (vgcm.protocols)
     "envelope": {"confinements": (0.0, 5e6, 10e6, 20e6, 30e6), "iso_steps": Loading.iso_steps},
 }
 

@@ -8,8 +8,9 @@
     plat = vgcm.protocols.add_platens(disc, mat); r = vgcm.protocols.brazilian(disc, h, mat, plat)
 
 Loading is by prescribed velocity: `Loading.rate` metres per step (the
-velocity is rate/O.dt); the default is 1/64 of the source's 6.25e-7 m with
-O.dt = 1, which is not quasi-static (docs/protocols.md, "Quasi-static check").
+velocity is rate/O.dt); the defaults are 1/64 (RATE: compression, tension) and
+1/256 (BRAZILIAN_RATE) of the source's 6.25e-7 m with O.dt = 1, whose rate is not
+quasi-static (docs/protocols.md, "Quasi-static check").
 Sign convention: compression positive for stress and strain (rock
 mechanics); lateral strain is negative when the specimen widens; the
 "volumetric" strain of a 2D specimen is its areal strain eps_a + eps_l.
@@ -28,10 +29,15 @@ from .boundary import Faces, BOTTOM, RIGHT, TOP, LEFT
 from .macro import FirstPeak
 
 SOURCE_RATE = 6.25e-7   # m per step with O.dt = 1: the source's rate (formulation §8)
-#: default loading rate: 1/64 of the source's.  The source's rate is not quasi-static here: halving it
-#: lowers sigma_c by 17 % (flexible) and 12 % (rigid); the rigid sigma_c is converged from 1/16, the
-#: flexible one still drifts by 2-3 % per halving at 1/64 (docs/protocols.md, "Quasi-static check").
+#: default loading rate of the compression and tension tests: 1/64 of the source's.  The source's rate
+#: is not quasi-static here: halving it lowers sigma_c by 17 % (flexible) and 12 % (rigid).  From 1/64
+#: to 1/128 the flexible sigma_c falls by 1.6 % (mean of seeds 1-3; the rigid one is converged from
+#: 1/16); docs/protocols.md, "Quasi-static check".
 RATE = SOURCE_RATE / 64
+#: default loading rate of the Brazilian test: 1/256 of the source's.  sigma_t,ind falls by 8.7 % from
+#: 1/64 to 1/128, 3.0 % to 1/256 and 0.4 % to 1/512 (flexible, mean of seeds 1-3); the disc is small,
+#: 84 000 steps at 1/256.
+BRAZILIAN_RATE = SOURCE_RATE / 256
 
 
 @dataclass
@@ -341,7 +347,7 @@ def brazilian(asm, handles, material, platens, load=None):
     fixed.  P = mean of the two platen reactions; curves: step, delta (platen approach [m]),
     eps_a = delta / D, P [N], sigma_t = 2P/(pi D t) [Pa], cracks_tensile, cracks_shear."""
     from yade.wrapper import Omega
-    load = load or Loading()
+    load = load or Loading(rate=BRAZILIAN_RATE)
     O = Omega()
     top, bottom = platens
     lo, hi = asm.outline.min(axis=0), asm.outline.max(axis=0)
