@@ -52,6 +52,35 @@ namespace {
 	}
 }
 
+namespace vgcm {
+	void updateGeom(VgcmGeom& g, const VgcmCell& A, const State& st1, const VgcmCell& B, const State& st2)
+	{
+		const Vector2r xa = cellCenter(A, st1), xb = cellCenter(B, st2);
+		const Real     d  = (xb - xa).norm();
+		const Vector2r n  = (xb - xa) / d;          // (F7)
+		const Vector2r t(-n[1], n[0]);
+		g.normal   = n;
+		g.overlap  = A.radius + B.radius - d;      // (F8)
+		g.refPoint = xa + (A.radius - 0.5 * g.overlap - g.dv) * n; // (F9)
+		const size_t np = g.offsets.size();
+		for (size_t j = 0; j < np; j++)
+			g.points[j] = g.refPoint + g.offsets[j] * t; // (F10)
+		int a, b, c;
+		if (A.flexible) { // (F13) shape functions in the triangle holding the points
+			A.triangleNodes(g.triA, a, b, c);
+			const TriangleShape tri(A.nodes[a], A.nodes[b], A.nodes[c]);
+			for (size_t j = 0; j < np; j++)
+				g.shapeA[j] = tri.at(g.points[j]);
+		}
+		if (B.flexible) {
+			B.triangleNodes(g.triB, a, b, c);
+			const TriangleShape tri(B.nodes[a], B.nodes[b], B.nodes[c]);
+			for (size_t j = 0; j < np; j++)
+				g.shapeB[j] = tri.at(g.points[j]);
+		}
+	}
+} // namespace vgcm
+
 bool Ig2_VgcmCell_VgcmCell_VgcmGeom::go(
         const shared_ptr<Shape>& s1,
         const shared_ptr<Shape>& s2,
@@ -61,6 +90,9 @@ bool Ig2_VgcmCell_VgcmCell_VgcmGeom::go(
         const bool&                    force,
         const shared_ptr<Interaction>& I)
 {
+	// an existing contact: the law updates the geometry (vgcm::updateGeom) in the same pass as the forces, so the
+	// cells are read once per contact and step; a circle contact ends when the circles part (the law asks YADE)
+	if (I->geom) return true;
 	const VgcmCell& A = *static_cast<const VgcmCell*>(s1.get());
 	const VgcmCell& B = *static_cast<const VgcmCell*>(s2.get());
 	const Vector2r  xa = vgcm::cellCenter(A, st1), xb = vgcm::cellCenter(B, st2);
@@ -68,8 +100,7 @@ bool Ig2_VgcmCell_VgcmCell_VgcmGeom::go(
 	const Vector2r  n  = (xb - xa) / d;                  // (F7)
 	const Real      un = A.radius + B.radius - d;         // (F8)
 	const Vector2r  t(-n[1], n[0]);
-	VgcmGeom*       g  = static_cast<VgcmGeom*>(I->geom.get());
-	if (!g) {
+	{
 		const int kA = edgeTo(A, I->getId2()), kB = edgeTo(B, I->getId1());
 		auto      geom = shared_ptr<VgcmGeom>(new VgcmGeom);
 		const Real th  = thicknessOf(scene, I->getId1());
@@ -104,26 +135,8 @@ bool Ig2_VgcmCell_VgcmCell_VgcmGeom::go(
 		geom->shapeA.assign(geom->offsets.size(), Vector3r::Zero());
 		geom->shapeB.assign(geom->offsets.size(), Vector3r::Zero());
 		I->geom = geom;
-		g       = geom.get();
-	} // a cohesionless circle contact ends when the circles part: the law then asks YADE to erase it
-	g->normal   = n;
-	g->overlap  = un;
-	g->refPoint = xa + (A.radius - 0.5 * un - g->dv) * n; // (F9)
-	const size_t np = g->offsets.size();
-	for (size_t j = 0; j < np; j++)
-		g->points[j] = g->refPoint + g->offsets[j] * t; // (F10)
-	int a, b, c;
-	if (A.flexible) { // (F13) shape functions in the triangle holding the points
-		A.triangleNodes(g->triA, a, b, c);
-		const vgcm::TriangleShape tri(A.nodes[a], A.nodes[b], A.nodes[c]);
-		for (size_t j = 0; j < np; j++)
-			g->shapeA[j] = tri.at(g->points[j]);
-	}
-	if (B.flexible) {
-		B.triangleNodes(g->triB, a, b, c);
-		const vgcm::TriangleShape tri(B.nodes[a], B.nodes[b], B.nodes[c]);
-		for (size_t j = 0; j < np; j++)
-			g->shapeB[j] = tri.at(g->points[j]);
+		vgcm::updateGeom(*geom, A, st1, B, st2);
+		return true;
 	}
 	return true;
 }

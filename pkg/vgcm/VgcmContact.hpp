@@ -106,7 +106,8 @@ public:
 	}
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS(Ig2_VgcmCell_VgcmCell_VgcmGeom, IGeomFunctor,
-		"Creates and updates :yref:`VgcmGeom` between two :yref:`VgcmCell` (formulation §3). Laguerre neighbours "
+		"Creates :yref:`VgcmGeom` between two :yref:`VgcmCell` (formulation §3); the law updates it at every step "
+		"(``vgcm::updateGeom``, in the same pass as the forces). Laguerre neighbours "
 		"(listed in :yref:`VgcmCell.neighbours`) get :yref:`points<Ig2_VgcmCell_VgcmCell_VgcmGeom.points>` Lobatto "
 		"points on their shared edge; other cells get one point (PCM) when their circles overlap.",
 		((int,points,3,,"Lobatto points per Laguerre edge: 1 (PCM: at the mid-overlap point, $d_v = 0$), 2, 3 or 5."))
@@ -159,6 +160,8 @@ namespace vgcm {
 		static Real area(const Vector2r& p, const Vector2r& q, const Vector2r& r) { return 0.5 * ((q - p)[0] * (r - p)[1] - (q - p)[1] * (r - p)[0]); }
 		Vector3r    at(const Vector2r& x) const { return Vector3r(area(b, c, x) * invA, area(c, a, x) * invA, area(a, b, x) * invA); }
 	};
+	//! (F7-F10, F13) the current normal, overlap, points and shape functions of an existing contact
+	void updateGeom(VgcmGeom& g, const VgcmCell& A, const State& sA, const VgcmCell& B, const State& sB);
 	//! circle centre of a cell
 	inline Vector2r cellCenter(const VgcmCell& c, const State& st) { return c.flexible ? c.circleCenter() : Vector2r(st.pos[0], st.pos[1]); }
 	//! velocity of the material point x of a side: triangle shape functions (F12) or rigid motion

@@ -14,15 +14,16 @@ bool Law2_VgcmGeom_VgcmPhys_Vgcm::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& i
 {
 	VgcmGeom&      g  = *static_cast<VgcmGeom*>(ig.get());
 	VgcmPhys&      p  = *static_cast<VgcmPhys*>(ip.get());
-	if (!g.laguerre && g.overlap < 0) { // a circle contact ends when the circles part (YADE resets it)
-		ended += 1;
-		return false;
-	}
 	const Body*    bA = Body::byId(I->getId1(), scene).get();
 	const Body*    bB = Body::byId(I->getId2(), scene).get();
 	const auto&    A  = *static_cast<const VgcmCell*>(bA->shape.get());
 	const auto&    B  = *static_cast<const VgcmCell*>(bB->shape.get());
 	const State &  sA = *bA->state, &sB = *bB->state;
+	vgcm::updateGeom(g, A, sA, B, sB); // (F7-F13) current positions; for a contact created this step the same again
+	if (!g.laguerre && g.overlap < 0) { // a circle contact ends when the circles part (YADE resets it)
+		ended += 1;
+		return false;
+	}
 	const Vector2r n  = g.normal, t(-n[1], n[0]);
 	const Real     dt = scene->dt;
 	Real           fsum = 0, esum = 0;
