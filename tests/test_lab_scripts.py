@@ -91,3 +91,23 @@ def test_default_rates_follow_the_quasi_static_check():
     for test in ("uniaxial", "biaxial", "tension", "envelope"):
         assert cli.parameters(test, [])["rate"] == protocols.RATE == protocols.SOURCE_RATE / 64
     assert cli.parameters("brazilian", ["rate=1e-8"])["rate"] == 1e-8
+
+
+def test_hold_tests_stable_below_and_failed_near_the_peak(tmp_path):
+    """scripts/holds.py on the small specimen (seed 1; at this rate it peaks at ~162.5 MPa near
+    6.7e-3): held at 3e-3 it keeps its load (measured 76.10 -> 76.22 MPa, 2 more cracks); held at
+    6.6e-3, just below the rate peak, it fails without further loading (162.7 -> 70.7 MPa)."""
+    out = yade("holds.py", SMALL + ["levels=3e-3,6.6e-3", "hold=3000", f"OUT={tmp_path}/h"], tmp_path)
+    d = json.loads((tmp_path / "h" / "holds.json").read_text())
+    low, high = d["holds"]
+    assert low["stable"] and abs(low["after"] / low["before"] - 1) < 0.01 and low["cracks_after"] - low["cracks_before"] < 20
+    assert not high["stable"] and high["after"] < 0.7 * high["before"] and high["before"] > 1.9 * low["before"]
+    assert low["strain"] >= 3e-3 and high["strain"] >= 6.6e-3 and "FAILED" in out
+
+
+def test_hold_tests_refuse_bad_levels(tmp_path):
+    for args, msg in ((["levels=()"], "levels must be increasing"), (["levels=4e-3,3e-3"], "levels must be increasing"),
+                      (["levels=3e-3", "hold=0"], "hold must be")):
+        r = subprocess.run([str(YADE), "-n", "-x", str(ROOT / "scripts" / "holds.py")] + SMALL + args + [f"OUT={tmp_path}/x"],
+                           cwd=tmp_path, capture_output=True, text=True, timeout=300)
+        assert r.returncode != 0 and msg in r.stdout + r.stderr

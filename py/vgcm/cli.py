@@ -70,6 +70,8 @@ EXTRA = {
     "biaxial": {"confinement": 10e6, "iso_steps": Loading.iso_steps},
     "brazilian": {"rate": BRAZILIAN_RATE},   # sigma_t,ind needs a slower rate than sigma_c (vgcm.protocols)
     "envelope": {"confinements": (0.0, 5e6, 10e6, 20e6, 30e6), "iso_steps": Loading.iso_steps},
+    # scripts/holds.py: hold tests of a uniaxial compression (vgcm.protocols.hold_tests)
+    "holds": {"levels": (), "hold": 20000},
 }
 
 

@@ -63,8 +63,8 @@ def _one(test, asm, mat, p, confinement=0.0):
 def run(test, p):
     """Run `test` with parameters p (cli.parameters); writes OUT/<test>.* and returns the JSON dict."""
     t0, c0 = time.time(), time.process_time()
-    if test not in cli.EXTRA:
-        raise ValueError(f"test must be one of {sorted(cli.EXTRA)}, got {test!r}")
+    if test not in cli.EXTRA or test == "holds":
+        raise ValueError(f"test must be one of {sorted(set(cli.EXTRA) - {'holds'})}, got {test!r} (hold tests: scripts/holds.py)")
     cli.check(p)                                    # bad input fails before any work
     mat, matkw = cli.make_material(p)
     out = p["OUT"]

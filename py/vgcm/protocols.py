@@ -371,3 +371,70 @@ def brazilian(asm, handles, material, platens, load=None):
     sampler.stop = sampler.stop or f"step budget {load.max_steps}"
     return Result("brazilian", sampler.curves(), int(O.iter - sampler.start), wall, sampler.stop,
                   {"diameter": dia, "velocity": v, "peak_drop": load.peak_drop, "peak_skip": peak_skip(load)})
+
+
+def check_holds(levels, hold):
+    """The strain levels as a list of floats; ValueError unless they increase from > 0 and hold >= 1."""
+    try:
+        levels = [float(e) for e in levels]
+    except (TypeError, ValueError):
+        levels = None
+    if not levels or any(not (math.isfinite(e) and e > 0) for e in levels) or levels != sorted(levels):
+        raise ValueError(f"levels must be increasing axial strains > 0 (e.g. levels=5.3e-3,5.4e-3), got {levels!r}")
+    if not (isinstance(hold, int) and not isinstance(hold, bool) and hold >= 1):
+        raise ValueError(f"hold must be a number of steps >= 1, got {hold!r}")
+    return levels
+
+
+def hold_tests(asm, handles, material, levels, hold, load=None):
+    """Hold tests of a uniaxial compression: load at `load.rate` (after the usual velocity ramp)
+    to each axial strain in `levels` (increasing), stop the top face and run `hold` steps, record
+    the load before and after, then put the scene back at that strain and load on to the next.
+    A hold is stable when the load keeps (1 - load.peak_drop) of its value; the quasi-static
+    strength lies between the relaxed load of the highest stable level and the load of the
+    lowest failed one (docs/protocols.md, "Quasi-static check").  Returns a list of dicts:
+    strain, step, before, after, cracks_before, cracks_after, stable (loads in Pa)."""
+    from yade.wrapper import Omega
+    load = load or Loading()
+    levels = check_holds(levels, hold)
+    O = Omega()
+    t = material.thickness
+    faces = Faces(asm, t)
+    faces.prescribe(BOTTOM, "y", 0.0)
+    faces.prescribe(BOTTOM, "x", 0.0, vertices=_bottom_anchor(faces))
+    faces.prescribe(TOP, "y", 0.0)
+    h0 = faces.mean(TOP, "y") - faces.mean(BOTTOM, "y")
+    v, start, out = -load.rate / O.dt, O.iter, []
+
+    def state():
+        w = faces.mean(RIGHT, "x") - faces.mean(LEFT, "x")
+        ft, fb = faces.reaction(TOP), faces.reaction(BOTTOM)
+        eps = (h0 - (faces.mean(TOP, "y") - faces.mean(BOTTOM, "y"))) / h0
+        law = [f for e in O.engines if hasattr(e, "lawDispatcher") for f in e.lawDispatcher.functors][0]
+        return eps, 0.5 * (ft[1] - fb[1]) / (w * t), sum(law.crackCounts())
+    for level in levels:
+        while True:
+            faces.prescribe(TOP, "y", min(1.0, (O.iter - start) / load.ramp_steps) * v)
+            O.run(int(load.sample_every), True)
+            eps, before, c0 = state()
+            if eps >= level or O.iter - start >= load.max_steps:
+                break
+        if eps < level:
+            raise RuntimeError(f"hold_tests: strain {level:g} not reached within max_steps = {load.max_steps}")
+        O.saveTmp("vgcmHold")
+        faces.prescribe(TOP, "y", 0.0)
+        O.run(int(hold), True)
+        _, after, c1 = state()
+        out.append({"strain": eps, "step": O.iter - hold - start, "before": before, "after": after, "cracks_before": c0,
+                    "cracks_after": c1, "stable": bool(after >= (1 - load.peak_drop) * before)})
+        O.loadTmp("vgcmHold")          # YADE does not save O.forces: the reactions of rigid cells are back after a step
+    handles.update(_engines(O))
+    return out
+
+
+def _engines(O):
+    """The VGCM engines of the current scene by label (after O.loadTmp the old handles are stale)."""
+    from yade.wrapper import InteractionLoop
+    loop = next(e for e in O.engines if isinstance(e, InteractionLoop))
+    return {"loop": loop, "law": next(f for f in loop.lawDispatcher.functors if f.label == "vgcmLaw"),
+            "integrator": next(e for e in O.engines if e.label == "vgcmIntegrator")}
