@@ -4,8 +4,8 @@
 #   bench/run.sh            step costs (4 models x rect/disc x 1/2 threads), JCFpm peer,
 #                           reference kernel (timing + bit-for-bit check), one-process ratios to
 #                           JCFpm (bench/compare.py), growth series (bench/growth.py, rate 1/16
-#                           of the source's, 200-3200 cells)
-#   bench/run.sh --no-growth   the same without the growth series (it takes ~8 min; its last
+#                           of the source's, 200-6400 cells)
+#   bench/run.sh --no-growth   the same without the growth series (~15 min with 6400 cells; its last
 #                              results stay in bench/results/growth.json)
 # Results: bench/results/ (not committed); run it on an otherwise idle machine.
 # VGCM_BENCH_ROUNDS (default 3): rounds of the whole matrix.
@@ -41,6 +41,6 @@ for t in 1 2; do
   "$yade" -j $t -n -x bench/compare.py kernel=$exe kernel_data=/tmp/vgcm_ref_bench.bin out=$res/compare-j$t.json 2>&1 | grep '^compare'
 done
 if (( growth )); then
-  "$yade" -j 1 -n -x bench/growth.py cells=200,400,800,1600,3200 rate=3.90625e-8 out=$res/growth.json 2>&1 | grep '^growth'
+  "$yade" -j 1 -n -x bench/growth.py cells=200,400,800,1600,3200,6400 rate=3.90625e-8 out=$res/growth.json 2>&1 | grep '^growth'
 fi
 /usr/bin/python3 bench/report.py "$res" docs/performance.md
