@@ -39,6 +39,7 @@ done
 # the ratios to the peer and to the reference kernel, from one process (alternating blocks): they survive the host's drift
 for t in 1 2; do
   "$yade" -j $t -n -x bench/compare.py kernel=$exe kernel_data=/tmp/vgcm_ref_bench.bin out=$res/compare-j$t.json 2>&1 | grep '^compare'
+  "$yade" -j $t -n -x bench/order.py out=$res/order-j$t.json 2>&1 | grep '^order'     # Morton vs random numbering
 done
 if (( growth )); then
   "$yade" -j 1 -n -x bench/growth.py cells=200,400,800,1600,3200,6400 rate=3.90625e-8 out=$res/growth.json 2>&1 | grep '^growth'
