@@ -100,44 +100,41 @@ bool Ig2_VgcmCell_VgcmCell_VgcmGeom::go(
 	const Vector2r  n  = (xb - xa) / d;                  // (F7)
 	const Real      un = A.radius + B.radius - d;         // (F8)
 	const Vector2r  t(-n[1], n[0]);
-	{
-		const int kA = edgeTo(A, I->getId2()), kB = edgeTo(B, I->getId1());
-		auto      geom = shared_ptr<VgcmGeom>(new VgcmGeom);
-		const Real th  = thicknessOf(scene, I->getId1());
-		std::vector<Real> xi, w;
-		if (kA >= 0 && kB >= 0) { // a shared Laguerre edge: cohesive contact
-			lobatto(points, xi, w);
-			const Vector2r p1 = vgcm::vertexPosition(A, st1, kA), p2 = vgcm::vertexPosition(A, st1, (kA + 1) % A.nVertices());
-			const Real     s  = (0.5 * (p1 + p2) - xa).dot(n);  // Laguerre edge: distance from x^A along n
-			geom->laguerre    = true;
-			geom->width       = (p2 - p1).norm();
-			geom->dv          = points == 1 ? Real(0) : A.radius - 0.5 * un - s; // (F9) fixed at creation
-			const Vector2r x0 = xa + (A.radius - 0.5 * un - geom->dv) * n;
-			const Real     w1 = (p1 - x0).dot(t), w2 = (p2 - x0).dot(t);
-			for (size_t j = 0; j < xi.size(); j++) {
-				geom->offsets.push_back(points == 1 ? Real(0) : 0.5 * (w1 + w2) + 0.5 * (w2 - w1) * xi[j]); // (F10)
-				geom->areas.push_back(w[j] * geom->width * th);
-			}
-			geom->triA = A.flexible ? kA : -1;
-			geom->triB = B.flexible ? kB : -1;
-		} else if (un > 0 || force) { // circles meeting later: cohesionless PCM
-			geom->laguerre    = false;
-			geom->width       = 2 * std::min(A.radius, B.radius);
-			geom->dv          = 0;
-			const Vector2r x0 = xa + (A.radius - 0.5 * un) * n;
-			geom->offsets     = { 0 };
-			geom->areas       = { geom->width * th };
-			geom->triA        = A.flexible ? holdingTriangle(A, x0) : -1;
-			geom->triB        = B.flexible ? holdingTriangle(B, x0) : -1;
-		} else
-			return false;
-		geom->points.resize(geom->offsets.size());
-		geom->shapeA.assign(geom->offsets.size(), Vector3r::Zero());
-		geom->shapeB.assign(geom->offsets.size(), Vector3r::Zero());
-		I->geom = geom;
-		vgcm::updateGeom(*geom, A, st1, B, st2);
-		return true;
+	const int kA = edgeTo(A, I->getId2()), kB = edgeTo(B, I->getId1());
+	if (!(kA >= 0 && kB >= 0) && !(un > 0 || force)) return false; // circles apart: nothing to create yet
+	auto       geom = shared_ptr<VgcmGeom>(new VgcmGeom);
+	const Real th  = thicknessOf(scene, I->getId1());
+	std::vector<Real> xi, w;
+	if (kA >= 0 && kB >= 0) { // a shared Laguerre edge: cohesive contact
+		lobatto(points, xi, w);
+		const Vector2r p1 = vgcm::vertexPosition(A, st1, kA), p2 = vgcm::vertexPosition(A, st1, (kA + 1) % A.nVertices());
+		const Real     s  = (0.5 * (p1 + p2) - xa).dot(n);  // Laguerre edge: distance from x^A along n
+		geom->laguerre    = true;
+		geom->width       = (p2 - p1).norm();
+		geom->dv          = points == 1 ? Real(0) : A.radius - 0.5 * un - s; // (F9) fixed at creation
+		const Vector2r x0 = xa + (A.radius - 0.5 * un - geom->dv) * n;
+		const Real     w1 = (p1 - x0).dot(t), w2 = (p2 - x0).dot(t);
+		for (size_t j = 0; j < xi.size(); j++) {
+			geom->offsets.push_back(points == 1 ? Real(0) : 0.5 * (w1 + w2) + 0.5 * (w2 - w1) * xi[j]); // (F10)
+			geom->areas.push_back(w[j] * geom->width * th);
+		}
+		geom->triA = A.flexible ? kA : -1;
+		geom->triB = B.flexible ? kB : -1;
+	} else { // circles meeting later: cohesionless PCM
+		geom->laguerre    = false;
+		geom->width       = 2 * std::min(A.radius, B.radius);
+		geom->dv          = 0;
+		const Vector2r x0 = xa + (A.radius - 0.5 * un) * n;
+		geom->offsets     = { 0 };
+		geom->areas       = { geom->width * th };
+		geom->triA        = A.flexible ? holdingTriangle(A, x0) : -1;
+		geom->triB        = B.flexible ? holdingTriangle(B, x0) : -1;
 	}
+	geom->points.resize(geom->offsets.size());
+	geom->shapeA.assign(geom->offsets.size(), Vector3r::Zero());
+	geom->shapeB.assign(geom->offsets.size(), Vector3r::Zero());
+	I->geom = geom;
+	vgcm::updateGeom(*geom, A, st1, B, st2);
 	return true;
 }
 
