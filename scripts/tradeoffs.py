@@ -34,7 +34,7 @@ BASE = dict(model="flexible", points=3, dmin=0.002, dmax=0.004, mass_scaling=Tru
 SETUPS = {
     "full": dict(table="scripts/tables/tradeoffs.txt", out="runs/tradeoffs",
                  base=dict(BASE, rate=RATE, width=0.08, height=0.16, diameter=0.08),
-                 rates=(SOURCE_RATE / 16, SOURCE_RATE / 32, SOURCE_RATE / 64, SOURCE_RATE / 128)),
+                 rates=(SOURCE_RATE / 16, SOURCE_RATE / 64, SOURCE_RATE / 128, SOURCE_RATE / 256)),  # 1/256: near the quasi-static sigma_c (docs/protocols.md)
     "reduced": dict(table="scripts/tables/tradeoffs-reduced.txt", out="runs/tradeoffs-reduced",
                     base=dict(BASE, rate=4 * RATE, width=0.04, height=0.08, diameter=0.04),
                     rates=(SOURCE_RATE / 4, SOURCE_RATE / 16, SOURCE_RATE / 64, SOURCE_RATE / 256)),
@@ -675,8 +675,9 @@ def document(a, folder, table=None):
         "partly alongside other jobs):",
         "",
         "```sh", reduced_cmd, "```", "",
-        "The full-size variant (80 × 160 mm, D 80 mm disc, the default rate 1/64; an estimated 4 hours on 2 cores: "
-        "a flexible uniaxial run at the default rate alone takes ~6.5 min, at the slowest rate 1/128 ~25 min):",
+        "The full-size variant (80 × 160 mm, D 80 mm disc, the compression default rate 1/64 for both tests; an estimated "
+        "3 hours on 2 cores at the 2026-12-15 step cost: a flexible uniaxial run at 1/64 takes ~2.5 min, at the slowest "
+        "rate 1/256 ~9 min):",
         "",
         "```sh", full_cmd, "```", "",
         "`python3 scripts/tradeoffs.py FOLDER OUTPUT.md [--table TABLE]` only reads the JSON files "
