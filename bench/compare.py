@@ -27,12 +27,12 @@ from common import parse_args, write_json  # noqa: E402
 import jcfpm  # noqa: E402
 
 
-def vgcm_scene(model):
-    from yade import O
+def vgcm_scene(model, asm=None):
+    """The current scene: `model` on the default rectangle (or on `asm`), bottom held, top moving down."""
     import vgcm
     from vgcm import cli
     p = cli.parameters("uniaxial", [f"model={model}", "plots=False", "vtk=False", "progress=0"])
-    asm = cli.specimen(p)
+    asm = asm if asm is not None else cli.specimen(p)
     mat, _ = cli.make_material(p)
     cli.scene(asm, mat, p)
     faces = vgcm.boundary.Faces(asm, mat.thickness)

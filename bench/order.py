@@ -14,19 +14,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))   # yade -x: the bench folder
 from common import parse_args, write_json  # noqa: E402
-from compare import block  # noqa: E402
-
-
-def scene(asm, model):
-    import vgcm
-    from vgcm import cli
-    p = cli.parameters("uniaxial", [f"model={model}", "plots=False", "vtk=False", "progress=0"])
-    mat, _ = cli.make_material(p)
-    cli.scene(asm, mat, p)
-    faces = vgcm.boundary.Faces(asm, mat.thickness)
-    for axis in ("x", "y"):
-        faces.prescribe(0, axis, 0.0)
-    faces.prescribe(2, "y", -p["rate"])
+from compare import block, vgcm_scene  # noqa: E402
 
 
 def main():
@@ -40,10 +28,10 @@ def main():
     shuffled = vgcm.from_circles(morton.circles[perm, :2], morton.circles[perm, 2], morton.outline, thickness=g["thickness"],
                                  inner_margin=g["inner_margin"], snap=g["snap"] * g["dmin"], params=g)
     gap = lambda asm: float(np.median(np.abs(asm.edges["a"].astype(int) - asm.edges["b"].astype(int))))
-    scene(morton, a["model"])
+    vgcm_scene(a["model"], morton)
     ids = {"morton": 0, "random": O.addScene()}
     O.switchToScene(ids["random"])
-    scene(shuffled, a["model"])
+    vgcm_scene(a["model"], shuffled)
     for i in ids.values():
         O.switchToScene(i)
         block(300)
