@@ -340,8 +340,7 @@ void VgcmIntegrator::action()
 	}
 	// the rigid cells' contact resultants into O.forces (serial: YADE's parallel ForceContainer shares a cache line
 	// between threads on every add), so that O.forces shows the whole force after the step
-	// (flexible cells leave both zero; their VgcmCell is not read here: at this point it is out of the cache, and that
-	// one load per cell was ~14 % of the flexible step in a profile)
+	// (flexible cells leave both zero: their VgcmCell, out of the cache by now, is not read here)
 	for (size_t ic = 0; ic < cells.size(); ic++)
 		if (contactForce[ic] != Vector2r::Zero() || contactTorque[ic] != 0) {
 			scene->forces.addForce(cells[ic].body->id, Vector3r(contactForce[ic][0], contactForce[ic][1], 0));
