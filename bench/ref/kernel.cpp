@@ -96,7 +96,7 @@ Scene load(const char* path)
 	return s;
 }
 
-// signed area of (p, q, r), as vgcm::shapeFunctions
+// signed area of (p, q, r), as vgcm::TriangleShape
 inline double area3(double px, double py, double qx, double qy, double rx, double ry)
 {
 	return 0.5 * ((qx - px) * (ry - py) - (qy - py) * (rx - px));

@@ -137,16 +137,8 @@ public:
 REGISTER_SERIALIZABLE(Ip2_VgcmMat_VgcmMat_VgcmPhys);
 
 namespace vgcm {
-	//! signed-area shape functions of x in triangle (a, b, c) (F13, with the [fix] N_k = Area(i,j,x)/Area(i,j,k))
-	inline Vector3r shapeFunctions(const Vector2r& a, const Vector2r& b, const Vector2r& c, const Vector2r& x)
-	{
-		auto area = [](const Vector2r& p, const Vector2r& q, const Vector2r& r) {
-			return 0.5 * ((q - p)[0] * (r - p)[1] - (q - p)[1] * (r - p)[0]);
-		};
-		const Real A = area(a, b, c);
-		return Vector3r(area(b, c, x) / A, area(c, a, x) / A, area(a, b, x) / A);
-	}
-	//! (F13) the same for several points of one triangle: its signed area inverted once
+	//! (F13) signed-area shape functions in triangle (a, b, c), with the [fix] N_k = Area(i,j,x)/Area(i,j,k); the
+	//! triangle's area is inverted once for all the points it is asked for
 	struct TriangleShape {
 		Vector2r a, b, c;
 		Real     invA;
@@ -160,6 +152,8 @@ namespace vgcm {
 		static Real area(const Vector2r& p, const Vector2r& q, const Vector2r& r) { return 0.5 * ((q - p)[0] * (r - p)[1] - (q - p)[1] * (r - p)[0]); }
 		Vector3r    at(const Vector2r& x) const { return Vector3r(area(b, c, x) * invA, area(c, a, x) * invA, area(a, b, x) * invA); }
 	};
+	//! the shape functions of one point x in triangle (a, b, c)
+	inline Vector3r shapeFunctions(const Vector2r& a, const Vector2r& b, const Vector2r& c, const Vector2r& x) { return TriangleShape(a, b, c).at(x); }
 	//! (F7-F10, F13) the current normal, overlap, points and shape functions of an existing contact
 	void updateGeom(VgcmGeom& g, const VgcmCell& A, const State& sA, const VgcmCell& B, const State& sB);
 	//! circle centre of a cell

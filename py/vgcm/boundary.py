@@ -161,14 +161,9 @@ class Faces:
         return f
 
 
-def vertex_xy(body, k):
-    """Current position (2,) of vertex k of a cell body: its node (flexible), or the body-frame
-    vertex moved with the body (rigid)."""
-    return vertices_xy(body, [k])[0]
-
-
 def vertices_xy(body, ks):
-    """Current positions [(2,), ...] of the vertices ks of a cell body (see vertex_xy)."""
+    """Current positions [(2,), ...] of the vertices ks of a cell body: its nodes (flexible), or the
+    body-frame vertices moved with the body (rigid)."""
     sh = body.shape
     if sh.flexible:
         nodes = sh.nodes                  # one conversion of the node list

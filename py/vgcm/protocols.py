@@ -205,6 +205,22 @@ def _run(sampler, every, max_steps):
     return time.time() - t0
 
 
+def _specimen_faces(asm, thickness):
+    """The faces of a rectangular specimen with the bottom held: y on the whole face, x at one vertex."""
+    faces = Faces(asm, thickness)
+    faces.prescribe(BOTTOM, "y", 0.0)
+    faces.prescribe(BOTTOM, "x", 0.0, vertices=_bottom_anchor(faces))
+    return faces
+
+
+def _axial(faces, thickness):
+    """(height, width, top reaction, bottom reaction, axial stress sigma_a [Pa], compression > 0) now."""
+    h = faces.mean(TOP, "y") - faces.mean(BOTTOM, "y")
+    w = faces.mean(RIGHT, "x") - faces.mean(LEFT, "x")
+    ft, fb = faces.reaction(TOP), faces.reaction(BOTTOM)
+    return h, w, ft, fb, 0.5 * (ft[1] - fb[1]) / (w * thickness)
+
+
 def _bottom_anchor(faces):
     """The bottom vertex nearest the bottom face's middle: its x is held to remove the rigid drift."""
     pos = faces.positions(BOTTOM)
@@ -233,9 +249,7 @@ def compression(asm, handles, material, confinement=0.0, tension=False, load=Non
         raise ValueError("compression/tension tests need a rectangular specimen (shape='rectangle')")
     O = Omega()
     t = material.thickness
-    faces = Faces(asm, t)
-    faces.prescribe(BOTTOM, "y", 0.0)
-    faces.prescribe(BOTTOM, "x", 0.0, vertices=_bottom_anchor(faces))
+    faces = _specimen_faces(asm, t)
     p = float(confinement)
     name = "tension" if tension else ("biaxial" if p > 0 else "uniaxial")
     law = handles["law"]
@@ -264,10 +278,7 @@ def compression(asm, handles, material, confinement=0.0, tension=False, load=Non
             speed_set[0] = s
         if p > 0:
             faces.set_pressure({RIGHT: p, LEFT: p})   # follow the current geometry
-        h = faces.mean(TOP, "y") - faces.mean(BOTTOM, "y")
-        w = faces.mean(RIGHT, "x") - faces.mean(LEFT, "x")
-        ft, fb = faces.reaction(TOP), faces.reaction(BOTTOM)
-        sa = 0.5 * (ft[1] - fb[1]) / (w * t)
+        h, w, ft, fb, sa = _axial(faces, t)
         ea, el = (h0 - h) / h0, (w0 - w) / w0
         sl = 0.5 * (faces.applied_force(LEFT)[0] - faces.applied_force(RIGHT)[0]) / (faces.length(RIGHT) * t) if p > 0 else 0.0
         row = {"eps_a": ea, "eps_l": el, "eps_v": ea + el, "sigma_a": sa, "sigma_l": sl, "q": sa - p,
@@ -399,19 +410,14 @@ def hold_tests(asm, handles, material, levels, hold, load=None):
     levels = check_holds(levels, hold)
     O = Omega()
     t = material.thickness
-    faces = Faces(asm, t)
-    faces.prescribe(BOTTOM, "y", 0.0)
-    faces.prescribe(BOTTOM, "x", 0.0, vertices=_bottom_anchor(faces))
+    faces = _specimen_faces(asm, t)
     faces.prescribe(TOP, "y", 0.0)
-    h0 = faces.mean(TOP, "y") - faces.mean(BOTTOM, "y")
+    h0 = _axial(faces, t)[0]
     v, start, out = -load.rate / O.dt, O.iter, []
 
     def state():
-        w = faces.mean(RIGHT, "x") - faces.mean(LEFT, "x")
-        ft, fb = faces.reaction(TOP), faces.reaction(BOTTOM)
-        eps = (h0 - (faces.mean(TOP, "y") - faces.mean(BOTTOM, "y"))) / h0
-        law = [f for e in O.engines if hasattr(e, "lawDispatcher") for f in e.lawDispatcher.functors][0]
-        return eps, 0.5 * (ft[1] - fb[1]) / (w * t), sum(law.crackCounts())
+        h, _, _, _, sa = _axial(faces, t)
+        return (h0 - h) / h0, sa, sum(_engines(O)["law"].crackCounts())   # engines: new ones after O.loadTmp
     for level in levels:
         while True:
             faces.prescribe(TOP, "y", min(1.0, (O.iter - start) / load.ramp_steps) * v)
