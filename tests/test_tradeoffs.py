@@ -5,6 +5,7 @@ import importlib.util
 import json
 import os
 import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -28,34 +29,39 @@ def _module():
 
 
 T = _module()
+sys.path.insert(0, str(ROOT / "scripts"))
+import tradeoffs_doc as Doc  # noqa: E402  (the page; imports scripts/tradeoffs.py by name)
 BASE = dict(T.SETUPS["reduced"]["base"], law="brittle", porosity=0.1, modulus_range=[0.05, 0.25], ramp_steps=1000,
             peak_drop=0.05, stop_fraction=0.7, post_peak_strain=1.5, max_strain=0.02, sample_every=20, plots=False,
             vtk=False)
 
 
 def _write(folder, name, seed, params, uni, bra, spec_time=1.0):
-    """Synthetic OUT folder: uniaxial.json (E, nu, sigma_c, run time) and brazilian.json (sigma_t,ind, run time)."""
+    """Synthetic OUT folder: uniaxial.json (E, nu, sigma_c, run time) and brazilian.json (sigma_t,ind, run time);
+    params['rate'] is the factor on each test's default rate."""
     d = folder / name
     d.mkdir(parents=True)
+    f = params.pop("rate", 1.0)
     p = dict(BASE, **params, seed=seed, OUT=str(d))
+    pu, pb = (dict(p, rate=f * T.RATES[t]) for t in ("uniaxial", "brazilian"))
     E, nu, sc, tu = uni
     st, tb = bra
-    (d / "uniaxial.json").write_text(json.dumps(dict(test="uniaxial", params=p, E=E, nu=nu, peak_stress=sc, steps=1000,
+    (d / "uniaxial.json").write_text(json.dumps(dict(test="uniaxial", params=pu, E=E, nu=nu, peak_stress=sc, steps=1000,
                                                      cells=400, flexible_cells=400, wall_time_s=tu + spec_time,
                                                      specimen_time_s=spec_time)))
-    (d / "brazilian.json").write_text(json.dumps(dict(test="brazilian", params=p, tensile_strength_indirect=st,
+    (d / "brazilian.json").write_text(json.dumps(dict(test="brazilian", params=pb, tensile_strength_indirect=st,
                                                       peak_stress=st, steps=500, cells=160, flexible_cells=160,
                                                       wall_time_s=tb + spec_time, specimen_time_s=spec_time)))
 
 
 @pytest.fixture
 def batch(tmp_path):
-    """Baseline (seeds 1-3), damping 0.9 (seeds 1-3, stronger), rate 1/256 (seed 1 only), a folder misnamed."""
+    """Baseline (seeds 1-3), damping 0.9 (seeds 1-3, stronger), rate x1/4 (seed 1 only), a folder misnamed."""
     f = tmp_path / "runs"
     for s, (E, nu, sc, st) in zip((1, 2, 3), ((24e9, 0.22, 100e6, 8e6), (25e9, 0.24, 110e6, 9e6), (26e9, 0.26, 120e6, 10e6))):
         _write(f, f"baseline-s{s}", s, {}, (E, nu, sc, 10.0 + s), (st, 2.0))
         _write(f, f"damping-0.9-s{s}", s, {"damping": 0.9}, (E, nu, sc * 1.5, 10.0 + s), (st * 1.5, 2.0))
-    _write(f, "rate-1in256-s1", 1, {"rate": T.SOURCE_RATE / 256}, (24e9, 0.22, 90e6, 160.0), (7e6, 32.0))
+    _write(f, "rate-x0.25-s1", 1, {"rate": 0.25}, (24e9, 0.22, 90e6, 160.0), (7e6, 32.0))
     _write(f, "whatever-s2", 2, {"points": 5}, (30e9, 0.2, 100e6, 20.0), (9e6, 4.0))     # classified by params
     return f
 
@@ -76,13 +82,14 @@ def test_means_spreads_and_changes(batch):
     assert T.change(s["E"], b["E"]) == (pytest.approx(0.0), False)
     assert T.cost(s) / T.cost(b) == pytest.approx(1.0)
     rate = {r["value"]: r for r in a.knobs["rate"]}
-    slow = rate[(T.SOURCE_RATE / 256,)]["stats"]
+    slow = rate[(0.25,)]["stats"]                                  # U 1/256, B 1/1024: one factor for both tests
     assert slow["uniaxial"]["n"] == 1 and slow["E"][1] is None
     assert T.cost(slow) / T.cost(b) == pytest.approx(192.0 / 14.0)
     assert T.change(slow["tensile_strength_indirect"], b["tensile_strength_indirect"])[0] == pytest.approx(-22.2222, rel=1e-4)
     pts = {r["value"]: r for r in a.knobs["points"]}
     assert pts[(5,)]["stats"]["E"][0] == pytest.approx(30e9)       # the misnamed folder: its params say points 5
-    assert [r["value"][0] for r in a.knobs["rate"]] == sorted(T.SETUPS["reduced"]["rates"], reverse=True)
+    assert [r["value"][0] for r in a.knobs["rate"]] == [4.0, 1.0, 0.5, 0.25]
+    assert a.rates == {"uniaxial": T.SOURCE_RATE / 64, "brazilian": T.SOURCE_RATE / 256}
 
 
 def test_recommendations_from_the_numbers(batch):
@@ -93,17 +100,17 @@ def test_recommendations_from_the_numbers(batch):
     assert r["value"] == (0.7,) and e == pytest.approx(100 * 2 / 7) and ok and ratio == pytest.approx(1.0)
     r, e, ratio, ok = a.pick("damping", 2.0)
     assert r["value"] == (0.7,) and not ok                           # none within 2 %: the closest
-    # rate: the cheaper baseline (1/16) is within 30 % of the slowest rate, the 1/256 run itself is exact
-    assert a.pick("rate", 30.0)[0]["value"] == (T.SOURCE_RATE / 16,)
+    # rate: the cheaper baseline (x1) is within 30 % of the slowest rate, the x1/4 run itself is exact
+    assert a.pick("rate", 30.0)[0]["value"] == (1.0,)
     r, e, ratio, ok = a.pick("rate", 2.0)
-    assert r["value"] == (T.SOURCE_RATE / 256,) and e == 0 and ok and ratio == pytest.approx(192 / 14)
+    assert r["value"] == (0.25,) and e == 0 and ok and ratio == pytest.approx(192 / 14)
     # time integration, jointly: baseline (28.6 %, 14 s), damping 0.9 (92.9 %, 14 s), rate 1/256 (0 %, 192 s)
     r, e, ratio, ok = a.pick_time(30.0)
-    assert r["setting"] == {"rate": T.SOURCE_RATE / 16, "damping": 0.7, "mass_scaling": True} and ok
+    assert r["setting"] == {"rate": 1.0, "damping": 0.7, "mass_scaling": True} and ok
     r, e, ratio, ok = a.pick_time(2.0)
-    assert r["setting"]["rate"] == T.SOURCE_RATE / 256 and e == 0 and ok and ratio == pytest.approx(192 / 14)
-    assert "rate 1/256, α = 0.7, mass scaling on" in T.recommendations(a)[0]
+    assert r["setting"]["rate"] == 0.25 and e == 0 and ok and ratio == pytest.approx(192 / 14)
     text = T.document(a, "runs/x")
+    assert "rate ×1/4 the default (U 1/256, B 1/1024), α = 0.7, mass scaling on" in text
     assert "25.00 ± 1.00" in text and "165.0 ± 15.0 (+50.0 %†)" in text
     assert "**missing**" in text and "**incomplete**" in text        # damping 0.3; rate 1/256 with one seed
     assert "quick screening" in text and "publication" in text
@@ -114,13 +121,14 @@ def test_missing_lines_of_the_table(batch, tmp_path):
     table = tmp_path / "t.txt"
     table.write_text("# c\n!SCRIPT seed OUT\nscripts/uniaxial.py 1 '%s'\nscripts/brazilian.py 1 '%s'\n"
                      % (batch / "baseline-s1", batch / "damping-0.3-s1"))
-    assert T.missing(a, str(table)) == [f"{batch / 'damping-0.3-s1'} (brazilian)"]
+    assert Doc.missing(a, str(table)) == [f"{batch / 'damping-0.3-s1'} (brazilian)"]
 
 
 def test_tables_are_generated_and_parse():
     """The committed tables are those the knob definitions give; YADE reads them: one line per (value, seed, test)."""
     from yade.utils import TableParamReader
     assert T.SOURCE_RATE == vgcm.protocols.SOURCE_RATE and T.RATE == vgcm.protocols.RATE
+    assert T.BRAZILIAN_RATE == vgcm.protocols.BRAZILIAN_RATE
     for setup, s in T.SETUPS.items():
         path = ROOT / s["table"]
         assert path.read_text() == T.table_text(setup), f"regenerate {s['table']}: python3 scripts/tradeoffs.py --tables"
@@ -129,6 +137,11 @@ def test_tables_are_generated_and_parse():
         assert len(rows) == n_values * len(T.SEEDS) * len(T.TESTS) == 102
         outs = [(r["!SCRIPT"], r["OUT"]) for r in rows.values()]
         assert len(set(outs)) == len(outs)
+        rate = {(os.path.basename(r["!SCRIPT"]), eval(r["OUT"])): eval(r["rate"]) for r in rows.values()}
+        for (script, out), v in rate.items():       # each test at its default rate times the run's factor
+            if script == "brazilian.py":
+                assert v == pytest.approx(rate[("uniaxial.py", out)] * T.BRAZILIAN_RATE / T.RATE, rel=1e-12)
+        assert rate[("uniaxial.py", s["out"] + "/baseline-s1")] == T.RATE
         for r in rows.values():
             p = {k: eval(v) for k, v in r.items() if k not in ("!SCRIPT", "description")}
             assert set(p) <= set(cli.PARAMETERS)
