@@ -39,7 +39,9 @@ def _load(res):
     for f in glob.glob(os.path.join(res, "compare-j*.json")):
         d = json.load(open(f))
         compare[d["threads"]] = d
-    return steps, jc, ref, check, growth, rounds, compare
+    fp = os.path.join(res, "footprint-j1.json")
+    footprint = json.load(open(fp)) if os.path.exists(fp) else None
+    return steps, jc, ref, check, growth, rounds, compare, footprint
 
 
 def _ms(d):
@@ -56,11 +58,16 @@ def _machine():
         rev = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
     except OSError:
         rev = "?"
+    try:
+        l3 = open("/sys/devices/system/cpu/cpu0/cache/index3/size").read().strip()
+        cpu += f", L3 {l3}"
+    except OSError:
+        pass
     return f"{os.cpu_count()} cores, {cpu}; commit {rev}"
 
 
 def tables(res):
-    steps, jc, ref, check, growth, rounds, compare = _load(res)
+    steps, jc, ref, check, growth, rounds, compare, footprint = _load(res)
     out = [f"Measured with `bench/run.sh` ({_machine()}). Medians over timed blocks of steps "
            f"(min–max in brackets), the fastest of {rounds} round-robin rounds per configuration (the host is shared and its "
            "speed drifts by tens of % over minutes); ns per cell-step = step time / cells, per node-step = step time / nodes (flexible cells).", ""]
@@ -107,6 +114,19 @@ def tables(res):
                        f"{r3(d['ratio_to_jcfpm']['rigid'])} | {r3(d['ratio_to_jcfpm']['flexible'])} | {r3(d['flexible_over_rigid'])} | {fk} |")
         out += ["", f"Medians over {compare[min(compare)]['rounds']} rounds of {compare[min(compare)]['steps']} steps per scene "
                     "(min–max of the per-round ratios in brackets).", ""]
+    if footprint:
+        out += ["### YADE / kernel against the specimen size (bench/footprint.py, 1 thread, one process)", "",
+                "| specimen | cells | contacts | heap [MB] | built [B/cell] | first step [B/cell] | YADE ns/cell-step | "
+                "kernel ns/cell-step | YADE / kernel |", "|---|---|---|---|---|---|---|---|---|"]
+        for r in footprint["rows"]:
+            out.append(f"| {r['width'] * 1e3:g} × {r['height'] * 1e3:g} mm | {r['cells']} | {r['contacts']} | {r['heap_mb']:.1f} | "
+                       f"{r['heap_bytes_per_cell']:.0f} | {r['heap_first_step_per_cell']:.0f} | {r['yade_ns_per_cell']:.0f} | "
+                       f"{r['kernel_ns_per_cell']:.0f} | {r['ratio'][0]:.2f} ({r['ratio'][1]:.2f}–{r['ratio'][2]:.2f}) |")
+        out += ["", "Heap: bytes in use (glibc) added by building the scene (bodies, states, shapes with their node arrays, "
+                    "interactions with their geometry and springs) and by its first step (collider boxes and lists, the "
+                    "integrator's per-cell contact lists and triangle data). The ratio grows once the heap of a scene "
+                    "outgrows the L3 cache (machine line above): the kernel's flat arrays of the same scene take a fraction "
+                    "of it.", ""]
     # targets of the performance issue (the one-process ratios where measured: they survive the host's drift)
     rows = []
     c1 = compare.get(1)

@@ -3,7 +3,7 @@
 # vgcm — all benchmarks, then docs/performance.md from their results.
 #   bench/run.sh            step costs (4 models x rect/disc x 1/2 threads), JCFpm peer,
 #                           reference kernel (timing + bit-for-bit check), one-process ratios to
-#                           JCFpm (bench/compare.py), growth series (bench/growth.py, rate 1/16
+#                           JCFpm (bench/compare.py), YADE/kernel against the size (bench/footprint.py), growth series (bench/growth.py, rate 1/16
 #                           of the source's, 200-6400 cells)
 #   bench/run.sh --no-growth   the same without the growth series (~15 min with 6400 cells; its last
 #                              results stay in bench/results/growth.json)
@@ -14,7 +14,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 yade=${VGCM_BUILD_DIR:-$root/build}/bin/yade
 res=bench/results
-mkdir -p "$res" && rm -f "$res"/steps-* "$res"/jcfpm-* "$res"/ref-* "$res"/compare-*
+mkdir -p "$res" && rm -f "$res"/steps-* "$res"/jcfpm-* "$res"/ref-* "$res"/compare-* "$res"/footprint-*
 growth=1
 [[ "${1:-}" == "--no-growth" ]] && growth=0
 rounds=${VGCM_BENCH_ROUNDS:-3}
@@ -41,6 +41,9 @@ for t in 1 2; do
   "$yade" -j $t -n -x bench/compare.py kernel=$exe kernel_data=/tmp/vgcm_ref_bench.bin out=$res/compare-j$t.json 2>&1 | grep '^compare'
   "$yade" -j $t -n -x bench/order.py out=$res/order-j$t.json 2>&1 | grep '^order'     # Morton vs random numbering
 done
+# YADE / kernel against the specimen size, with the heap each scene allocates (why the ratio grows)
+"$yade" -j 1 -n -x bench/footprint.py kernel=$exe out=$res/footprint-j1.json 2>&1 | grep '^footprint'
+
 if (( growth )); then
   "$yade" -j 1 -n -x bench/growth.py cells=200,400,800,1600,3200,6400 rate=3.90625e-8 out=$res/growth.json 2>&1 | grep '^growth'
 fi

@@ -354,3 +354,30 @@ def test_specimen_mass_scaling_dt1_no_energy_growth(small):
     assert np.all(np.isfinite(e))
     assert np.abs(e - 1).max() < 2e-2                                   # bounded, no growth
     assert abs(e[-10:].mean() - e[:10].mean()) < 1e-2
+
+
+def test_point_records_seen_from_python(pair_assembly):
+    """Each contact keeps its points in one flat record (VgcmGeom, VgcmPhys); Python sees one list per quantity,
+    consistent with the geometry (points on the shared edge, shape functions summing to 1, areas = the Lobatto
+    weights x edge x thickness, k_n = K_n A), settable where it makes sense, and refused with the wrong length."""
+    from yade.wrapper import Omega
+    O = Omega()
+    mat = vgcm.material()
+    vgcm.build(pair_assembly, mat, model="flexible", new_contacts=False)
+    i = O.interactions[0, 1]
+    g, p = i.geom, i.phys
+    assert len(g.points) == len(g.offsets) == len(p.fn) == len(p.pointForce) == 3
+    np.testing.assert_allclose([x[0] for x in g.points], W, atol=1e-12)            # on the edge x = W
+    np.testing.assert_allclose(sorted(x[1] for x in g.points), [0, H / 2, H], atol=1e-12)
+    for N in list(g.shapeA) + list(g.shapeB):
+        assert sum(N) == pytest.approx(1.0, abs=1e-12)
+    np.testing.assert_allclose(sorted(p.areas), np.array([1, 1, 4]) / 6 * H * T, rtol=1e-12)
+    np.testing.assert_allclose(g.areas, p.areas, rtol=0)
+    np.testing.assert_allclose(p.kn, mat.kn * np.array(p.areas), rtol=1e-12)
+    assert list(p.broken) == [0, 0, 0] and list(p.gap) == [0, 0, 0]
+    p.kn = [2 * k for k in p.kn]
+    np.testing.assert_allclose(p.kn, 2 * mat.kn * np.array(p.areas), rtol=1e-12)
+    with pytest.raises(ValueError, match=r"VgcmPhys\.kn: got 2 values for 3 contact points"):
+        p.kn = [1.0, 2.0]
+    with pytest.raises(ValueError, match=r"VgcmPhys\.broken"):
+        p.broken = [1]

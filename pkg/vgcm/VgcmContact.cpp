@@ -62,22 +62,26 @@ namespace vgcm {
 		g.normal   = n;
 		g.overlap  = A.radius + B.radius - d;      // (F8)
 		g.refPoint = xa + (A.radius - 0.5 * g.overlap - g.dv) * n; // (F9)
-		const size_t np = g.offsets.size();
-		for (size_t j = 0; j < np; j++)
-			g.points[j] = g.refPoint + g.offsets[j] * t; // (F10)
-		int a, b, c;
-		if (A.flexible) { // (F13) shape functions in the triangle holding the points
-			A.triangleNodes(g.triA, a, b, c);
-			const TriangleShape tri(A.nodes[a], A.nodes[b], A.nodes[c]);
-			for (size_t j = 0; j < np; j++)
-				g.shapeA[j] = tri.at(g.points[j]);
+		const size_t np = g.nPoints();
+		for (size_t j = 0; j < np; j++) {
+			Real*          r = g.pt.row(j);
+			const Vector2r x = g.refPoint + r[VgcmGeom::OFFSET] * t; // (F10)
+			r[VgcmGeom::X]     = x[0];
+			r[VgcmGeom::X + 1] = x[1];
 		}
-		if (B.flexible) {
-			B.triangleNodes(g.triB, a, b, c);
-			const TriangleShape tri(B.nodes[a], B.nodes[b], B.nodes[c]);
-			for (size_t j = 0; j < np; j++)
-				g.shapeB[j] = tri.at(g.points[j]);
-		}
+		// (F13) shape functions in the triangle holding the points
+		auto shapes = [&](const VgcmCell& C, int tri, int field) {
+			int a, b, c;
+			C.triangleNodes(tri, a, b, c);
+			const TriangleShape T(C.nodes[a], C.nodes[b], C.nodes[c]);
+			for (size_t j = 0; j < np; j++) {
+				Real*          r = g.pt.row(j);
+				const Vector3r N = T.at(Vector2r(r[VgcmGeom::X], r[VgcmGeom::X + 1]));
+				r[field] = N[0], r[field + 1] = N[1], r[field + 2] = N[2];
+			}
+		};
+		if (A.flexible) shapes(A, g.triA, VgcmGeom::NA);
+		if (B.flexible) shapes(B, g.triB, VgcmGeom::NB);
 	}
 } // namespace vgcm
 
@@ -104,7 +108,7 @@ bool Ig2_VgcmCell_VgcmCell_VgcmGeom::go(
 	if (!(kA >= 0 && kB >= 0) && !(un > 0 || force)) return false; // circles apart: nothing to create yet
 	auto       geom = shared_ptr<VgcmGeom>(new VgcmGeom);
 	const Real th  = thicknessOf(scene, I->getId1());
-	std::vector<Real> xi, w;
+	std::vector<Real> xi, w, offsets, areas;
 	if (kA >= 0 && kB >= 0) { // a shared Laguerre edge: cohesive contact
 		lobatto(points, xi, w);
 		const Vector2r p1 = vgcm::vertexPosition(A, st1, kA), p2 = vgcm::vertexPosition(A, st1, (kA + 1) % A.nVertices());
@@ -115,8 +119,8 @@ bool Ig2_VgcmCell_VgcmCell_VgcmGeom::go(
 		const Vector2r x0 = xa + (A.radius - 0.5 * un - geom->dv) * n;
 		const Real     w1 = (p1 - x0).dot(t), w2 = (p2 - x0).dot(t);
 		for (size_t j = 0; j < xi.size(); j++) {
-			geom->offsets.push_back(points == 1 ? Real(0) : 0.5 * (w1 + w2) + 0.5 * (w2 - w1) * xi[j]); // (F10)
-			geom->areas.push_back(w[j] * geom->width * th);
+			offsets.push_back(points == 1 ? Real(0) : 0.5 * (w1 + w2) + 0.5 * (w2 - w1) * xi[j]); // (F10)
+			areas.push_back(w[j] * geom->width * th);
 		}
 		geom->triA = A.flexible ? kA : -1;
 		geom->triB = B.flexible ? kB : -1;
@@ -125,14 +129,16 @@ bool Ig2_VgcmCell_VgcmCell_VgcmGeom::go(
 		geom->width       = 2 * std::min(A.radius, B.radius);
 		geom->dv          = 0;
 		const Vector2r x0 = xa + (A.radius - 0.5 * un) * n;
-		geom->offsets     = { 0 };
-		geom->areas       = { geom->width * th };
+		offsets           = { 0 };
+		areas             = { geom->width * th };
 		geom->triA        = A.flexible ? holdingTriangle(A, x0) : -1;
 		geom->triB        = B.flexible ? holdingTriangle(B, x0) : -1;
 	}
-	geom->points.resize(geom->offsets.size());
-	geom->shapeA.assign(geom->offsets.size(), Vector3r::Zero());
-	geom->shapeB.assign(geom->offsets.size(), Vector3r::Zero());
+	geom->pt.resize(offsets.size());
+	for (size_t j = 0; j < offsets.size(); j++) {
+		geom->pt.at(j, VgcmGeom::OFFSET) = offsets[j];
+		geom->pt.at(j, VgcmGeom::AREA)   = areas[j];
+	}
 	I->geom = geom;
 	vgcm::updateGeom(*geom, A, st1, B, st2);
 	return true;
@@ -159,15 +165,14 @@ void Ip2_VgcmMat_VgcmMat_VgcmPhys::go(const shared_ptr<Material>& m1, const shar
 	p->bilinear = pp.bilinear && p->cohesive;
 	p->unf      = p->bilinear ? pp.unf : 0;
 	p->usf      = p->bilinear ? pp.usf : 0;
-	const size_t n = g->areas.size();
-	p->areas    = g->areas;
-	for (size_t j = 0; j < n; j++)
-		p->kn.push_back(a->kn * g->areas[j]); // (F27)
-	p->fn.assign(n, 0);
-	p->fs.assign(n, 0);
-	p->broken.assign(n, p->cohesive ? 0 : 1);
-	p->gap.assign(n, 0);
-	p->pointForce.assign(n, Vector2r::Zero());
+	const size_t n = g->nPoints();
+	p->pt.resize(n); // forces, gaps 0
+	for (size_t j = 0; j < n; j++) {
+		const Real area = g->pt.at(j, VgcmGeom::AREA);
+		p->pt.at(j, VgcmPhys::AREA)   = area;
+		p->pt.at(j, VgcmPhys::KN)     = a->kn * area; // (F27)
+		p->pt.at(j, VgcmPhys::BROKEN) = p->cohesive ? 0 : 1;
+	}
 	if (p->bilinear) { // only softening contacts carry damage
 		p->dn.assign(n, 0);
 		p->ds.assign(n, 0);

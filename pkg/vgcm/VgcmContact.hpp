@@ -18,27 +18,95 @@
 
 namespace yade {
 
+//! per-point data of a contact kept in one flat array (stride S, field offsets F): one heap block per contact for what
+//! the law reads and writes each step, instead of one small vector per quantity (the contacts are most of a scene's
+//! heap, and the heap of the default specimen is larger than the caches); Python sees one list per quantity
+template <int S> struct VgcmPointRecords {
+	static constexpr int stride = S;
+	std::vector<Real>    data;
+	size_t               size() const { return data.size() / S; }
+	void                 resize(size_t n) { data.assign(n * S, 0); }
+	Real&                at(size_t j, int f) { return data[j * S + f]; }
+	Real                 at(size_t j, int f) const { return data[j * S + f]; }
+	Real*                row(size_t j) { return data.data() + j * S; }
+	const Real*          row(size_t j) const { return data.data() + j * S; }
+	//! field f (and the next n - 1) of every point, as Python gets it
+	std::vector<Real> column(int f) const
+	{
+		std::vector<Real> out(size());
+		for (size_t j = 0; j < out.size(); j++)
+			out[j] = at(j, f);
+		return out;
+	}
+	template <class V> std::vector<V> columns(int f) const
+	{
+		std::vector<V> out(size());
+		for (size_t j = 0; j < out.size(); j++)
+			for (int a = 0; a < int(V::RowsAtCompileTime); a++)
+				out[j][a] = at(j, f + a);
+		return out;
+	}
+	void checkSize(size_t n, const char* what) const
+	{
+		if (n != size())
+			throw std::invalid_argument(std::string(what) + ": got " + std::to_string(n) + " values for " + std::to_string(size()) + " contact points");
+	}
+	void setColumn(int f, const std::vector<Real>& v, const char* what)
+	{
+		checkSize(v.size(), what);
+		for (size_t j = 0; j < v.size(); j++)
+			at(j, f) = v[j];
+	}
+	template <class V> void setColumns(int f, const std::vector<V>& v, const char* what)
+	{
+		checkSize(v.size(), what);
+		for (size_t j = 0; j < v.size(); j++)
+			for (int a = 0; a < int(V::RowsAtCompileTime); a++)
+				at(j, f + a) = v[j][a];
+	}
+	template <class Archive> void serialize(Archive& ar, unsigned int) { ar& BOOST_SERIALIZATION_NVP(data); }
+};
+using VgcmGeomRecords = VgcmPointRecords<10>;
+using VgcmPhysRecords = VgcmPointRecords<8>;
+
 class VgcmGeom : public IGeom {
 public:
+	//! the point record: offset W^J, area A_c^J, position x^J, shape functions N^J in A's and in B's triangle
+	enum Field { OFFSET = 0, AREA = 1, X = 2, NA = 4, NB = 7, STRIDE = 10 };
+	static_assert(VgcmGeomRecords::stride == STRIDE, "VgcmGeom: record layout");
+	size_t                   nPoints() const { return pt.size(); }
+	Vector2r                 point(size_t j) const { return Vector2r(pt.at(j, X), pt.at(j, X + 1)); }
+	Vector3r                 shape(size_t j, bool sideA) const
+	{
+		const Real* r = pt.row(j) + (sideA ? NA : NB);
+		return Vector3r(r[0], r[1], r[2]);
+	}
+	std::vector<Real>     getOffsets() const { return pt.column(OFFSET); }
+	std::vector<Real>     getAreas() const { return pt.column(AREA); }
+	std::vector<Vector2r> getPoints() const { return pt.columns<Vector2r>(X); }
+	std::vector<Vector3r> getShapeA() const { return pt.columns<Vector3r>(NA); }
+	std::vector<Vector3r> getShapeB() const { return pt.columns<Vector3r>(NB); }
 	// clang-format off
-	YADE_CLASS_BASE_DOC_ATTRS_CTOR(VgcmGeom, IGeom,
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(VgcmGeom, IGeom,
 		"Geometry of a VGCM2D contact (formulation §3): the circle-based normal and reference point (F7-F9) "
 		"and the local points on the contact edge (F10), with the triangles that hold them on flexible cells.",
 		((Vector2r,normal,Vector2r::Zero(),,"$n$: unit normal from the circle centre of body 1 (A) to that of body 2 (B) (F7)."))
 		((Real,overlap,0,,"$U^n = R^A + R^B - d$: reference overlap of the circles (F8) [m]."))
 		((Real,dv,0,,"$d_v$: signed distance along $n$ from the mid-overlap plane to the Laguerre edge, fixed at creation (F9); 0 for PCM [m]."))
 		((Vector2r,refPoint,Vector2r::Zero(),,"$x^{[0]}$: current reference point (F9) [m]."))
-		((vector<Real>,offsets,,,"$\\bar W^{[J]}$: signed tangential offsets of the local points from the reference point (F10) [m]."))
-		((vector<Real>,areas,,,"$A_c^J$: contact area of each local point (Lobatto weight x edge length x thickness) [m^2]."))
-		((vector<Vector2r>,points,,,"Current positions of the local points (F10) [m]."))
+		((VgcmGeomRecords,pt,,Attr::hidden,"Per point: offset, area, position, shape functions (the Python properties below)."))
 		((int,triA,-1,,"Flexible body 1: the triangle holding the points (the one its contact edge owns); -1 for a rigid body."))
 		((int,triB,-1,,"Flexible body 2: as :yref:`triA<VgcmGeom.triA>`."))
-		((vector<Vector3r>,shapeA,,,"Shape-function values of each point in body 1's triangle (F13)."))
-		((vector<Vector3r>,shapeB,,,"Shape-function values of each point in body 2's triangle (F13)."))
 		((Real,width,0,,"$\\bar W$: contact edge length (for a circle contact, the chord assumed: the smaller diameter) [m]."))
 		((bool,laguerre,false,,"True for a contact on a shared Laguerre edge (created cohesive), False for a contact found later between circles."))
 		,
 		/* ctor */ createIndex();
+		,
+		.add_property("offsets", &VgcmGeom::getOffsets, "$\\bar W^{[J]}$: signed tangential offsets of the local points from the reference point (F10) [m].")
+		.add_property("areas", &VgcmGeom::getAreas, "$A_c^J$: contact area of each local point (Lobatto weight x edge length x thickness) [m^2].")
+		.add_property("points", &VgcmGeom::getPoints, "Current positions of the local points (F10) [m].")
+		.add_property("shapeA", &VgcmGeom::getShapeA, "Shape-function values of each point in body 1's triangle (F13).")
+		.add_property("shapeB", &VgcmGeom::getShapeB, "Shape-function values of each point in body 2's triangle (F13).")
 	);
 	// clang-format on
 	REGISTER_CLASS_INDEX(VgcmGeom, IGeom);
@@ -47,14 +115,44 @@ REGISTER_SERIALIZABLE(VgcmGeom);
 
 class VgcmPhys : public IPhys {
 public:
+	//! the point record: k_n^J, A_c^J, F^N, F^S, crack opening, broken (0/1), force on body 2
+	enum Field { KN = 0, AREA = 1, FN = 2, FS = 3, GAP = 4, BROKEN = 5, F = 6, STRIDE = 8 };
+	static_assert(VgcmPhysRecords::stride == STRIDE, "VgcmPhys: record layout");
+	size_t                   nPoints() const { return pt.size(); }
+	Vector2r                 force(size_t j) const { return Vector2r(pt.at(j, F), pt.at(j, F + 1)); }
+	std::vector<Real>     getKn() const { return pt.column(KN); }
+	void                  setKn(const std::vector<Real>& v) { pt.setColumn(KN, v, "VgcmPhys.kn"); }
+	std::vector<Real>     getAreas() const { return pt.column(AREA); }
+	void                  setAreas(const std::vector<Real>& v) { pt.setColumn(AREA, v, "VgcmPhys.areas"); }
+	std::vector<Real>     getFn() const { return pt.column(FN); }
+	void                  setFn(const std::vector<Real>& v) { pt.setColumn(FN, v, "VgcmPhys.fn"); }
+	std::vector<Real>     getFs() const { return pt.column(FS); }
+	void                  setFs(const std::vector<Real>& v) { pt.setColumn(FS, v, "VgcmPhys.fs"); }
+	std::vector<Real>     getGap() const { return pt.column(GAP); }
+	void                  setGap(const std::vector<Real>& v) { pt.setColumn(GAP, v, "VgcmPhys.gap"); }
+	std::vector<int>      getBroken() const
+	{
+		std::vector<int> out(nPoints());
+		for (size_t j = 0; j < out.size(); j++)
+			out[j] = pt.at(j, BROKEN) != 0;
+		return out;
+	}
+	void setBroken(const std::vector<int>& v)
+	{
+		pt.checkSize(v.size(), "VgcmPhys.broken");
+		for (size_t j = 0; j < v.size(); j++)
+			pt.at(j, BROKEN) = v[j] ? 1 : 0;
+	}
+	std::vector<Vector2r> getPointForce() const { return pt.columns<Vector2r>(F); }
 	//! point parameters J (F27-F30)
-	vgcm::PointParams params(int j) const
+	vgcm::PointParams params(size_t j) const
 	{
 		vgcm::PointParams p;
-		p.kn       = kn[j];
-		p.ks       = eta * kn[j];
-		p.fnMax    = cohesive ? sigmaT * areas[j] : 0;
-		p.cMax     = cohesive ? tau * areas[j] : 0;
+		const Real*       r = pt.row(j);
+		p.kn       = r[KN];
+		p.ks       = eta * r[KN];
+		p.fnMax    = cohesive ? sigmaT * r[AREA] : 0;
+		p.cMax     = cohesive ? tau * r[AREA] : 0;
 		p.mu       = mu;
 		p.bilinear = bilinear;
 		p.unf      = unf;
@@ -62,11 +160,10 @@ public:
 		return p;
 	}
 	// clang-format off
-	YADE_CLASS_BASE_DOC_ATTRS_CTOR(VgcmPhys, IPhys,
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(VgcmPhys, IPhys,
 		"Springs and state of the local points of a VGCM2D contact (formulation §4). Brittle contacts carry no "
 		"damage arrays (:yref:`dn<VgcmPhys.dn>`, :yref:`ds<VgcmPhys.ds>` stay empty).",
-		((vector<Real>,kn,,,"$k_n^J = K_n A_c^J$ (F27) [N/m]."))
-		((vector<Real>,areas,,,"$A_c^J$ [m^2]."))
+		((VgcmPhysRecords,pt,,Attr::hidden,"Per point: k_n, area, forces, crack state (the Python properties below)."))
 		((Real,eta,0,,"$k_s/k_n$ (F28)."))
 		((Real,mu,0,,"$\\mu_c$ (F30)."))
 		((Real,sigmaT,0,,"$\\sigma_{n,t}$ [Pa]."))
@@ -75,15 +172,18 @@ public:
 		((Real,usf,0,,"Bilinear: total shear displacement at zero strength $2G_{f,s}/\\tau$ [m]."))
 		((bool,bilinear,false,,"Bilinear softening law (else brittle)."))
 		((bool,cohesive,true,,"Created bonded (Laguerre neighbours); False: frictional only from the start."))
-		((vector<Real>,fn,,,"$F^N$ per point, compression > 0 [N]."))
-		((vector<Real>,fs,,,"$F^S$ per point, along the current tangent $t = (-n_y, n_x)$ [N]."))
 		((vector<Real>,dn,,,"Bilinear: $D_n$ per point."))
 		((vector<Real>,ds,,,"Bilinear: $D_s$ per point."))
-		((vector<int>,broken,,,"Per point: 1 once it is a crack (pure friction from then on)."))
-		((vector<Real>,gap,,,"Per point, once broken: opening of the crack beyond contact (>= 0); it must close before the point carries compression again (F16) [m]."))
-		((vector<Vector2r>,pointForce,,,"Per point, the force on body 2 (F22) $F^{[J]} = F^N n + F^S t$ of the last step; body 1 gets the opposite [N]."))
 		,
 		/* ctor */ createIndex();
+		,
+		.add_property("kn", &VgcmPhys::getKn, &VgcmPhys::setKn, "$k_n^J = K_n A_c^J$ (F27) [N/m].")
+		.add_property("areas", &VgcmPhys::getAreas, &VgcmPhys::setAreas, "$A_c^J$ [m^2].")
+		.add_property("fn", &VgcmPhys::getFn, &VgcmPhys::setFn, "$F^N$ per point, compression > 0 [N].")
+		.add_property("fs", &VgcmPhys::getFs, &VgcmPhys::setFs, "$F^S$ per point, along the current tangent $t = (-n_y, n_x)$ [N].")
+		.add_property("broken", &VgcmPhys::getBroken, &VgcmPhys::setBroken, "Per point: 1 once it is a crack (pure friction from then on).")
+		.add_property("gap", &VgcmPhys::getGap, &VgcmPhys::setGap, "Per point, once broken: opening of the crack beyond contact (>= 0); it must close before the point carries compression again (F16) [m].")
+		.add_property("pointForce", &VgcmPhys::getPointForce, "Per point, the force on body 2 (F22) $F^{[J]} = F^N n + F^S t$ of the last step; body 1 gets the opposite [N].")
 	);
 	// clang-format on
 	REGISTER_CLASS_INDEX(VgcmPhys, IPhys);

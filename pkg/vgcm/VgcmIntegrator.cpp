@@ -102,10 +102,10 @@ void VgcmIntegrator::refreshMasses(bool lowerDt)
 		if (!c.flexible) { // rigid cells: translational and rotational Gershgorin sums of the contacts
 			Real kt = 0, kr = 0;
 			forEachContact(*cr.body, [&](const VgcmGeom& g, const VgcmPhys& p, bool) {
-				for (size_t j = 0; j < p.kn.size(); j++) {
-					const Real kj = 2 * (1 + p.eta) * p.kn[j];
+				for (size_t j = 0; j < p.nPoints(); j++) {
+					const Real kj = 2 * (1 + p.eta) * p.pt.at(j, VgcmPhys::KN);
 					kt += kj;
-					kr += kj * (g.points[j] - Vector2r(cr.body->state->pos[0], cr.body->state->pos[1])).squaredNorm();
+					kr += kj * (g.point(j) - Vector2r(cr.body->state->pos[0], cr.body->state->pos[1])).squaredNorm();
 				}
 			});
 			if (kt > 0 && cr.body->isDynamic()) {
@@ -131,9 +131,9 @@ void VgcmIntegrator::refreshMasses(bool lowerDt)
 		forEachContact(*cr.body, [&](const VgcmGeom& g, const VgcmPhys& p, bool isA) {
 			int n[3];
 			c.triangleNodes(isA ? g.triA : g.triB, n[0], n[1], n[2]);
-			for (size_t j = 0; j < p.kn.size(); j++)
+			for (size_t j = 0; j < p.nPoints(); j++)
 				for (int a = 0; a < 3; a++)
-					k[n[a]] += 2 * (1 + p.eta) * p.kn[j] * std::abs((isA ? g.shapeA : g.shapeB)[j][a]);
+					k[n[a]] += 2 * (1 + p.eta) * p.pt.at(j, VgcmPhys::KN) * std::abs(g.shape(j, isA)[a]);
 		});
 		Real total = 0;
 		for (int i = 0; i < nn; i++) {
@@ -215,8 +215,7 @@ const std::vector<VgcmIntegrator::ContactSide>& VgcmIntegrator::contactsOf(const
 		const auto& g   = *static_cast<const VgcmGeom*>(I->geom.get());
 		const auto& p   = *static_cast<const VgcmPhys*>(I->phys.get());
 		const bool  isA = I->getId1() == b.id;
-		cc.sides.push_back({ I->geom, I->phys, (isA ? g.shapeA : g.shapeB).data(), p.pointForce.data(), g.points.data(),
-		                     int(p.pointForce.size()), isA ? g.triA : g.triB, isA });
+		cc.sides.push_back({ I->geom, I->phys, g.pt.data.data(), p.pt.data.data(), int(p.nPoints()), isA ? g.triA : g.triB, isA });
 	}
 	cc.created = created;
 	cc.ended   = ended;
@@ -262,8 +261,8 @@ void VgcmIntegrator::action()
 			Real     tc = 0;
 			for (const auto& cs : contactsOf(*cr.body, created, ended))
 				for (int j = 0; j < cs.np; j++) {
-					const Vector2r F  = cs.isA ? Vector2r(-cs.F[j]) : cs.F[j];
-					const Vector2r r0 = cs.x[j] - Vector2r(st.pos[0], st.pos[1]);
+					const Vector2r F  = cs.force(j);
+					const Vector2r r0 = cs.x(j) - Vector2r(st.pos[0], st.pos[1]);
 					fc += F;
 					tc += r0[0] * F[1] - r0[1] * F[0];
 				}
@@ -300,9 +299,10 @@ void VgcmIntegrator::action()
 			int n[3];
 			c.triangleNodes(cs.tri, n[0], n[1], n[2]);
 			for (int j = 0; j < cs.np; j++) {
-				const Vector2r F = cs.isA ? Vector2r(-cs.F[j]) : cs.F[j];
+				const Vector2r F = cs.force(j);
+				const Real*    N = cs.N(j);
 				for (int a = 0; a < 3; a++)
-					c.nodeForce[n[a]] += cs.N[j][a] * F;
+					c.nodeForce[n[a]] += N[a] * F;
 			}
 		}
 		const Real E = cr.mat->feYoung, nu = cr.mat->fePoisson, th = cr.mat->thickness;

@@ -6,6 +6,7 @@
 #pragma once
 #include "VgcmCell.hpp"
 #include "VgcmMat.hpp"
+#include "VgcmContact.hpp"
 #include <core/GlobalEngine.hpp>
 
 namespace yade {
@@ -34,11 +35,20 @@ public:
 	struct ContactSide {
 		shared_ptr<IGeom> geom; // held: the raw pointers below stay valid
 		shared_ptr<IPhys> phys;
-		const Vector3r*   N;   // shape-function values of the points in the side's triangle (flexible side)
-		const Vector2r*   F;   // point forces on body 2
-		const Vector2r*   x;   // point positions (rigid side: the moment arm)
+		const Real*       g;   // the contact's point records (VgcmGeom, VgcmPhys)
+		const Real*       p;
 		int               np, tri;
 		bool              isA;
+		//! shape-function values of point j in the side's triangle (flexible side)
+		const Real* N(int j) const { return g + j * VgcmGeom::STRIDE + (isA ? VgcmGeom::NA : VgcmGeom::NB); }
+		//! the force of point j on this side (the law stores the one on body 2)
+		Vector2r force(int j) const
+		{
+			const Real* F = p + j * VgcmPhys::STRIDE + VgcmPhys::F;
+			return isA ? Vector2r(-F[0], -F[1]) : Vector2r(F[0], F[1]);
+		}
+		//! position of point j (rigid side: the moment arm)
+		Vector2r x(int j) const { return Vector2r(g[j * VgcmGeom::STRIDE + VgcmGeom::X], g[j * VgcmGeom::STRIDE + VgcmGeom::X + 1]); }
 	};
 	struct CellContacts {
 		std::vector<ContactSide> sides;

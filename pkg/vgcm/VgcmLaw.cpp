@@ -28,24 +28,25 @@ bool Law2_VgcmGeom_VgcmPhys_Vgcm::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& i
 	const Real     dt = scene->dt;
 	Real           fsum = 0, esum = 0;
 	const Real     invEta = p.eta > 0 ? 1 / p.eta : Real(0); // k_s = eta k_n; eta = 0: no shear spring, no energy
-	for (size_t j = 0; j < g.points.size(); j++) {
-		const Vector2r& x  = g.points[j];
-		const Vector2r  vr = vgcm::sideVelocity(B, sB, g.triB, g.shapeB[j], x) - vgcm::sideVelocity(A, sA, g.triA, g.shapeA[j], x); // (F12)
-		const Vector2r  dx = vr * dt;
+	for (size_t j = 0; j < g.nPoints(); j++) {
+		const Vector2r x  = g.point(j);
+		const Vector2r vr = vgcm::sideVelocity(B, sB, g.triB, g.shape(j, false), x) - vgcm::sideVelocity(A, sA, g.triA, g.shape(j, true), x); // (F12)
+		const Vector2r dx = vr * dt;
+		Real*          q  = p.pt.row(j);
 		vgcm::PointState s;
-		s.fn     = p.fn[j];
-		s.fs     = p.fs[j];
-		s.broken = p.broken[j];
-		s.gap    = p.gap[j];
+		s.fn     = q[VgcmPhys::FN];
+		s.fs     = q[VgcmPhys::FS];
+		s.broken = q[VgcmPhys::BROKEN] != 0;
+		s.gap    = q[VgcmPhys::GAP];
 		if (p.bilinear) {
 			s.dn = p.dn[j];
 			s.ds = p.ds[j];
 		}
-		const auto r = vgcm::pointStep(s, p.params(int(j)), dx.dot(n), dx.dot(t)); // (F14-F21, F29, F30)
-		p.fn[j]     = s.fn;
-		p.fs[j]     = s.fs;
-		p.broken[j] = s.broken;
-		p.gap[j]    = s.gap;
+		const auto r = vgcm::pointStep(s, p.params(j), dx.dot(n), dx.dot(t)); // (F14-F21, F29, F30)
+		q[VgcmPhys::FN]     = s.fn;
+		q[VgcmPhys::FS]     = s.fs;
+		q[VgcmPhys::BROKEN] = s.broken ? 1 : 0;
+		q[VgcmPhys::GAP]    = s.gap;
 		if (p.bilinear) {
 			p.dn[j] = s.dn;
 			p.ds[j] = s.ds;
@@ -62,9 +63,10 @@ bool Law2_VgcmGeom_VgcmPhys_Vgcm::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& i
 			}
 		}
 		const Vector2r F = s.fn * n + s.fs * t; // (F22) force on B
-		p.pointForce[j]  = F;
+		q[VgcmPhys::F]     = F[0];
+		q[VgcmPhys::F + 1] = F[1];
 		fsum += F.norm();
-		esum += 0.5 * (s.fn * s.fn + s.fs * s.fs * invEta) / p.kn[j]; // F_N^2/2k_n + F_S^2/2k_s, one division
+		esum += 0.5 * (s.fn * s.fn + s.fs * s.fs * invEta) / q[VgcmPhys::KN]; // F_N^2/2k_n + F_S^2/2k_s, one division
 		if (!std::isfinite(F[0] + F[1])) {
 #pragma omp critical(vgcmNonFinite)
 			if (!nonFinite || std::make_pair(I->getId1(), I->getId2()) < std::make_pair(nonFinite1, nonFinite2)) {
@@ -94,9 +96,10 @@ Real Law2_VgcmGeom_VgcmPhys_Vgcm::elasticEnergy()
 	for (const auto& I : *scene->interactions) {
 		const auto* p = dynamic_cast<const VgcmPhys*>(I->phys.get());
 		if (!I->isReal() || !p) continue;
-		for (size_t j = 0; j < p->kn.size(); j++) {
-			e += 0.5 * p->fn[j] * p->fn[j] / p->kn[j];
-			if (p->eta > 0) e += 0.5 * p->fs[j] * p->fs[j] / (p->eta * p->kn[j]);
+		for (size_t j = 0; j < p->nPoints(); j++) {
+			const Real* q = p->pt.row(j);
+			e += 0.5 * q[VgcmPhys::FN] * q[VgcmPhys::FN] / q[VgcmPhys::KN];
+			if (p->eta > 0) e += 0.5 * q[VgcmPhys::FS] * q[VgcmPhys::FS] / (p->eta * q[VgcmPhys::KN]);
 		}
 	}
 	return e;
