@@ -272,8 +272,9 @@ How to read the recommendations (and their limits):
   rigid K_n on rigid–rigid contacts (a per-contact-kind material), not available yet.
 * The rate results carry over to the full-size specimen at the same rate per step (the distance from
   quasi-static depends on the rate per step, not on the size: see the set-up).  The "slowest rate"
-  reference is the slowest *measured*, itself not necessarily converged for the flexible model
-  (docs/protocols.md: on the full specimen σ_c still drifts by 2–3 % per halving at 1/64–1/128).
+  reference is the slowest *measured*; the defaults were chosen by the quasi-static check on the full
+  specimen (docs/protocols.md, seeds 1–3: halving them moves the mean σ_c by −1.6 % and σ_t,ind by
+  −0.4 %), and the rate table above repeats that check on the reduced specimens.
 * `pcm-flexible` is the flexible model with one Lobatto point per edge: its rows equal those of
   points = 1 (same numbers; the run times differ by the timing noise).
 * The rigid models are not approximations of the flexible one with the same answer: with their own
