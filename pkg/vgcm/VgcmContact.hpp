@@ -19,7 +19,7 @@
 namespace yade {
 
 //! per-point data of a contact kept in one flat array (stride S, field offsets F): one heap block per contact for what
-//! the law reads and writes each step, instead of one small vector per quantity (the contacts are most of a scene's
+//! the law reads and writes each step, instead of one small vector per quantity (the contacts are about half of a scene's
 //! heap, and the heap of the default specimen is larger than the caches); Python sees one list per quantity
 template <int S> struct VgcmPointRecords {
 	static constexpr int stride = S;
@@ -30,7 +30,7 @@ template <int S> struct VgcmPointRecords {
 	Real                 at(size_t j, int f) const { return data[j * S + f]; }
 	Real*                row(size_t j) { return data.data() + j * S; }
 	const Real*          row(size_t j) const { return data.data() + j * S; }
-	//! field f (and the next n - 1) of every point, as Python gets it
+	//! field f of every point, as Python gets it (columns: fields f .. f + size of V - 1)
 	std::vector<Real> column(int f) const
 	{
 		std::vector<Real> out(size());
@@ -56,13 +56,6 @@ template <int S> struct VgcmPointRecords {
 		checkSize(v.size(), what);
 		for (size_t j = 0; j < v.size(); j++)
 			at(j, f) = v[j];
-	}
-	template <class V> void setColumns(int f, const std::vector<V>& v, const char* what)
-	{
-		checkSize(v.size(), what);
-		for (size_t j = 0; j < v.size(); j++)
-			for (int a = 0; a < int(V::RowsAtCompileTime); a++)
-				at(j, f + a) = v[j][a];
 	}
 	template <class Archive> void serialize(Archive& ar, unsigned int) { ar& BOOST_SERIALIZATION_NVP(data); }
 };
