@@ -71,7 +71,8 @@ COLUMNS = ("model", "points", "dmin", "dmax", "rate", "mass_scaling", "damping",
            "diameter", "seed", "plots", "vtk")
 
 
-def knob_values(knob, setup=None):
+def knob_values(knob):
+    """The values of a knob (tuples of its parameters), the same in both setups."""
     return KNOBS[knob][1]
 
 
@@ -91,9 +92,9 @@ def rates_text(f):
     return f"U {fraction(f * RATES['uniaxial'])}, B {fraction(f * RATES['brazilian'])}"
 
 
-def rate_factor(rate, test):
-    """The factor of a run's rate on its test's default (RATES), to 9 digits (so 1/4 compares exactly)."""
-    return float(f"{rate / RATES[test]:.9g}")
+def rate_factor(rate, base):
+    """The factor of a run's rate on its baseline's rate, to 9 digits (so 1/4 compares exactly)."""
+    return float(f"{rate / base:.9g}")
 
 
 def label(knob, value):
@@ -251,8 +252,8 @@ def classify(runs):
             other.append(d)
             continue
         keys = KNOBS[hits[0]][0]
-        value = (p["rate"] / bp["rate"],) if hits[0] == "rate" else tuple(p[k] for k in keys)
-        groups.setdefault((hits[0], tuple(float(f"{v:.9g}") if hits[0] == "rate" else v for v in value)), []).append(d)
+        value = (rate_factor(p["rate"], bp["rate"]),) if hits[0] == "rate" else tuple(p[k] for k in keys)
+        groups.setdefault((hits[0], value), []).append(d)
     return bps, groups, other
 
 

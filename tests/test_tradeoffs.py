@@ -133,7 +133,7 @@ def test_tables_are_generated_and_parse():
         path = ROOT / s["table"]
         assert path.read_text() == T.table_text(setup), f"regenerate {s['table']}: python3 scripts/tradeoffs.py --tables"
         rows = TableParamReader(str(path)).paramDict()
-        n_values = sum(len(T.knob_values(k, setup)) - 1 for k in T.KNOBS) + 1      # the baseline once
+        n_values = sum(len(T.knob_values(k)) - 1 for k in T.KNOBS) + 1      # the baseline once
         assert len(rows) == n_values * len(T.SEEDS) * len(T.TESTS) == 102
         outs = [(r["!SCRIPT"], r["OUT"]) for r in rows.values()]
         assert len(set(outs)) == len(outs)

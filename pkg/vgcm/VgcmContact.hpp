@@ -22,8 +22,7 @@ namespace yade {
 //! the law reads and writes each step, instead of one small vector per quantity (the contacts are about half of a scene's
 //! heap, and the heap of the default specimen is larger than the caches); Python sees one list per quantity
 template <int S> struct VgcmPointRecords {
-	static constexpr int stride = S;
-	std::vector<Real>    data;
+	std::vector<Real> data;
 	size_t               size() const { return data.size() / S; }
 	void                 resize(size_t n) { data.assign(n * S, 0); }
 	Real&                at(size_t j, int f) { return data[j * S + f]; }
@@ -59,14 +58,12 @@ template <int S> struct VgcmPointRecords {
 	}
 	template <class Archive> void serialize(Archive& ar, unsigned int) { ar& BOOST_SERIALIZATION_NVP(data); }
 };
-using VgcmGeomRecords = VgcmPointRecords<10>;
-using VgcmPhysRecords = VgcmPointRecords<8>;
 
 class VgcmGeom : public IGeom {
 public:
 	//! the point record: offset W^J, area A_c^J, position x^J, shape functions N^J in A's and in B's triangle
 	enum Field { OFFSET = 0, AREA = 1, X = 2, NA = 4, NB = 7, STRIDE = 10 };
-	static_assert(VgcmGeomRecords::stride == STRIDE, "VgcmGeom: record layout");
+	using Records = VgcmPointRecords<STRIDE>;
 	size_t                   nPoints() const { return pt.size(); }
 	Vector2r                 point(size_t j) const { return Vector2r(pt.at(j, X), pt.at(j, X + 1)); }
 	Vector3r                 shape(size_t j, bool sideA) const
@@ -87,7 +84,7 @@ public:
 		((Real,overlap,0,,"$U^n = R^A + R^B - d$: reference overlap of the circles (F8) [m]."))
 		((Real,dv,0,,"$d_v$: signed distance along $n$ from the mid-overlap plane to the Laguerre edge, fixed at creation (F9); 0 for PCM [m]."))
 		((Vector2r,refPoint,Vector2r::Zero(),,"$x^{[0]}$: current reference point (F9) [m]."))
-		((VgcmGeomRecords,pt,,Attr::hidden,"Per point: offset, area, position, shape functions (the Python properties below)."))
+		((Records,pt,,Attr::hidden,"Per point: offset, area, position, shape functions (the Python properties below)."))
 		((int,triA,-1,,"Flexible body 1: the triangle holding the points (the one its contact edge owns); -1 for a rigid body."))
 		((int,triB,-1,,"Flexible body 2: as :yref:`triA<VgcmGeom.triA>`."))
 		((Real,width,0,,"$\\bar W$: contact edge length (for a circle contact, the chord assumed: the smaller diameter) [m]."))
@@ -110,7 +107,7 @@ class VgcmPhys : public IPhys {
 public:
 	//! the point record: k_n^J, A_c^J, F^N, F^S, crack opening, broken (0/1), force on body 2
 	enum Field { KN = 0, AREA = 1, FN = 2, FS = 3, GAP = 4, BROKEN = 5, F = 6, STRIDE = 8 };
-	static_assert(VgcmPhysRecords::stride == STRIDE, "VgcmPhys: record layout");
+	using Records = VgcmPointRecords<STRIDE>;
 	size_t                   nPoints() const { return pt.size(); }
 	Vector2r                 force(size_t j) const { return Vector2r(pt.at(j, F), pt.at(j, F + 1)); }
 	std::vector<Real>     getKn() const { return pt.column(KN); }
@@ -156,7 +153,7 @@ public:
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(VgcmPhys, IPhys,
 		"Springs and state of the local points of a VGCM2D contact (formulation §4). Brittle contacts carry no "
 		"damage arrays (:yref:`dn<VgcmPhys.dn>`, :yref:`ds<VgcmPhys.ds>` stay empty).",
-		((VgcmPhysRecords,pt,,Attr::hidden,"Per point: k_n, area, forces, crack state (the Python properties below)."))
+		((Records,pt,,Attr::hidden,"Per point: k_n, area, forces, crack state (the Python properties below)."))
 		((Real,eta,0,,"$k_s/k_n$ (F28)."))
 		((Real,mu,0,,"$\\mu_c$ (F30)."))
 		((Real,sigmaT,0,,"$\\sigma_{n,t}$ [Pa]."))

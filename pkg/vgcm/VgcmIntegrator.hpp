@@ -48,7 +48,11 @@ public:
 			return isA ? Vector2r(-F[0], -F[1]) : Vector2r(F[0], F[1]);
 		}
 		//! position of point j (rigid side: the moment arm)
-		Vector2r x(int j) const { return Vector2r(g[j * VgcmGeom::STRIDE + VgcmGeom::X], g[j * VgcmGeom::STRIDE + VgcmGeom::X + 1]); }
+		Vector2r x(int j) const
+		{
+			const Real* X = g + j * VgcmGeom::STRIDE + VgcmGeom::X;
+			return Vector2r(X[0], X[1]);
+		}
 	};
 	struct CellContacts {
 		std::vector<ContactSide> sides;
