@@ -48,7 +48,13 @@ def main():
                    "bench/footprint.py")
     if not a["kernel"]:
         sys.exit("bench/footprint.py: kernel=EXE (the compiled bench/ref/kernel.cpp) is required")
-    sizes = [tuple(float(x) for x in s.split("x")) for s in str(a["sizes"]).split(",")]
+    try:
+        sizes = [tuple(float(x) for x in s.split("x")) for s in str(a["sizes"]).split(",")]
+        ok = all(len(s) == 2 and s[0] > 0 and s[1] > 0 for s in sizes)
+    except ValueError:
+        ok = False
+    if not ok:
+        sys.exit(f"bench/footprint.py: sizes must be WxH[,WxH...] with W, H > 0 in m (e.g. 0.04x0.08), got {a['sizes']!r}")
     rows = []
     for k, (w, h) in enumerate(sizes):
         scene = 0 if k == 0 else O.addScene()
