@@ -27,12 +27,14 @@ def _load(res):
     for f in glob.glob(os.path.join(res, "jcfpm-j*.json")):
         d = json.load(open(f))
         best(jc, d["threads"], d, d["ms_per_step_median"])
-    for f in glob.glob(os.path.join(res, "ref-j*.txt")):
-        m = re.search(r"threads (\d+) .* median ([\d.]+) ms/step \(min ([\d.]+) \.\. max ([\d.]+)\)", open(f).read())
-        if m:
-            best(ref, int(m[1]), tuple(float(x) for x in m.groups()[1:]), float(m[2]))
+    bare = {}
+    for pattern, table in (("ref-j*.txt", ref), ("ref-bare-j*.txt", bare)):
+        for f in glob.glob(os.path.join(res, pattern)):
+            m = re.search(r"threads (\d+) .* median ([\d.]+) ms/step \(min ([\d.]+) \.\. max ([\d.]+)\)", open(f).read())
+            if m:
+                best(table, int(m[1]), tuple(float(x) for x in m.groups()[1:]), float(m[2]))
     rounds = max([1] + [int(re.search(r"-r(\d+)\.", f)[1]) for f in glob.glob(os.path.join(res, "*-r*.*"))])
-    steps, jc, ref = ({k: v[1] for k, v in t.items()} for t in (steps, jc, ref))
+    steps, jc, ref, bare = ({k: v[1] for k, v in t.items()} for t in (steps, jc, ref, bare))
     check = open(os.path.join(res, "ref-check.txt")).read().strip() if os.path.exists(os.path.join(res, "ref-check.txt")) else ""
     growth = json.load(open(os.path.join(res, "growth.json"))) if os.path.exists(os.path.join(res, "growth.json")) else None
     compare = {}
@@ -41,7 +43,7 @@ def _load(res):
         compare[d["threads"]] = d
     fp = os.path.join(res, "footprint-j1.json")
     footprint = json.load(open(fp)) if os.path.exists(fp) else None
-    return steps, jc, ref, check, growth, rounds, compare, footprint
+    return steps, jc, ref, bare, check, growth, rounds, compare, footprint
 
 
 def _ms(d):
@@ -67,7 +69,7 @@ def _machine():
 
 
 def tables(res):
-    steps, jc, ref, check, growth, rounds, compare, footprint = _load(res)
+    steps, jc, ref, bare, check, growth, rounds, compare, footprint = _load(res)
     out = [f"Measured with `bench/run.sh` ({_machine()}). Medians over timed blocks of steps "
            f"(min–max in brackets), the fastest of {rounds} round-robin rounds per configuration (the host is shared and its "
            "speed drifts by tens of % over minutes); ns per cell-step = step time / cells, per node-step = step time / nodes (flexible cells).", ""]
@@ -94,12 +96,20 @@ def tables(res):
         out.append("")
     if ref:
         out += ["### Flat-array reference kernel (bench/ref/kernel.cpp, same flexible-step math, no YADE)", "",
-                "| threads | ms/step | YADE flexible / kernel |", "|---|---|---|"]
+                "The kernel computes what the YADE step computes: the motion and the diagnostics of the stability guard "
+                "and the unbalanced force (energies, |F| per point, free node forces, stresses; tests/test_ref_kernel.py "
+                "finds YADE's numbers). *Motion only* is the same kernel built with `-DVGCM_REF_BARE`.", "",
+                "| threads | kernel ms/step | motion only ms/step | diagnostics' share | YADE flexible / kernel | YADE flexible / motion only |",
+                "|---|---|---|---|---|---|"]
         for t in sorted(ref):
             y = steps.get(("flexible", "rect", t))
+            b = bare.get(t)
             ratio = f"{y['ms_per_step_median'] / ref[t][0]:.2f}" if y else "–"
-            out.append(f"| {t} | {ref[t][0]:.3f} ({ref[t][1]:.3f}–{ref[t][2]:.3f}) | {ratio} |")
-        out += ["", "Agreement (bench/ref/check.py): " + " ".join(l.replace("check: ", "") for l in check.splitlines()[-1:]), ""]
+            rb = f"{y['ms_per_step_median'] / b[0]:.2f}" if y and b else "–"
+            share = f"{1 - b[0] / ref[t][0]:.0%}" if b else "–"
+            bt = f"{b[0]:.3f} ({b[1]:.3f}–{b[2]:.3f})" if b else "–"
+            out.append(f"| {t} | {ref[t][0]:.3f} ({ref[t][1]:.3f}–{ref[t][2]:.3f}) | {bt} | {share} | {ratio} | {rb} |")
+        out += ["", "Agreement (bench/ref/check.py): " + "; ".join(l.replace("check: ", "") for l in check.splitlines()[-2:]), ""]
     if compare:
         out += ["### Ratios in one process (bench/compare.py: JCFpm, the VGCM scenes and the reference kernel stepped in alternating blocks)", "",
                 "| threads | JCFpm ms/step | rigid ms/step | flexible ms/step | kernel ms/step | rigid / JCFpm | flexible / JCFpm | flexible / rigid | flexible / kernel |",

@@ -20,8 +20,11 @@ growth=1
 rounds=${VGCM_BENCH_ROUNDS:-3}
 # the host is shared and its speed drifts: every configuration runs once per round, round-robin,
 # and the report keeps each configuration's fastest round (the least disturbed one)
-exe=/tmp/vgcm_ref_kernel
+# the kernel computes the step's diagnostics as YADE does (energies, unbalanced force, stresses); the
+# bare build moves the nodes only, to show what those diagnostics cost on flat arrays
+exe=/tmp/vgcm_ref_kernel bare=/tmp/vgcm_ref_kernel_bare
 g++ -O3 -march=native -fopenmp bench/ref/kernel.cpp -o $exe
+g++ -O3 -march=native -fopenmp -DVGCM_REF_BARE bench/ref/kernel.cpp -o $bare
 "$yade" -n -x bench/ref/export_flat.py /tmp/vgcm_ref_bench.bin 300 2>&1 | grep '^export'
 for r in $(seq 1 $rounds); do
   for t in 1 2; do
@@ -33,6 +36,7 @@ for r in $(seq 1 $rounds); do
     "$yade" -j $t -n -x bench/jcfpm.py out=$res/jcfpm-j$t-r$r.json 2>&1 | grep '^jcfpm'
     # the flat-array reference kernel on the exported default flexible scene
     OMP_NUM_THREADS=$t $exe /tmp/vgcm_ref_bench.bin 200 9 | tee $res/ref-j$t-r$r.txt
+    OMP_NUM_THREADS=$t $bare /tmp/vgcm_ref_bench.bin 200 9 | sed 's/^ref-kernel:/ref-kernel (bare):/' | tee $res/ref-bare-j$t-r$r.txt
   done
 done
 "$yade" -n -x bench/ref/check.py 2>&1 | grep '^check' | tee $res/ref-check.txt

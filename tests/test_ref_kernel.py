@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """The flat-array reference kernel of the benchmarks (bench/ref/kernel.cpp) does the same
 flexible-step math as the YADE engines: same node positions, bit for bit, after a loaded,
-cracking stretch of steps (so its timing compares like with like)."""
+cracking stretch of steps, and the same diagnostics the step computes for its stability guard
+and unbalanced force (so its timing compares like with like)."""
 import os
 import shutil
 import subprocess
@@ -39,10 +40,22 @@ def test_reference_kernel_is_bit_identical_to_yade():
     x0 = node_positions()
     subprocess.run([exe, path, "300", "1"], check=True, capture_output=True, env=dict(os.environ, OMP_NUM_THREADS="1"))
     law = O.engines[2].lawDispatcher.functors[0]
-    cracks0 = sum(law.crackCounts())
+    integ = O.engines[-1]
+    cracks0, work0 = sum(law.crackCounts()), integ.dampingWork
     O.run(300, True)
     assert sum(law.crackCounts()) > cracks0        # the compared steps include breaking points
     x = node_positions()
     xk = np.fromfile(path + ".out", dtype=np.float64).reshape(-1, 2)
     assert np.abs(x - x0).max() > 1e-5             # and real motion
     np.testing.assert_array_equal(xk, x)
+    # the diagnostics of the last step: the same sums in the same order (to the last bits; the energies in YADE go
+    # through Eigen's dot products)
+    diag = dict((k, float(v)) for k, v in (line.split() for line in open(path + ".diag")))
+    for k in ("kinetic", "elastic", "unbalanced"):
+        assert getattr(integ, k) > 0
+        np.testing.assert_allclose(diag[k], getattr(integ, k), rtol=1e-13, err_msg=k)
+    np.testing.assert_allclose(diag["springs"], law.elasticEnergy(), rtol=1e-12)   # Python: another arithmetic order
+    np.testing.assert_allclose(diag["dampingWork"], integ.dampingWork - work0, rtol=1e-9)
+    assert diag["dampingWork"] < 0
+    stress = np.fromfile(path + ".stress", dtype=np.float64).reshape(-1, 3)
+    np.testing.assert_array_equal(stress, np.array([s for b in O.bodies for s in b.shape.stress]))

@@ -89,6 +89,11 @@ def main(argv):
     print(f"check: {a.steps} steps; YADE max node displacement {disp:.6e} m; interactions real/total "
           f"{c0[0]}/{c0[1]} -> {c1[0]}/{c1[1]}; cracks {cr1 - cr0}; "
           f"node masses {'changed (mass refresh)' if not np.array_equal(m0, m1) else 'unchanged'}")
+    integ = O.engines[-1]
+    diag = dict((k, float(v)) for k, v in (line.split() for line in open(a.file + ".diag")))
+    rel = {k: abs(diag[k] - getattr(integ, k)) / abs(getattr(integ, k)) for k in ("kinetic", "elastic", "unbalanced")}
+    print("check: diagnostics of the last step, relative difference to YADE's: "
+          + ", ".join(f"{k} {v:.1e}" for k, v in rel.items()), flush=True)
     print(f"check: max |x_kernel - x_yade| = {diff.max():.3e} m, relative to the max displacement "
           f"{diff.max() / disp:.3e}; bit-identical coordinates {np.count_nonzero(diff == 0)}/{diff.size}")
     return diff.max() / disp

@@ -7,8 +7,16 @@
 // FILE is written by bench/ref/export_flat.py (layout documented there).  The kernel runs STEPS steps
 // as a warm-up on a copy of the state, restores the exported state, then times BLOCKS (default 5)
 // blocks of STEPS steps and writes the node positions after those BLOCKS x STEPS steps to FILE.out
-// (raw float64, x0 y0 x1 y1 ...).  With BLOCKS = 1 the output can be compared with YADE after STEPS
-// steps (bench/ref/check.py).
+// (raw float64, x0 y0 x1 y1 ...), the step's diagnostics to FILE.diag (text) and the triangle stresses
+// to FILE.stress (raw float64, sxx syy sxy per triangle).  With BLOCKS = 1 the output can be compared
+// with YADE after STEPS steps (bench/ref/check.py, tests/test_ref_kernel.py).
+//
+// The kernel computes what the YADE step computes every step, not only the motion: the quantities of
+// VgcmIntegrator's stability guard and unbalanced force (per point |F| and the spring energy, per node
+// the kinetic energies, damping work and free force, per triangle the energy and the stress, finite
+// checks, the energy blow-up test; tests/test_ref_kernel.py finds the same numbers as YADE's).
+// -DVGCM_REF_BARE leaves them out (the motion alone): the difference is what those diagnostics cost
+// on flat arrays (docs/performance.md).
 //
 // One step, in the order of the YADE engines (ForceResetter, collider skipped: no new contacts,
 // InteractionLoop, VgcmIntegrator): pkg/vgcm/VgcmContact.cpp (Ig2) and VgcmLaw.cpp + VgcmPointLaw.hpp
@@ -59,6 +67,14 @@ struct Scene {
 	Vd      Fx, Fy, NA, NB;                      // per point: force on B (F22), shape functions (F13)
 	Vd      fx, fy;                              // per node: total undamped force (F6)
 	Vi      alive;                               // per contact: 0 once a cohesionless contact has ended
+	// what the YADE step also computes every step, for its stability guard and unbalanced force (not with
+	// -DVGCM_REF_BARE): per triangle the stress, per cell the energies, damping work, free force, finite checks
+	Vd      stress;                              // per triangle (sxx, syy, sxy), rotated frame
+	Vd      ek, ep, ee, wd, fu;                  // per cell
+	Vi      bad;                                 // per cell: -2 finite, else the first node that is not
+	double  kinetic = 0, elastic = 0, springs = 0, dampingWork = 0, unbalanced = 0; // as VgcmIntegrator's
+	Vd      energyHistory = Vd(8, -1);               // the guard's last 8 mechanical energies (blowupWindow 8)
+	long    iter = 0;
 };
 
 template <class V> void readArr(FILE* f, V& v, int64_t n)
@@ -93,6 +109,9 @@ Scene load(const char* path)
 	if (s.nodeOff[s.C] != s.N || s.triOff[s.C] != s.T || s.ptOff[s.K] != s.P || s.ccOff[s.C] != s.L) throw std::runtime_error("inconsistent counts");
 	s.Fx.assign(s.P, 0); s.Fy.assign(s.P, 0); s.NA.assign(3 * s.P, 0); s.NB.assign(3 * s.P, 0);
 	s.fx.assign(s.N, 0); s.fy.assign(s.N, 0); s.alive.assign(s.K, 1);
+	s.stress.assign(3 * s.T, 0);
+	for (Vd* v : { &s.ek, &s.ep, &s.ee, &s.wd, &s.fu }) v->assign(s.C, 0);
+	s.bad.assign(s.C, -2);
 	return s;
 }
 
@@ -118,8 +137,9 @@ struct Tri {
 	}
 };
 
-// Ig2 + Law2 for contact k; returns the number of points that broke (cracks, reported only)
-int contactStep(Scene& s, int64_t k)
+// Ig2 + Law2 for contact k; returns the number of points that broke (cracks, reported only); adds the point
+// force magnitudes and spring energies to fsum, esum (the law's unbalanced-force and energy sums)
+int contactStep(Scene& s, int64_t k, double& fsum, double& esum)
 {
 	if (!s.alive[k]) return 0;
 	const int     a = s.ids[2 * k], b = s.ids[2 * k + 1];
@@ -141,7 +161,10 @@ int contactStep(Scene& s, int64_t k)
 	const double rx = xax + sr * nx, ry = xay + sr * ny;                // (F9) reference point
 	const bool   coh = s.flags[k] & 2;
 	const double eta = s.eta[k], mu = s.mu[k], dt = s.dt;
+	const double invEta = eta > 0 ? 1 / eta : 0.0;
 	int          cracks = 0;
+	double       fs1 = 0, es1 = 0; // this contact's sums, added at the end (as the law does)
+	(void)invEta, (void)fs1, (void)es1;
 	const Tri    tA(s, nA), tB(s, nB);
 	for (int j = s.ptOff[k]; j < s.ptOff[k + 1]; j++) {
 		const double X = rx + s.off[j] * tx, Y = ry + s.off[j] * ty;    // (F10) local point
@@ -184,12 +207,19 @@ int contactStep(Scene& s, int64_t k)
 		}
 		s.Fx[j] = s.fn[j] * nx + s.fs[j] * tx;                          // (F22) force on B
 		s.Fy[j] = s.fn[j] * ny + s.fs[j] * ty;
+#ifndef VGCM_REF_BARE
+		fs1 += std::sqrt(s.Fx[j] * s.Fx[j] + s.Fy[j] * s.Fy[j]);
+		es1 += 0.5 * (s.fn[j] * s.fn[j] + s.fs[j] * s.fs[j] * invEta) / kn;
+		if (!std::isfinite(s.Fx[j] + s.Fy[j])) throw std::runtime_error("non-finite contact force");
+#endif
 	}
+	fsum += fs1;
+	esum += es1;
 	return cracks;
 }
 
-// §6 co-rotational CST: internal forces of triangle t added to fx, fy (VgcmCst.hpp cstForces)
-inline void cst(Scene& s, int64_t t, double cE)
+// §6 co-rotational CST: internal forces of triangle t added to fx, fy (VgcmCst.hpp cstForces); returns its energy
+inline double cst(Scene& s, int64_t t, double cE)
 {
 	const int32_t* n = &s.tn[3 * t];
 	const double*  iv = &s.invDm[4 * t];
@@ -219,14 +249,23 @@ inline void cst(Scene& s, int64_t t, double cE)
 		s.fx[n[i]] += P00 * g[i][0] + P01 * g[i][1];
 		s.fy[n[i]] += P10 * g[i][0] + P11 * g[i][1];
 	}
+#ifndef VGCM_REF_BARE
+	s.stress[3 * t] = s0, s.stress[3 * t + 1] = s1, s.stress[3 * t + 2] = s2;
+	return 0.5 * s.th * s.area[t] * (s0 * e0 + s1 * e1 + s2 * e2);
+#else
+	return 0;
+#endif
 }
 
 // (F3) local non-viscous damping, v: the velocity predicted at the current time; (F1) centred difference
-inline void stepVelocity(double& v, double f, double m, double alpha, double dt)
+// returns the damping work
+inline double stepVelocity(double& v, double f, double m, double alpha, double dt)
 {
 	const double vp = v + 0.5 * dt * f / m;
 	const double fd = vp == 0 ? 0.0 : -alpha * std::abs(f) * (vp > 0 ? 1 : -1);
+	const double v0 = v;
 	v += (f + fd) / m * dt;
+	return fd * 0.5 * (v0 + v) * dt;
 }
 
 // VgcmIntegrator for cell c: (F6) F = F_ext + F_contact (F23, F24) + F_internal, then (F1, F3)
@@ -248,14 +287,31 @@ void cellStep(Scene& s, int64_t c, double cE)
 			}
 		}
 	}
-	for (int t = s.triOff[c]; t < s.triOff[c + 1]; t++) cst(s, t, cE);
+	double ee = 0, ek = 0, ep = 0, wd = 0, fu = 0;
+	for (int t = s.triOff[c]; t < s.triOff[c + 1]; t++) ee += cst(s, t, cE);
 	const double alpha = s.alpha, dt = s.dt;
+	int          bad   = -2;
 	for (int i = n0; i < n1; i++) {
-		if (!(s.blocked[i] & 1)) stepVelocity(s.vx[i], s.fx[i], s.m[i], alpha, dt);
-		if (!(s.blocked[i] & 2)) stepVelocity(s.vy[i], s.fy[i], s.m[i], alpha, dt);
+		const double vx0 = s.vx[i], vy0 = s.vy[i];
+		double       ffx = 0, ffy = 0;
+		if (!(s.blocked[i] & 1)) wd += stepVelocity(s.vx[i], s.fx[i], s.m[i], alpha, dt), ffx = s.fx[i];
+		if (!(s.blocked[i] & 2)) wd += stepVelocity(s.vy[i], s.fy[i], s.m[i], alpha, dt), ffy = s.fy[i];
 		s.x[i] += s.vx[i] * dt;
 		s.y[i] += s.vy[i] * dt;
+#ifndef VGCM_REF_BARE
+		fu += std::sqrt(ffx * ffx + ffy * ffy);
+		ek += 0.5 * s.m[i] * (vx0 * s.vx[i] + vy0 * s.vy[i]);
+		ep += 0.5 * s.m[i] * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]);
+		if (!std::isfinite(s.x[i] + s.y[i] + s.vx[i] + s.vy[i]) && bad == -2) bad = i - n0;
+#else
+		(void)vx0, (void)vy0, (void)ffx, (void)ffy;
+#endif
 	}
+#ifndef VGCM_REF_BARE
+	s.ee[c] = ee, s.ek[c] = ek, s.ep[c] = ep, s.wd[c] = wd, s.fu[c] = fu, s.bad[c] = bad;
+#else
+	(void)ee, (void)ek, (void)ep, (void)wd, (void)fu, (void)bad;
+#endif
 }
 
 double tContacts = 0, tCells = 0; // accumulated phase times [ms]
@@ -264,16 +320,40 @@ long step(Scene& s)
 {
 	using clk   = std::chrono::steady_clock;
 	const auto t0 = clk::now();
-	long cracks = 0;
+	long   cracks = 0;
+	double fsum = 0, esum = 0;
 	// InteractionLoop: geometry then law per contact, from the positions/velocities of the last step
-#pragma omp parallel for schedule(static) reduction(+ : cracks)
-	for (int64_t k = 0; k < s.K; k++) cracks += contactStep(s, k);
+#pragma omp parallel for schedule(static) reduction(+ : cracks, fsum, esum)
+	for (int64_t k = 0; k < s.K; k++) cracks += contactStep(s, k, fsum, esum);
 	// node masses: as exported (VgcmIntegrator refreshes them only when contacts are created)
 	const auto   t1 = clk::now();
 	const double cE = s.E / (1 - s.nu * s.nu);
 	// VgcmIntegrator: per cell, its nodes only (no write conflicts)
 #pragma omp parallel for schedule(static)
 	for (int64_t c = 0; c < s.C; c++) cellStep(s, c, cE);
+#ifndef VGCM_REF_BARE
+	// serial sums (the same for any thread count), the unbalanced force and the energy blow-up guard
+	double kin = 0, el = 0, damp = 0, fr = 0;
+	for (int64_t c = 0; c < s.C; c++) {
+		kin += s.ek[c], el += s.ee[c], damp += s.wd[c], fr += s.fu[c];
+		if (s.bad[c] != -2) throw std::runtime_error("non-finite node");
+	}
+	s.kinetic = kin, s.elastic = el, s.springs = esum, s.dampingWork += damp;
+	s.unbalanced = fsum > 0 ? fr / fsum : 0;
+	double ekin = 0;
+	for (int64_t c = 0; c < s.C; c++) ekin += s.ep[c];
+	const long   it    = s.iter++;
+	const double total = ekin + el + esum, quart = std::pow(1e4, 0.25);
+	bool         grows = true;
+	double       next  = total;
+	for (int q = 1; q <= 4 && grows; q++) {
+		const double prev = s.energyHistory[size_t((it + 8 - 2 * q) % 8)];
+		grows             = prev > 0 && next > quart * prev;
+		next              = prev;
+	}
+	s.energyHistory[size_t(it % 8)] = total;
+	if (grows) throw std::runtime_error("energy blow-up");
+#endif
 	const auto t2 = clk::now();
 	tContacts += std::chrono::duration<double, std::milli>(t1 - t0).count();
 	tCells += std::chrono::duration<double, std::milli>(t2 - t1).count();
@@ -327,6 +407,19 @@ int main(int argc, char** argv)
 			std::fwrite(p, sizeof(double), 2, f);
 		}
 		std::fclose(f);
+#ifndef VGCM_REF_BARE
+		// the step's diagnostics after the last step, as VgcmIntegrator's attributes (kinetic, elastic,
+		// unbalanced; the law's spring energy; the damping work of the timed steps) and the triangle stresses
+		FILE* d = std::fopen((std::string(argv[1]) + ".diag").c_str(), "w");
+		if (!d) throw std::runtime_error("cannot write " + std::string(argv[1]) + ".diag");
+		std::fprintf(d, "kinetic %.17g\nelastic %.17g\nsprings %.17g\nunbalanced %.17g\ndampingWork %.17g\n", s.kinetic, s.elastic,
+		             s.springs, s.unbalanced, s.dampingWork);
+		std::fclose(d);
+		FILE* st = std::fopen((std::string(argv[1]) + ".stress").c_str(), "wb");
+		if (!st || std::fwrite(s.stress.data(), sizeof(double), s.stress.size(), st) != s.stress.size())
+			throw std::runtime_error("cannot write " + std::string(argv[1]) + ".stress");
+		std::fclose(st);
+#endif
 	} catch (const std::exception& e) {
 		std::fprintf(stderr, "ref-kernel: %s\n", e.what());
 		return 1;
