@@ -202,3 +202,70 @@ def test_run_time_prefers_cpu_seconds():
     assert T.run_time(d) == 25.0 and T.wall_only([d])
     d.update(cpu_time_s=12.0, specimen_cpu_s=2.0)
     assert T.run_time(d) == 10.0 and not T.wall_only([d])
+
+
+# ---- the recommendations checked as combined settings (scripts/tradeoffs_check.py)
+import tradeoffs_check as Check  # noqa: E402
+
+FULL = {k: T.SETUPS["full"]["base"][k] for k in ("width", "height", "diameter")}
+
+
+@pytest.fixture
+def one_knob(tmp_path):
+    """Baseline; rigid: E +10 %, 0.4 x the time; rate x4: sigma_c +4 %, 1/4 of the time; rate x1/4 = the baseline's
+    numbers (the reference of the time knobs), 4 x the time.  So: screening (15 %) = rigid at x4, calibration (5 %) =
+    flexible at x4, publication (2 %) = the baseline."""
+    f = tmp_path / "one-knob"
+    for s in (1, 2, 3):
+        E, nu, sc, st = 24e9 + 1e9 * (s - 1), 0.22 + 0.02 * (s - 1), 100e6 + 10e6 * (s - 1), 8e6 + 1e6 * (s - 1)
+        _write(f, f"baseline-s{s}", s, {}, (E, nu, sc, 10.0 + s), (st, 2.0))
+        _write(f, f"model-rigid-s{s}", s, {"model": "rigid"}, (E * 1.1, nu, sc, 0.4 * (10.0 + s)), (st, 0.8))
+        _write(f, f"rate-x4-s{s}", s, {"rate": 4.0}, (E, nu, sc * 1.04, (10.0 + s) / 4), (st, 0.5))
+        _write(f, f"rate-x0.25-s{s}", s, {"rate": 0.25}, (E, nu, sc, 4 * (10.0 + s)), (st, 8.0))
+    return f
+
+
+def test_combined_settings_and_their_estimates(one_knob):
+    settings = Check.profile_settings(T.Analysis(T.load(one_knob)))
+    names = [n for n, _, _ in settings]
+    assert names == [["baseline", "publication"], ["quick screening"], ["calibration"]]
+    (_, base, none), (_, scr, est_s), (_, cal, est_c) = settings
+    assert none is None and base["model"] == "flexible" and base["rate"] == 1.0
+    assert (scr["model"], scr["rate"], scr["points"], scr["damping"]) == ("rigid", 4.0, 3, 0.7)
+    assert (cal["model"], cal["rate"]) == ("flexible", 4.0)
+    assert est_s["time"] == pytest.approx(0.1) and est_s["E"] == pytest.approx(10.0) and est_s["peak_stress"] == pytest.approx(4.0)
+    assert est_c["time"] == pytest.approx(0.25) and est_c["E"] == pytest.approx(0.0)
+    text = Check.table_text(settings)
+    from yade.utils import TableParamReader
+    path = one_knob.parent / "check.txt"
+    path.write_text(text)
+    rows = TableParamReader(str(path)).paramDict()
+    assert len(rows) == 3 * 2 * len(T.SEEDS) * len(T.TESTS)            # settings x sizes x seeds x tests
+    for r in rows.values():
+        p = {k: eval(v) for k, v in r.items() if k not in ("!SCRIPT", "description")}
+        cli.check(dict(cli.PARAMETERS, **p))
+        size, _, rest = os.path.basename(p["OUT"]).partition("-")
+        assert p["width"] == T.SETUPS[size]["base"]["width"]
+        if rest.startswith("screening"):
+            assert p["model"] == "rigid" and p["rate"] == pytest.approx(4 * T.RATES[os.path.basename(r["!SCRIPT"])[:-3]])
+
+
+def test_combined_settings_measured_against_the_estimate(one_knob, tmp_path):
+    c = tmp_path / "check"
+    for s in (1, 2, 3):
+        E, nu, sc, st = 24e9 + 1e9 * (s - 1), 0.22 + 0.02 * (s - 1), 100e6 + 10e6 * (s - 1), 8e6 + 1e6 * (s - 1)
+        for size, extra in (("full", FULL), ("reduced", {})):
+            _write(c, f"{size}-baseline-s{s}", s, dict(extra), (E, nu, sc, 10.0 + s), (st, 2.0))
+            _write(c, f"{size}-screening-s{s}", s, dict(extra, model="rigid", rate=4.0), (E * 1.2, nu, sc, 0.15 * (10.0 + s)),
+                   (st, 0.3))
+        _write(c, f"full-calibration-s{s}", s, dict(FULL, rate=4.0), (E, nu, sc * 1.06, (10.0 + s) / 4), (st, 0.5))
+        _write(c, f"reduced-calibration-s{s}", s, dict(rate=4.0, damping=0.5), (E, nu, sc, 3.0), (st, 0.5))  # stale
+    text = Check.document(str(c), str(one_knob))
+    full_scr = next(ln for ln in text.splitlines() if ln.startswith("| full | quick screening |"))
+    assert "| 3/3 | 0.15 (0.10) |" in full_scr                         # measured time ratio (one-knob estimate)
+    assert "(+20.0 %†; est. +10.0 %)" in full_scr and "(+0.0 %; est. +4.0 %)" in full_scr
+    full_cal = next(ln for ln in text.splitlines() if ln.startswith("| full | calibration |"))
+    assert "0.25 (0.25)" in full_cal and "(+6.0 %; est. +4.0 %)" in full_cal
+    stale = text.split("not their setting's")[1]
+    assert "reduced-calibration-s1/" in stale and "has damping = 0.5, expected 0.7" in stale
+    assert "| full | baseline / publication | 3/3 | 1 |" in text
