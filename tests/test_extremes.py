@@ -222,16 +222,33 @@ def test_nano_edge_settles():
     assert v["kinetic_max"] < 1e-4 * v["work"] and 0.995 * v["reuss"] <= v["E"]
 
 
-@pytest.mark.xfail(strict=True, reason="snap > width of a thin cell: the collapsed cell's neighbours still refer "
-                                       "to it (RuntimeError 'borders the empty cell'), neither merged nor refused")
 def test_snap_wider_than_a_thin_cell():
-    try:
-        asm = grid(strip=1e-6, snap=1e-5)
-    except ValueError as e:                 # acceptable: refused naming snap
-        assert "snap" in str(e)
-        return
+    """A 1 um thin cell with snap = 10 um: its vertices merge, the cell is dropped (hidden) and the two cells
+    on either side of it become neighbours across the merged edge (5 mm long); the assembly is valid and the
+    static run is in the bounds."""
+    asm = grid(strip=1e-6, snap=1e-5)
     check_cells(asm)
-    assert 8 in asm.info["hidden"]
+    assert 8 in asm.info["hidden"] and len(asm.cells) == 8
+    joined = [i for i in range(len(asm.edges)) if {asm.edges["a"][i], asm.edges["b"][i]} == {2, 3}]
+    assert len(joined) == 1 and asm.edges["length"][joined[0]] == pytest.approx(5 * MM, rel=1e-3)
+    v = static_uniaxial(asm, vgcm.material(**UNBREAKABLE))
+    assert 0.995 * v["reuss"] <= v["E"] <= v["efe"] and v["kinetic"] < 1e-4 * v["work"]
+
+
+def test_snap_that_cannot_join_is_refused():
+    """Edges labelled with a collapsed cell that do not face each other (other end points), or a pair of cells
+    that would share two edges: refused naming snap (vgcm.mesh joins only edge pairs with the same end points)."""
+    from vgcm.mesh import _join_across_collapsed
+    sq = lambda x0, y0: np.array([[x0, y0], [x0 + 1, y0], [x0 + 1, y0 + 1], [x0, y0 + 1]], float)
+    verts, labels = [sq(0, 0), sq(1, 0.5), np.zeros((0, 2))], [np.array([-1, 2, -1, -1]), np.array([-1, -1, -1, 2]), np.array([])]
+    with pytest.raises(ValueError, match=r"snap=1e-05 m collapses the cell of seed 2 .*cannot be joined.*lower snap"):
+        _join_across_collapsed(verts, labels, [2], 1e-5)
+    verts[1], labels[1] = sq(1, 0), np.array([0, -1, -1, 2])        # facing edges, but 0 and 1 are neighbours already
+    with pytest.raises(ValueError, match=r"second common edge"):
+        _join_across_collapsed(verts, labels, [2], 1e-5)
+    labels[1] = np.array([-1, -1, -1, 2])
+    _join_across_collapsed(verts, labels, [2], 1e-5)
+    assert labels[0].tolist() == [-1, 1, -1, -1] and labels[1].tolist() == [-1, -1, -1, 0]
 
 
 # --- loading: 200 MPa, 100x faster, 100x slower ------------------------------------------------

@@ -129,7 +129,9 @@ def from_circles(centers, radii, outline_pts, thickness=0.08, inner_margin=0.05,
     snap [m]: power vertices closer than this are merged (generate uses snap * dmin).  Exactly
     co-circular seeds (a square grid) leave edges of round-off length (~1e-18 m) unless snap merges
     them; an edge shorter than ROUND_OFF x the outline size is refused (its triangle is round-off:
-    measured, a run with an 8.7e-19 m edge ends in a non-finite force).
+    measured, a run with an 8.7e-19 m edge ends in a non-finite force).  A cell thinner than snap
+    collapses: it is dropped (listed in info['hidden']) and the two cells on either side of it become
+    neighbours across the merged edge (refused naming snap when they cannot be joined).
     Bad input raises ValueError naming the parameter and its allowed range."""
     import time
     from . import mesh

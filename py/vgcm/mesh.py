@@ -75,7 +75,34 @@ def tessellate(centers, radii, outline_pts, snap):
                                   ol[:, 0].tolist(), ol[:, 1].tolist(), float(snap))
     verts = [np.array(v, float).reshape(-1, 2) for v in raw["vertices"]]
     labels = [np.array(l, np.int64) for l in raw["neighbours"]]
-    return verts, labels, list(raw["hidden"]), int(raw["nHiddenPoints"])
+    hidden = list(raw["hidden"])
+    _join_across_collapsed(verts, labels, hidden, snap)
+    return verts, labels, hidden, int(raw["nHiddenPoints"])
+
+
+def _join_across_collapsed(verts, labels, hidden, snap):
+    """A cell thinner than snap collapses (its vertices merge: empty, listed in hidden) and leaves the edges of
+    its neighbours labelled with it.  Two such edges with the same end points (the merged vertices) face each
+    other across it: their cells become neighbours (labels rewritten in place).  An edge left without such a
+    partner, or a pair of cells that would then share two edges, is refused naming snap."""
+    gone = set(hidden)
+    faces = {}
+    for i, lab in enumerate(labels):
+        k = len(lab)
+        for e in np.flatnonzero(np.isin(lab, list(gone))) if gone else ():
+            p, q = tuple(verts[i][e]), tuple(verts[i][(e + 1) % k])
+            faces.setdefault((int(lab[e]), min(p, q), max(p, q)), []).append((i, int(e)))
+    for (h, p, q), sides in faces.items():
+        if len(sides) != 2 or sides[0][0] == sides[1][0]:
+            i, e = sides[0]
+            raise ValueError(f"snap={snap!r} m collapses the cell of seed {h} (thinner than snap) and its neighbour {i} "
+                             f"cannot be joined across it (edge {e}, {len(sides)} side(s)): lower snap below the width "
+                             "of the thinnest cell")
+        (a, ea), (b, eb) = sides
+        if b in labels[a] or a in labels[b]:
+            raise ValueError(f"snap={snap!r} m collapses the cell of seed {h}, and joining across it would give cells of "
+                             f"seeds {a} and {b} a second common edge: lower snap below the width of the thinnest cell")
+        labels[a][ea], labels[b][eb] = b, a
 
 
 def build(centers, radii, verts, labels, thickness, inner_margin):
