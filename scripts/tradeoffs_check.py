@@ -169,12 +169,37 @@ def document(check_folder, reduced_folder):
                 q.append(cell)
             out.append(f"| {size} | {' / '.join(names)} | {seeds} | {ratio} | " + " | ".join(q) + " |")
     out += ["", "Time: summed mean CPU time of the uniaxial and the Brazilian run (without generating the specimen), "
-            "against the baseline of the same size."]
+            "against the baseline of the same size.", "", "## What the check says", ""]
+    out += reading(g, settings) or ["(no finished runs)"]
     if problems:
         out += ["", "**Runs whose parameters are not their setting's** (a stale table?):", ""] + [f"* {p}" for p in problems]
     out += ["", f"_Generated {datetime.now(timezone.utc).strftime('%Y-%m-%d %H:%M UTC')} by `scripts/tradeoffs_check.py` "
             f"from {check_folder} and {reduced_folder}._", ""]
     return "\n".join(out)
+
+
+def reading(g, settings):
+    """Per setting and size: the measured time ratio and largest change against the baseline, and where the one-knob
+    estimate misses most (markdown list items)."""
+    lines = []
+    for names, _, est in settings[1:]:
+        for size in ("reduced", "full"):
+            runs, base_runs = g.get((size, slug(names)), []), g.get((size, "baseline"), [])
+            if not runs or not base_runs:
+                continue
+            s, b = group_stats(runs), group_stats(base_runs)
+            ch = {k: change(s[k], b[k]) for k, *_ in QUANTITIES}
+            ch = {k: v for k, v in ch.items() if v[0] is not None}
+            if not ch or cost(s) is None or not cost(b):
+                continue
+            label = {k: lab for k, _, lab, *_ in QUANTITIES}
+            big = max(ch, key=lambda k: abs(ch[k][0]))
+            miss = max(ch, key=lambda k: abs(ch[k][0] - est[k]))
+            lines.append(f"* **{' / '.join(names)}**, {size}: {cost(s) / cost(b):.2f} × the baseline's time (estimate "
+                         f"{est['time']:.2f} ×); largest change {label[big]} {ch[big][0]:+.1f} %{'†' if ch[big][1] else ''} "
+                         f"(estimate {est[big]:+.1f} %); the estimate misses most on {label[miss]}: {ch[miss][0]:+.1f} % "
+                         f"measured, {est[miss]:+.1f} % estimated.")
+    return lines
 
 
 def main(argv):

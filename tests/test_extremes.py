@@ -212,14 +212,37 @@ def test_round_off_edges_of_cocircular_seeds_are_refused():
     assert 0.995 * v["reuss"] <= v["E"] <= v["efe"] and v["kinetic"] < 1e-4 * v["work"]
 
 
-@pytest.mark.xfail(strict=True, reason="an edge of 9.6e-11 m (1.8e-8 Dmin, above generate's snap of 1e-9 dmin) "
-                                       "makes its 2 nodes 7e6 x heavier (the sliver triangle's Gershgorin row); "
-                                       "their common motion has a period ~ sqrt(h/b) steps: not settled")
-def test_nano_edge_settles():
+def test_nano_edge_is_refused_with_mass_scaling():
+    """An edge of 9.6e-11 m (1.8e-8 x 2R, above generate's snap of 1e-9 dmin): with mass scaling its needle
+    triangle makes its two nodes 4.8e6 x heavier than the median node and the held specimen does not settle
+    (measured: the largest kinetic energy of the last 4000 of 30 000 steps 4.6e-2 of the work; 1.6e-2 at
+    3.7e-8 x 2R, 1.0e-4 at 3.7e-7, 7e-11 at 3.7e-6): refused by vgcm.build, before any step, naming the body,
+    the edge and minEdgeRatio (1e-6); with real masses no check is made: the critical step falls instead (as the
+    square root of the edge), and O.dt with it."""
     asm = grid(grow=1 + 5e-8)
     assert asm.edges["length"].min() < 1e-10
+    mat = vgcm.material(**UNBREAKABLE)
+    with pytest.raises(ValueError, match=r"body \d+ \(flexible\) has an edge \d+ of 9\.\d+e-11 m, 1\.8\d*e-08 x its circle "
+                                         r"diameter, below minEdgeRatio = 1e-06: .*snap > 9\.\d+e-11 m"):
+        vgcm.build(asm, mat)
+    cdt = vgcm.build(asm, mat, mass_scaling=False)["integrator"].criticalDt
+    ref_asm = grid(grow=1 + 1e-3)                              # the same grid with an edge of 1.9 um
+    ref = vgcm.build(ref_asm, mat, mass_scaling=False)["integrator"].criticalDt
+    # the needle's stiffness grows as 1/edge at a fixed mass: the critical step as sqrt(edge) (measured 8.0e-11 s)
+    assert cdt / ref == pytest.approx(math.sqrt(asm.edges["length"].min() / ref_asm.edges["length"].min()), rel=0.05)
+    from yade.wrapper import VgcmIntegrator
+    with pytest.raises(ValueError, match=r"minEdgeRatio must lie in \[0, 1\)"):
+        VgcmIntegrator(minEdgeRatio=1.0).refreshMasses()
+
+
+def test_short_edge_above_min_edge_ratio_settles():
+    """An edge of 1.9e-8 m (3.7e-6 x 2R, 3.7 x minEdgeRatio): the masses of its nodes rise 2.4e4 x and the held
+    specimen settles (largest kinetic energy of the last 4000 of 30 000 steps < 1e-6 of the work; measured 7e-11)."""
+    asm = grid(grow=1 + 1e-5)
+    dmin = 2 * asm.circles[:, 2].min()
+    assert 1e-6 * dmin < asm.edges["length"].min() < 1e-5 * dmin
     v = static_uniaxial(asm, vgcm.material(**UNBREAKABLE), settle=30000, tail=4000)
-    assert v["kinetic_max"] < 1e-4 * v["work"] and 0.995 * v["reuss"] <= v["E"]
+    assert v["kinetic_max"] < 1e-6 * v["work"] and 0.995 * v["reuss"] <= v["E"] <= v["efe"]
 
 
 def test_snap_wider_than_a_thin_cell():

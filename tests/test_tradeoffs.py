@@ -269,3 +269,5 @@ def test_combined_settings_measured_against_the_estimate(one_knob, tmp_path):
     stale = text.split("not their setting's")[1]
     assert "reduced-calibration-s1/" in stale and "has damping = 0.5, expected 0.7" in stale
     assert "| full | baseline / publication | 3/3 | 1 |" in text
+    assert ("* **quick screening**, full: 0.15 × the baseline's time (estimate 0.10 ×); largest change E [GPa] +20.0 %† "
+            "(estimate +10.0 %); the estimate misses most on E [GPa]: +20.0 % measured, +10.0 % estimated.") in text

@@ -92,6 +92,8 @@ void VgcmIntegrator::refreshMasses(bool lowerDt)
 	if (!(blowupFactor > 1)) throw std::invalid_argument("VgcmIntegrator.blowupFactor must be > 1, got " + std::to_string(blowupFactor));
 	if (!(blowupWindow >= 0)) throw std::invalid_argument("VgcmIntegrator.blowupWindow must be >= 0 (0: no energy check), got " + std::to_string(blowupWindow));
 	if (!(dtSafety > 0 && dtSafety <= 1)) throw std::invalid_argument("VgcmIntegrator.dtSafety must lie in (0, 1], got " + std::to_string(dtSafety));
+	if (!(minEdgeRatio >= 0 && minEdgeRatio < 1))
+		throw std::invalid_argument("VgcmIntegrator.minEdgeRatio must lie in [0, 1) (0: no check), got " + std::to_string(minEdgeRatio));
 	const Real dt    = scene->dt;
 	Real       dtMin = std::numeric_limits<Real>::infinity();
 	const auto cells = cellsOf(scene);
@@ -122,6 +124,7 @@ void VgcmIntegrator::refreshMasses(bool lowerDt)
 			}
 			continue;
 		}
+		if (massScaling) checkEdges(cr);
 		const int   nn   = c.nVertices() + 1;
 		const auto& sums = c.nodeSums(cr.mat->feYoung, cr.mat->fePoisson, cr.mat->thickness); // (F26) inner elements, cached
 		std::vector<Real> m(nn), k(sums.k);
@@ -170,6 +173,23 @@ void VgcmIntegrator::refreshMasses(bool lowerDt)
 		o << "VgcmIntegrator: O.dt = " << dt << " is above dtSafety x critical step = " << dtSafety << " x " << criticalDt
 		  << " (real masses, no mass scaling): the explicit scheme would be unstable. Lower O.dt or set massScaling=True.";
 		throw std::runtime_error(o.str());
+	}
+}
+
+void VgcmIntegrator::checkEdges(const CellRef& cr) const
+{
+	const VgcmCell& c  = *cr.cell;
+	const int       nv = c.nVertices();
+	for (int k = 0; k < nv; k++) {
+		const Real len = (c.refNodes[(k + 1) % nv] - c.refNodes[k]).norm();
+		if (len >= minEdgeRatio * 2 * c.radius) continue;
+		std::ostringstream o;
+		o << "VgcmIntegrator: body " << cr.body->id << " (flexible) has an edge " << k << " of " << len << " m, " << len / (2 * c.radius)
+		  << " x its circle diameter, below minEdgeRatio = " << minEdgeRatio
+		  << ": with mass scaling its needle triangle makes the edge's two nodes heavier in proportion and their slow motion does not "
+		     "settle. Merge such vertices when generating (snap > "
+		  << len << " m in vgcm.from_circles, or the snap fraction of dmin in vgcm.generate), make the cell rigid, or lower minEdgeRatio.";
+		throw std::invalid_argument(o.str());
 	}
 }
 

@@ -23,7 +23,9 @@ public:
 	void refreshMasses();
 	//! the same; lowerDt: without mass scaling, lower O.dt instead of stopping when the critical step fell (new contacts)
 	void refreshMasses(bool lowerDt);
-	//! stop naming the body (and node) whose position or velocity is not finite
+	//! mass scaling: refuse a flexible cell with an edge shorter than minEdgeRatio x its circle diameter
+	void checkEdges(const CellRef& cr) const;
+		//! stop naming the body (and node) whose position or velocity is not finite
 	void throwNonFinite(const CellRef& cr, int node, const char* when);
 	//! contacts created so far by the scene's Ip2_VgcmMat_VgcmMat_VgcmPhys functors
 	long contactsCreated() const;
@@ -104,6 +106,7 @@ public:
 		((Real,massSafety,0.9,,"Mass scaling: $\\Delta t$ as a fraction $s$ of the Gershgorin critical step, in (0, 1]; $m = 0.25 (1+\\alpha) K_t (\\Delta t/s)^2$."))
 		((bool,adaptDt,true,,"Without mass scaling: when new contacts lower the critical step below O.dt / :yref:`dtSafety<VgcmIntegrator.dtSafety>`, O.dt is lowered to 0.9 x dtSafety x the new critical step (the velocities in m/s are kept), as codes with an automatic step do; False: the run stops with an error. An O.dt set too large by the user always stops the run."))
 		((Real,dtSafety,0.8,,"Without mass scaling: the largest admissible O.dt as a fraction of :yref:`criticalDt<VgcmIntegrator.criticalDt>`, in (0, 1]."))
+		((Real,minEdgeRatio,1e-6,,"Mass scaling: the shortest edge a flexible cell may have, as a fraction of its circle diameter $2R$, in [0, 1) (0: no check). The fan triangle of a shorter edge is a needle whose Gershgorin row, and so the scaled mass of the edge's two nodes, grows as 1/edge: on an 8-cell grid (tests/test_extremes.py) the held specimen settled to a kinetic energy of 7e-11 of the work with an edge of 3.7e-6 x 2R (nodes 2.4e4 x the median mass), but kept 1e-4 at 3.7e-7 and 5e-2 at 1.8e-8 after 30 000 steps. A cell with a shorter edge is refused before the first step, naming it; merge such vertices when generating (``snap``)."))
 		((Real,blowupFactor,1e4,,"Stability guard: the run stops with an error if the mechanical energy (kinetic $\\sum \\tfrac12 m |v|^2$, inner meshes, contact springs) grows geometrically by this factor over :yref:`blowupWindow<VgcmIntegrator.blowupWindow>` steps, by its fourth root in each quarter of them: loading adds only the boundaries' work and cracks, friction and damping remove energy, so only an unstable mode multiplies it, > 1."))
 		((int,blowupWindow,8,,"Stability guard: steps over which :yref:`blowupFactor<VgcmIntegrator.blowupFactor>` is checked (rounded up to a multiple of 4); 0 disables the energy check (non-finite positions, velocities and contact forces always stop the run). A mode just above the stability limit grows too slowly to be seen and ends as a non-finite value, which is caught."))
 		((Real,criticalDt,0,Attr::readonly,"Critical time step $\\min_i 2\\sqrt{m_i/((1+\\alpha)K_{t,i})}$ of the current masses [s]."))
