@@ -436,15 +436,10 @@ def test_new_stiff_contacts_keep_the_momentum():
     assert h["integrator"].kinetic < energy_in(r, mat.thickness)
 
 
-@pytest.mark.xfail(strict=True, reason="with new contacts 1e6 x stiffer than the others the stored + dissipated "
-                                       "energy exceeds the work input by 14 % (0.58 J vs 0.51 J; 1e3 x: balance to 1e-4). "
-                                       "Measured (sum of F.v dt at the points over the run): the 6 new circle contacts "
-                                       "deliver +0.111 J to the cells and end open (gap 5.6e-7 m, F^N = 0) while their "
-                                       "circles still overlap by ~2e-6 m; the Laguerre contacts balance to 4e-4 of their "
-                                       "energy; alpha = 0: 31 % excess; massSafety 0.5: 12.6 %. So the stiff contacts at "
-                                       "the 4-junction corners kick their corner nodes apart: not the damping, not the "
-                                       "step bound; the incremental tracking (F16) of a contact engaged at a node")
 def test_new_stiff_contacts_create_no_energy():
+    """Six circle contacts 1e6 x stiffer than the bonds, found mid-run: stored + dissipated energy = the work of the
+    top face within 1 % (measured 1.0005; with the first step's displacement counted, before the contact existed,
+    1.141: they stored 1/2 k_n dx^2 that no force paid for, 0.088 J at the step they were found)."""
     asm = junction_grid()
     h, r, _, mat = compress_with_new_contacts(asm, 1e6)
     assert stored_energy(h) <= 1.01 * energy_in(r, mat.thickness)

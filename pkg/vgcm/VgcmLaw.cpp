@@ -25,7 +25,11 @@ bool Law2_VgcmGeom_VgcmPhys_Vgcm::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& i
 		return false;
 	}
 	const Vector2r n  = g.normal, t(-n[1], n[0]);
-	const Real     dt = scene->dt;
+	// (F14-F16) a circle contact found during the run counts its displacements from the step after it was found: the
+	// velocities of its first step are the motion that brought the circles together, before the contact existed, and
+	// counting them would store 1/2 k_n dx^2 that no force paid for (measured: 0.088 J for six new contacts 1e6 x
+	// stiffer than the bonds). The Laguerre contacts exist from the start: their first step counts.
+	const Real dt = !g.laguerre && I->isFresh(scene) ? Real(0) : scene->dt;
 	Real           fsum = 0, esum = 0;
 	const Real     invEta = p.eta > 0 ? 1 / p.eta : Real(0); // k_s = eta k_n; eta = 0: no shear spring, no energy
 	for (size_t j = 0; j < g.nPoints(); j++) {

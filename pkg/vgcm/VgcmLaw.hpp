@@ -42,7 +42,12 @@ public:
 		"VGCM2D contact law (formulation §3-5) on :yref:`VgcmGeom` + :yref:`VgcmPhys`, for rigid and flexible cells "
 		"alike: brittle Mohr-Coulomb with tension cut-off or bilinear softening at each local point; broken points "
 		"stay as pure-friction contacts (interactions on Laguerre edges are never erased). Every point reaching "
-		"$D = 1$ is recorded (:yref:`cracks<Law2_VgcmGeom_VgcmPhys_Vgcm.cracks>`).",
+		"$D = 1$ is recorded (:yref:`cracks<Law2_VgcmGeom_VgcmPhys_Vgcm.cracks>`).\n\n"
+		"A circle contact found during a run (cells that were not Laguerre neighbours) counts its displacements "
+		"(F14-F16) from the step after it was found: the velocities of that step are the motion that brought the "
+		"circles together, before the contact existed. Counting them would store $\\tfrac12 k_n \\Delta x^2$ that no "
+		"force paid for: six contacts $10^6$ times stiffer than the bonds, found mid-run, made the stored + dissipated "
+		"energy 1.141 times the work of the loading that way, 1.0005 times now (tests/test_extremes.py).",
 		((vector<long>,crackIter,,,"Crack log: iteration."))
 		((vector<Vector2i>,crackIds,,,"Crack log: the contact (id1, id2)."))
 		((vector<int>,crackPoint,,,"Crack log: local point index."))
