@@ -2,6 +2,7 @@
 """The speed/accuracy trade-offs, measured: one-knob-at-a-time yade-batch tables and docs/tradeoffs.md from their results.
 
     python3 scripts/tradeoffs.py runs/tradeoffs-reduced docs/tradeoffs.md [--table scripts/tables/tradeoffs-reduced.txt]
+    python3 scripts/tradeoffs.py runs/tradeoffs docs/tradeoffs-full.md --table scripts/tables/tradeoffs.txt   # full size
     python3 scripts/tradeoffs.py --tables      # rewrite scripts/tables/tradeoffs.txt and tradeoffs-reduced.txt
 
 Plain python3, standard library only (no YADE, no numpy).
@@ -35,9 +36,9 @@ PROFILES = (("quick screening", 15.0), ("calibration", 5.0), ("publication", 2.0
 
 BASE = dict(model="flexible", points=3, dmin=0.002, dmax=0.004, mass_scaling=True, damping=0.7, flexible_band=None)
 SETUPS = {
-    "full": dict(table="scripts/tables/tradeoffs.txt", out="runs/tradeoffs",
+    "full": dict(table="scripts/tables/tradeoffs.txt", out="runs/tradeoffs", page="docs/tradeoffs-full.md",
                  base=dict(BASE, width=0.08, height=0.16, diameter=0.08)),
-    "reduced": dict(table="scripts/tables/tradeoffs-reduced.txt", out="runs/tradeoffs-reduced",
+    "reduced": dict(table="scripts/tables/tradeoffs-reduced.txt", out="runs/tradeoffs-reduced", page="docs/tradeoffs.md",
                     base=dict(BASE, width=0.04, height=0.08, diameter=0.04)),
 }
 #: the rate knob: factors on each test's default rate (RATES); 1/4: uniaxial 1/256, Brazilian 1/1024 of the source's,
@@ -171,7 +172,7 @@ def table_text(setup):
         f"# Baseline: flexible, brittle, 3 points, D 2-4 mm, damping 0.7, mass scaling, the default rates "
         f"({rates_text(1.0)} of the source's), {b['width'] * 1e3:g} x {b['height'] * 1e3:g} mm, disc D {b['diameter'] * 1e3:g} mm.",
         f"#   build/bin/yade-batch -j 2 {s['table']}          (from the repository root)",
-        f"#   python3 scripts/tradeoffs.py {s['out']} docs/tradeoffs.md --table {s['table']}",
+        f"#   python3 scripts/tradeoffs.py {s['out']} {s['page']} --table {s['table']}",
         "!SCRIPT " + " ".join(COLUMNS) + " OUT",
     ]
     lines = [f"scripts/{test}.py " + " ".join(repr(p[c]) for c in COLUMNS) + f" {out!r}" for test, p, out in rows]
