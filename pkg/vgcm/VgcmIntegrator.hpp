@@ -25,7 +25,7 @@ public:
 	void refreshMasses(bool lowerDt);
 	//! mass scaling: refuse a flexible cell with an edge shorter than minEdgeRatio x its circle diameter
 	void checkEdges(const CellRef& cr) const;
-		//! stop naming the body (and node) whose position or velocity is not finite
+	//! stop naming the body (and node) whose position or velocity is not finite
 	void throwNonFinite(const CellRef& cr, int node, const char* when);
 	//! contacts created so far by the scene's Ip2_VgcmMat_VgcmMat_VgcmPhys functors
 	long contactsCreated() const;
