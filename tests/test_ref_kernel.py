@@ -17,7 +17,7 @@ from vgcm.boundary import Faces, BOTTOM, TOP, LEFT, RIGHT
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "bench", "ref"))
-from export_flat import export, node_positions  # noqa: E402
+from export_flat import export, node_positions, read_diag  # noqa: E402
 
 
 @pytest.mark.skipif(shutil.which("g++") is None, reason="needs g++ to build the reference kernel")
@@ -50,7 +50,7 @@ def test_reference_kernel_is_bit_identical_to_yade():
     np.testing.assert_array_equal(xk, x)
     # the diagnostics of the last step: the same sums in the same order (to the last bits; the energies in YADE go
     # through Eigen's dot products)
-    diag = dict((k, float(v)) for k, v in (line.split() for line in open(path + ".diag")))
+    diag = read_diag(path)
     for k in ("kinetic", "elastic", "unbalanced"):
         assert getattr(integ, k) > 0
         np.testing.assert_allclose(diag[k], getattr(integ, k), rtol=1e-13, err_msg=k)

@@ -24,7 +24,7 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(sys.argv[0]))   # yade -x sets __file__ to yade itself
 sys.path.insert(0, HERE)
-from export_flat import default_scene, export, node_positions  # noqa: E402
+from export_flat import default_scene, export, node_positions, read_diag  # noqa: E402
 
 
 def kernel_exe(path):
@@ -90,7 +90,7 @@ def main(argv):
           f"{c0[0]}/{c0[1]} -> {c1[0]}/{c1[1]}; cracks {cr1 - cr0}; "
           f"node masses {'changed (mass refresh)' if not np.array_equal(m0, m1) else 'unchanged'}")
     integ = O.engines[-1]
-    diag = dict((k, float(v)) for k, v in (line.split() for line in open(a.file + ".diag")))
+    diag = read_diag(a.file)
     rel = {k: abs(diag[k] - getattr(integ, k)) / abs(getattr(integ, k)) for k in ("kinetic", "elastic", "unbalanced")}
     print("check: diagnostics of the last step, relative difference to YADE's: "
           + ", ".join(f"{k} {v:.1e}" for k, v in rel.items()), flush=True)

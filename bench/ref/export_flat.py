@@ -137,6 +137,12 @@ def node_positions():
     return np.array([(p[0], p[1]) for b in O.bodies for p in b.shape.nodes])
 
 
+def read_diag(path):
+    """The kernel's diagnostics of its last step (PATH.diag, written by kernel.cpp): {name: value}."""
+    with open(path + ".diag") as f:
+        return {k: float(v) for k, v in (line.split() for line in f)}
+
+
 def default_scene(threads=None):
     """The default flexible specimen (from the scripts' assembly cache), built in YADE."""
     import vgcm

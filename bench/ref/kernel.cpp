@@ -333,15 +333,13 @@ long step(Scene& s)
 	for (int64_t c = 0; c < s.C; c++) cellStep(s, c, cE);
 #ifndef VGCM_REF_BARE
 	// serial sums (the same for any thread count), the unbalanced force and the energy blow-up guard
-	double kin = 0, el = 0, damp = 0, fr = 0;
+	double kin = 0, ekin = 0, el = 0, damp = 0, fr = 0; // ekin: sum 1/2 m |v|^2, the guard's kinetic energy
 	for (int64_t c = 0; c < s.C; c++) {
-		kin += s.ek[c], el += s.ee[c], damp += s.wd[c], fr += s.fu[c];
+		kin += s.ek[c], ekin += s.ep[c], el += s.ee[c], damp += s.wd[c], fr += s.fu[c];
 		if (s.bad[c] != -2) throw std::runtime_error("non-finite node");
 	}
 	s.kinetic = kin, s.elastic = el, s.springs = esum, s.dampingWork += damp;
 	s.unbalanced = fsum > 0 ? fr / fsum : 0;
-	double ekin = 0;
-	for (int64_t c = 0; c < s.C; c++) ekin += s.ep[c];
 	const long   it    = s.iter++;
 	const double total = ekin + el + esum, quart = std::pow(1e4, 0.25);
 	bool         grows = true;
