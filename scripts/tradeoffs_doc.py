@@ -192,10 +192,11 @@ def in_short(a):
 
 def missing(a, table):
     """The OUT folders of a table file with a test that has no finished JSON ("OUT (tests)"; matched by the
-    folder's name, so the table's relative OUT matches a run made from elsewhere)."""
+    name of the folder the JSON lies in, so the table's relative OUT matches a run made from elsewhere or
+    copied in from another batch with the same parameters)."""
     if not table or not os.path.exists(table):
         return []
-    have = {(os.path.basename(str(d["params"]["OUT"]).rstrip("/")), d["test"]) for d in a.runs}
+    have = {(d.get("_folder") or os.path.basename(str(d["params"]["OUT"]).rstrip("/")), d["test"]) for d in a.runs}
     miss = {}
     cols = None
     for ln in open(table):

@@ -1,6 +1,8 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """(issue 3, test 9 at 2 threads) save/load/continue matches the uninterrupted run
-to rel. 1e-9 with 2 OpenMP threads (bit for bit is asserted at 1 thread elsewhere)."""
+to rel. 1e-9 with 2 OpenMP threads (bit for bit is asserted at 1 thread elsewhere);
+the launcher's OpenMP wait policy and the same numbers under any policy."""
+import os
 import re
 import subprocess
 
@@ -21,3 +23,30 @@ def test_two_threads_save_load_continue():
     assert threads == 2
     assert fmax > 0
     assert dx <= 1e-9 and df <= 1e-9
+
+
+def run_policy(launcher, policy):
+    env = {k: v for k, v in os.environ.items() if k != "OMP_WAIT_POLICY"}
+    if policy is not None:
+        env["OMP_WAIT_POLICY"] = policy
+    r = subprocess.run([str(launcher), "-j", "2", "-n", "-x", str(ROOT / "tests" / "scripts" / "wait_policy.py")],
+                       capture_output=True, text=True, timeout=600, cwd=ROOT, env=env)
+    m = re.search(r"RESULT threads=(\d+) policy=(\S+) warned=(\S+) digest=(\S+) fmax=(\S+)", r.stdout)
+    assert m, r.stdout[-2000:] + r.stderr[-2000:]
+    assert int(m.group(1)) == 2 and float(m.group(5)) > 0
+    return m.group(2), m.group(3) == "True", m.group(4)
+
+
+def test_launcher_wait_policy_and_same_numbers():
+    """build/bin/yade starts YADE with OMP_WAIT_POLICY=passive unless the user set one; YADE's own launcher
+    without it gets a warning from vgcm.build; the state after 100 two-thread steps is bit-identical under
+    passive, active and unset (which thread computes a cell changes no number).  Each run generates its
+    specimen at 2 threads: the packing's relaxation gave another specimen in each process until its
+    contacts were summed by one thread (vgcm.packing.relax)."""
+    passive = run_policy(BUILD / "bin" / "yade", None)
+    active = run_policy(BUILD / "bin" / "yade", "active")
+    bare = run_policy(os.path.realpath(BUILD / "py" / "yadeimport.py"), None)
+    assert passive[:2] == ("passive", False)
+    assert active[:2] == ("active", False)
+    assert bare[:2] == ("(unset)", True)
+    assert passive[2] == active[2] == bare[2]

@@ -121,12 +121,16 @@ def relax(p, centers, radii, stages=8, stage_steps=200, check_every=200):
             b = utils.sphere((float(x), float(y), 0.0), float(r), material=mat)
             b.state.blockedDOFs = "zXYZ"
             ids.append(O.bodies.append(b))
+        # one thread for the contacts and the collider, whatever yade -j says: YADE adds each contact's force to
+        # the buffer of the thread that computed it and the InteractionLoop hands the contacts to the threads
+        # at random (guided schedule), so with more threads the sums round differently from run to run and
+        # the same seed gave another specimen (tests/test_generator.py)
         O.engines = [
             ForceResetter(),
-            InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Facet_Aabb()]),
+            InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Facet_Aabb()], ompThreads=1),
             InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Facet_Sphere_ScGeom()],
                             [Ip2_FrictMat_FrictMat_FrictPhys()],
-                            [Law2_ScGeom_FrictPhys_CundallStrack()]),
+                            [Law2_ScGeom_FrictPhys_CundallStrack()], ompThreads=1),
             NewtonIntegrator(damping=0.7, gravity=(0, 0, 0)),
         ]
         O.dt = 0.5 * utils.PWaveTimeStep()

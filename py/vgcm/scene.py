@@ -5,7 +5,17 @@
 nodes: the vertices, then the inner node) or rigid (the body's state is the
 cell; no node data).  Contacts and the full `vgcm.build` come with the
 contact law (issue 3)."""
+import os
+import warnings
+
 import numpy as np
+
+# libgomp's wait policy, read once when YADE loads it (build/bin/yade and tools/yade-batch set it)
+WAIT_POLICY_HINT = ("OMP_WAIT_POLICY is not set: with more than one thread, libgomp's threads spin between "
+                    "YADE's parallel loops and take the first chunk of the InteractionLoop at random, so the "
+                    "contacts and the cells of a step run on different cores (measured: 2-thread steps "
+                    "1.35 x slower, docs/performance.md). Start yade through build/bin/yade or export "
+                    "OMP_WAIT_POLICY=passive before starting it.")
 
 
 def _polygon_moments(v):
@@ -114,6 +124,8 @@ def build(asm, material=None, model="flexible", points=3, threads=1, damping=0.7
     O = Omega()
     if threads != O.numThreads:
         raise ValueError(f"threads={threads!r} but yade runs {O.numThreads} OpenMP thread(s): start it as yade -j {threads}")
+    if threads > 1 and "OMP_WAIT_POLICY" not in os.environ:
+        warnings.warn(WAIT_POLICY_HINT, RuntimeWarning, stacklevel=2)
     mat = material if material is not None else make_material()
     mat.validate()
     O.resetThisScene()
