@@ -43,7 +43,17 @@ def _load(res):
         compare[d["threads"]] = d
     fp = os.path.join(res, "footprint-j1.json")
     footprint = json.load(open(fp)) if os.path.exists(fp) else None
-    return steps, jc, ref, bare, check, growth, rounds, compare, footprint
+    spin = {}                                       # 2 threads, OMP_WAIT_POLICY=active: {what: best ms/step}
+    for f in glob.glob(os.path.join(res, "spin-*-r*.*")):
+        if f.endswith(".txt"):
+            m = re.search(r"median ([\d.]+) ms/step", open(f).read())
+            what, t = "kernel", float(m[1]) if m else None
+        else:
+            d = json.load(open(f))
+            what, t = d.get("model", "jcfpm"), d["ms_per_step_median"]
+        if t is not None and (what not in spin or t < spin[what]):
+            spin[what] = t
+    return steps, jc, ref, bare, check, growth, rounds, compare, footprint, spin
 
 
 def _ms(d):
@@ -69,7 +79,7 @@ def _machine():
 
 
 def tables(res):
-    steps, jc, ref, bare, check, growth, rounds, compare, footprint = _load(res)
+    steps, jc, ref, bare, check, growth, rounds, compare, footprint, spin = _load(res)
     out = [f"Measured with `bench/run.sh` ({_machine()}). Medians over timed blocks of steps "
            f"(min–max in brackets), the fastest of {rounds} round-robin rounds per configuration (the host is shared and its "
            "speed drifts by tens of % over minutes); ns per cell-step = step time / cells, per node-step = step time / nodes (flexible cells).", ""]
@@ -87,6 +97,22 @@ def tables(res):
             out.append(f"| {m} | {spec} | {a['cells']} | {a['nodes']} | {a['contacts']} | {_ms(a)} | {_ms(b) if b else '–'} | {sp} | "
                        f"{1e6 * t1 / a['cells']:.0f} | {node} |")
     out.append("")
+    passive = {"rigid": steps.get(("rigid", "rect", 2)), "flexible": steps.get(("flexible", "rect", 2)), "jcfpm": jc.get(2)}
+    passive = {k: v["ms_per_step_median"] for k, v in passive.items() if v}
+    if ref.get(2):
+        passive["kernel"] = ref[2][0]
+    if spin:
+        wait = os.environ.get("OMP_WAIT_POLICY", "passive")
+        out += ["### Threads: libgomp's wait policy (2 threads, rect)", "",
+                f"The tables here ran with OMP_WAIT_POLICY={wait} (build/bin/yade sets passive unless the variable is set). "
+                "With spinning threads (active; libgomp's default spins too) whichever thread wakes first takes the first "
+                "chunk of YADE's InteractionLoop (guided schedule), so the contacts of a step and the cells of VgcmIntegrator "
+                "(static schedule) run on different cores at random.", "",
+                f"| step | {wait} ms/step | active (spinning) ms/step | active / {wait} |", "|---|---|---|---|"]
+        for k, label in (("rigid", "VGCM rigid"), ("flexible", "VGCM flexible"), ("jcfpm", "JCFpm"), ("kernel", "reference kernel")):
+            if k in spin and k in passive:
+                out.append(f"| {label} | {passive[k]:.3f} | {spin[k]:.3f} | {spin[k] / passive[k]:.2f} |")
+        out.append("")
     if jc:
         out += ["### Peer: YADE's JCFpm (bench/jcfpm.py)", "",
                 "| threads | particles | bonds | ms/step | ns/particle-step |", "|---|---|---|---|---|"]
@@ -164,6 +190,10 @@ def tables(res):
         rows.append(("YADE flexible step ≤ 2 × reference kernel (1 thread, one process)", f"{fk:.2f} ×", fk <= 2))
     elif ref.get(1) and st("flexible"):
         rows.append(("YADE flexible step ≤ 2 × reference kernel", f"{st('flexible') / ref[1][0]:.2f} ×", st("flexible") / ref[1][0] <= 2))
+    c2 = compare.get(2)
+    if c2 and "flexible_over_kernel" in c2:
+        fk = c2["flexible_over_kernel"][0]
+        rows.append(("YADE flexible step ≤ 2 × reference kernel (2 threads, one process)", f"{fk:.2f} ×", fk <= 2))
     if rows:
         out += ["### Targets", "", "| target | measured | met |", "|---|---|---|"]
         out += [f"| {a} | {b} | {'–' if c is None else ('yes' if c else '**no**')} |" for a, b, c in rows]

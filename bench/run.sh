@@ -10,11 +10,14 @@
 # Results: bench/results/ (not committed); run it on an otherwise idle machine.
 # VGCM_BENCH_ROUNDS (default 3): rounds of the whole matrix.
 set -euo pipefail
+# the launcher's OpenMP wait policy (build/bin/yade sets it unless set) for every process here, the
+# kernel's included; each round also times the 2-thread steps with spinning threads (active)
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 yade=${VGCM_BUILD_DIR:-$root/build}/bin/yade
 res=bench/results
-mkdir -p "$res" && rm -f "$res"/steps-* "$res"/jcfpm-* "$res"/ref-* "$res"/compare-* "$res"/footprint-*
+mkdir -p "$res" && rm -f "$res"/steps-* "$res"/jcfpm-* "$res"/ref-* "$res"/spin-* "$res"/compare-* "$res"/footprint-*
 growth=1
 [[ "${1:-}" == "--no-growth" ]] && growth=0
 rounds=${VGCM_BENCH_ROUNDS:-3}
@@ -37,6 +40,13 @@ for r in $(seq 1 $rounds); do
     # the flat-array reference kernel on the exported default flexible scene
     OMP_NUM_THREADS=$t $exe /tmp/vgcm_ref_bench.bin 200 9 | tee $res/ref-j$t-r$r.txt
     OMP_NUM_THREADS=$t $bare /tmp/vgcm_ref_bench.bin 200 9 | sed 's/^ref-kernel:/ref-kernel (bare):/' | tee $res/ref-bare-j$t-r$r.txt
+    if (( t == 2 )); then # the same with libgomp's threads spinning between the parallel loops
+      for m in rigid flexible; do
+        OMP_WAIT_POLICY=active "$yade" -j 2 -n -x bench/steps.py model=$m specimen=rect out=$res/spin-steps-$m-rect-j2-r$r.json 2>&1 | grep '^vgcm ' | sed 's/^vgcm /vgcm (spinning) /'
+      done
+      OMP_WAIT_POLICY=active "$yade" -j 2 -n -x bench/jcfpm.py out=$res/spin-jcfpm-j2-r$r.json 2>&1 | grep '^jcfpm' | sed 's/^jcfpm/jcfpm (spinning)/'
+      OMP_WAIT_POLICY=active OMP_NUM_THREADS=2 $exe /tmp/vgcm_ref_bench.bin 200 9 | sed 's/^ref-kernel:/ref-kernel (spinning):/' | tee $res/spin-ref-j2-r$r.txt
+    fi
   done
 done
 "$yade" -n -x bench/ref/check.py 2>&1 | grep '^check' | tee $res/ref-check.txt
