@@ -224,8 +224,9 @@ def test_circles_meeting_later_get_a_frictional_point_contact():
 
 @pytest.mark.parametrize("model", ["flexible", "rigid"])
 def test_specimen_save_load_continues_bit_for_bit(small, tmp_path, model):
-    """(issue 3, test 9) O.save mid-run, O.load, continue: identical to the uninterrupted run (1 thread)."""
-    from yade.wrapper import Omega
+    """(issue 3, test 9) O.save mid-run, O.load, continue: identical to the uninterrupted run (1 thread),
+    the energy bookkeeping too (the law's dissipated energies were not saved until the fifth session)."""
+    from yade.wrapper import Omega, InteractionLoop, VgcmIntegrator
     O = Omega()
     mat = vgcm.material(**vgcm.TABLE1[f"{model}-bilinear"])
     vgcm.build(small, mat, model=model)
@@ -249,14 +250,19 @@ def test_specimen_save_load_continues_bit_for_bit(small, tmp_path, model):
         else:
             x = np.concatenate([np.array(b.state.pos) for b in O.bodies])
         f = np.concatenate([np.r_[i.phys.fn, i.phys.fs] for i in O.interactions])
-        return x, f
+        law = next(e for e in O.engines if isinstance(e, InteractionLoop)).lawDispatcher.functors[0]
+        integ = next(e for e in O.engines if isinstance(e, VgcmIntegrator))
+        return x, f, [law.dissipatedDamage, law.dissipatedFriction, integ.dampingWork, integ.unbalanced]
     ref = snapshot()
     assert np.abs(ref[1]).max() > 0
+    assert ref[2][2] < 0                                  # damping worked
+    assert ref[2][0] > 0 or model == "rigid"              # flexible: bonds softened (rigid: none in 250 steps)
     O.load(path)
     O.run(200, True)
     got = snapshot()
     np.testing.assert_array_equal(got[0], ref[0])
     np.testing.assert_array_equal(got[1], ref[1])
+    assert got[2] == ref[2]
 
 
 def test_energy_conserved_with_contacts_real_masses(pair_assembly):

@@ -39,8 +39,10 @@ def run_policy(launcher, policy):
 
 def test_launcher_wait_policy_and_same_numbers():
     """build/bin/yade starts YADE with OMP_WAIT_POLICY=passive unless the user set one; YADE's own launcher
-    without it gets a warning from vgcm.build; the state after 100 two-thread steps is bit-identical under
-    passive, active and unset (which thread computes a cell changes no number).  Each run generates its
+    without it gets a warning from vgcm.build; the state after 300 cracking two-thread steps is bit-identical
+    under passive, active and unset, with the unbalanced force ratio and the dissipated energies (which
+    thread computes a cell or a contact changes no number; the law's per-thread sums rounded differently in
+    each process until the fifth session).  Each run generates its
     specimen at 2 threads: the packing's relaxation gave another specimen in each process until its
     contacts were summed by one thread (vgcm.packing.relax)."""
     passive = run_policy(BUILD / "bin" / "yade", None)

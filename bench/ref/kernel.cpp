@@ -70,7 +70,7 @@ struct Scene {
 	// what the YADE step also computes every step, for its stability guard and unbalanced force (not with
 	// -DVGCM_REF_BARE): per triangle the stress, per cell the energies, damping work, free force, finite checks
 	Vd      stress;                              // per triangle (sxx, syy, sxy), rotated frame
-	Vd      ek, ep, ee, wd, fu;                  // per cell
+	Vd      ek, ep, ee, wd, fu, fc, es;          // per cell (fc, es: |F| and spring energy of its contacts as body 1)
 	Vi      bad;                                 // per cell: -2 finite, else the first node that is not
 	double  kinetic = 0, elastic = 0, springs = 0, dampingWork = 0, unbalanced = 0; // as VgcmIntegrator's
 	Vd      energyHistory = Vd(8, -1);               // the guard's last 8 mechanical energies (blowupWindow 8)
@@ -110,7 +110,7 @@ Scene load(const char* path)
 	s.Fx.assign(s.P, 0); s.Fy.assign(s.P, 0); s.NA.assign(3 * s.P, 0); s.NB.assign(3 * s.P, 0);
 	s.fx.assign(s.N, 0); s.fy.assign(s.N, 0); s.alive.assign(s.K, 1);
 	s.stress.assign(3 * s.T, 0);
-	for (Vd* v : { &s.ek, &s.ep, &s.ee, &s.wd, &s.fu }) v->assign(s.C, 0);
+	for (Vd* v : { &s.ek, &s.ep, &s.ee, &s.wd, &s.fu, &s.fc, &s.es }) v->assign(s.C, 0);
 	s.bad.assign(s.C, -2);
 	return s;
 }
@@ -137,9 +137,8 @@ struct Tri {
 	}
 };
 
-// Ig2 + Law2 for contact k; returns the number of points that broke (cracks, reported only); adds the point
-// force magnitudes and spring energies to fsum, esum (the law's unbalanced-force and energy sums)
-int contactStep(Scene& s, int64_t k, double& fsum, double& esum)
+// Ig2 + Law2 for contact k; returns the number of points that broke (cracks, reported only)
+int contactStep(Scene& s, int64_t k)
 {
 	if (!s.alive[k]) return 0;
 	const int     a = s.ids[2 * k], b = s.ids[2 * k + 1];
@@ -163,8 +162,7 @@ int contactStep(Scene& s, int64_t k, double& fsum, double& esum)
 	const double eta = s.eta[k], mu = s.mu[k], dt = s.dt;
 	const double invEta = eta > 0 ? 1 / eta : 0.0;
 	int          cracks = 0;
-	double       fs1 = 0, es1 = 0; // this contact's sums, added at the end (as the law does)
-	(void)invEta, (void)fs1, (void)es1;
+	(void)invEta;
 	const Tri    tA(s, nA), tB(s, nB);
 	for (int j = s.ptOff[k]; j < s.ptOff[k + 1]; j++) {
 		const double X = rx + s.off[j] * tx, Y = ry + s.off[j] * ty;    // (F10) local point
@@ -208,13 +206,9 @@ int contactStep(Scene& s, int64_t k, double& fsum, double& esum)
 		s.Fx[j] = s.fn[j] * nx + s.fs[j] * tx;                          // (F22) force on B
 		s.Fy[j] = s.fn[j] * ny + s.fs[j] * ty;
 #ifndef VGCM_REF_BARE
-		fs1 += std::sqrt(s.Fx[j] * s.Fx[j] + s.Fy[j] * s.Fy[j]);
-		es1 += 0.5 * (s.fn[j] * s.fn[j] + s.fs[j] * s.fs[j] * invEta) / kn;
 		if (!std::isfinite(s.Fx[j] + s.Fy[j])) throw std::runtime_error("non-finite contact force");
 #endif
 	}
-	fsum += fs1;
-	esum += es1;
 	return cracks;
 }
 
@@ -272,6 +266,7 @@ inline double stepVelocity(double& v, double f, double m, double alpha, double d
 void cellStep(Scene& s, int64_t c, double cE)
 {
 	const int n0 = s.nodeOff[c], n1 = s.nodeOff[c + 1];
+	double    fc = 0, es = 0; // |F| and spring energy of the contacts whose body 1 this cell is
 	for (int i = n0; i < n1; i++) s.fx[i] = s.fex[i], s.fy[i] = s.fey[i];
 	for (int e = s.ccOff[c]; e < s.ccOff[c + 1]; e++) { // contacts in Body::intrs order
 		const int k = s.cc[e] >> 1;
@@ -286,6 +281,15 @@ void cellStep(Scene& s, int64_t c, double cE)
 				s.fy[n[a]] += N[3 * j + a] * Fy;
 			}
 		}
+#ifndef VGCM_REF_BARE
+		if (isA) { // |F| and the spring energy, once per contact, in the cell's order (as VgcmIntegrator)
+			const double invEta = s.eta[k] > 0 ? 1 / s.eta[k] : 0.0;
+			for (int j = s.ptOff[k]; j < s.ptOff[k + 1]; j++) {
+				fc += std::sqrt(s.Fx[j] * s.Fx[j] + s.Fy[j] * s.Fy[j]);
+				es += 0.5 * (s.fn[j] * s.fn[j] + s.fs[j] * s.fs[j] * invEta) / s.kn[j];
+			}
+		}
+#endif
 	}
 	double ee = 0, ek = 0, ep = 0, wd = 0, fu = 0;
 	for (int t = s.triOff[c]; t < s.triOff[c + 1]; t++) ee += cst(s, t, cE);
@@ -308,9 +312,9 @@ void cellStep(Scene& s, int64_t c, double cE)
 #endif
 	}
 #ifndef VGCM_REF_BARE
-	s.ee[c] = ee, s.ek[c] = ek, s.ep[c] = ep, s.wd[c] = wd, s.fu[c] = fu, s.bad[c] = bad;
+	s.ee[c] = ee, s.ek[c] = ek, s.ep[c] = ep, s.wd[c] = wd, s.fu[c] = fu, s.bad[c] = bad, s.fc[c] = fc, s.es[c] = es;
 #else
-	(void)ee, (void)ek, (void)ep, (void)wd, (void)fu, (void)bad;
+	(void)ee, (void)ek, (void)ep, (void)wd, (void)fu, (void)bad, (void)fc, (void)es;
 #endif
 }
 
@@ -321,10 +325,9 @@ long step(Scene& s)
 	using clk   = std::chrono::steady_clock;
 	const auto t0 = clk::now();
 	long   cracks = 0;
-	double fsum = 0, esum = 0;
 	// InteractionLoop: geometry then law per contact, from the positions/velocities of the last step
-#pragma omp parallel for schedule(static) reduction(+ : cracks, fsum, esum)
-	for (int64_t k = 0; k < s.K; k++) cracks += contactStep(s, k, fsum, esum);
+#pragma omp parallel for schedule(static) reduction(+ : cracks)
+	for (int64_t k = 0; k < s.K; k++) cracks += contactStep(s, k);
 	// node masses: as exported (VgcmIntegrator refreshes them only when contacts are created)
 	const auto   t1 = clk::now();
 	const double cE = s.E / (1 - s.nu * s.nu);
@@ -333,9 +336,9 @@ long step(Scene& s)
 	for (int64_t c = 0; c < s.C; c++) cellStep(s, c, cE);
 #ifndef VGCM_REF_BARE
 	// serial sums (the same for any thread count), the unbalanced force and the energy blow-up guard
-	double kin = 0, ekin = 0, el = 0, damp = 0, fr = 0; // ekin: sum 1/2 m |v|^2, the guard's kinetic energy
+	double kin = 0, ekin = 0, el = 0, damp = 0, fr = 0, fsum = 0, esum = 0; // ekin: the guard's 1/2 m |v|^2
 	for (int64_t c = 0; c < s.C; c++) {
-		kin += s.ek[c], ekin += s.ep[c], el += s.ee[c], damp += s.wd[c], fr += s.fu[c];
+		kin += s.ek[c], ekin += s.ep[c], el += s.ee[c], damp += s.wd[c], fr += s.fu[c], fsum += s.fc[c], esum += s.es[c];
 		if (s.bad[c] != -2) throw std::runtime_error("non-finite node");
 	}
 	s.kinetic = kin, s.elastic = el, s.springs = esum, s.dampingWork += damp;

@@ -200,19 +200,6 @@ long VgcmIntegrator::contactsCreated() const
 	return n;
 }
 
-Real VgcmIntegrator::takeContactForceSum(Real& springs)
-{
-	Real sum = 0;
-	springs  = 0;
-	forEachLaw(scene, [&](Law2_VgcmGeom_VgcmPhys_Vgcm& law) {
-		sum += law.forceSum.get();
-		springs += law.springEnergy.get();
-		law.forceSum.reset();
-		law.springEnergy.reset();
-	});
-	return sum;
-}
-
 long VgcmIntegrator::contactsEnded() const
 {
 	long n = 0;
@@ -235,7 +222,8 @@ const std::vector<VgcmIntegrator::ContactSide>& VgcmIntegrator::contactsOf(const
 		const auto& g   = *static_cast<const VgcmGeom*>(I->geom.get());
 		const auto& p   = *static_cast<const VgcmPhys*>(I->phys.get());
 		const bool  isA = I->getId1() == b.id;
-		cc.sides.push_back({ I->geom, I->phys, g.pt.data.data(), p.pt.data.data(), int(p.nPoints()), isA ? g.triA : g.triB, isA });
+		cc.sides.push_back({ I->geom, I->phys, g.pt.data.data(), p.pt.data.data(), p.eta > 0 ? 1 / p.eta : Real(0), int(p.nPoints()),
+		                     isA ? g.triA : g.triB, isA });
 	}
 	cc.created = created;
 	cc.ended   = ended;
@@ -260,13 +248,14 @@ void VgcmIntegrator::action()
 	// per-cell results of the parallel loop (scratch kept between steps: no allocation per step)
 	const size_t nc = cells.size();
 	auto&        S  = scratch;
-	for (auto* v : { &S.ek, &S.ep, &S.ee, &S.wd, &S.fu, &S.torque })
+	for (auto* v : { &S.ek, &S.ep, &S.ee, &S.wd, &S.fu, &S.torque, &S.fc, &S.es })
 		v->assign(nc, 0);
 	S.badNode.assign(nc, -2);  // after the step: -2 finite; -1 the rigid body; >= 0 that node
 	S.badStart.assign(nc, -2); // the same before the step (e.g. a state set from Python), checked in the update loops
 	                           // below as each node is read (no extra pass)
 	S.force.assign(nc, Vector2r::Zero()); // rigid cells: resultant and moment of the contact points
 	auto &ek = S.ek, &ep = S.ep, &ee = S.ee, &wd = S.wd, &fu = S.fu, &contactTorque = S.torque;
+	auto &forceSum = S.fc, &springSum = S.es; // per cell: |F| and spring energy of its contacts as body 1
 	auto &badNode = S.badNode, &badStart = S.badStart;
 	auto& contactForce = S.force;
 #ifdef YADE_OPENMP
@@ -279,13 +268,15 @@ void VgcmIntegrator::action()
 		if (!c.flexible) { // rigid cell: x, y, theta from the contact points (formulation §5) and O.forces (external)
 			Vector2r fc = Vector2r::Zero();
 			Real     tc = 0;
-			for (const auto& cs : contactsOf(*cr.body, created, ended))
+			for (const auto& cs : contactsOf(*cr.body, created, ended)) {
 				for (int j = 0; j < cs.np; j++) {
 					const Vector2r F  = cs.force(j);
 					const Vector2r r0 = cs.x(j) - Vector2r(st.pos[0], st.pos[1]);
 					fc += F;
 					tc += r0[0] * F[1] - r0[1] * F[0];
 				}
+				cs.addSums(forceSum[ic], springSum[ic]);
+			}
 			if (!std::isfinite(st.pos[0] + st.pos[1] + st.vel[0] + st.vel[1] + st.angVel[2])) badStart[ic] = -1; // as it came in
 			contactForce[ic]     = fc;
 			contactTorque[ic]    = tc;
@@ -324,6 +315,7 @@ void VgcmIntegrator::action()
 				for (int a = 0; a < 3; a++)
 					c.nodeForce[n[a]] += N[a] * F;
 			}
+			cs.addSums(forceSum[ic], springSum[ic]);
 		}
 		const Real E = cr.mat->feYoung, nu = cr.mat->fePoisson, th = cr.mat->thickness;
 		for (int t = 0; t < nv; t++) { // (F2) co-rotational CST internal forces
@@ -367,19 +359,19 @@ void VgcmIntegrator::action()
 			scene->forces.addTorque(cells[ic].body->id, Vector3r(0, 0, contactTorque[ic]));
 		}
 	scene->forces.sync(); // moves them out of the per-thread buffers, which ForceResetter leaves to sync() to clear
-	Real kin = 0, el = 0, damp = 0, free = 0; // locals: the compiler keeps them in registers
+	Real kin = 0, el = 0, damp = 0, free = 0, contact = 0, springs = 0; // locals: the compiler keeps them in registers
 	for (size_t ic = 0; ic < nc; ic++) { // serial sums: same numbers for any thread count
 		kin += ek[ic];
 		el += ee[ic];
 		damp += wd[ic];
 		free += fu[ic];
+		contact += forceSum[ic];
+		springs += springSum[ic];
 	}
 	kinetic = kin;
 	elastic = el;
 	dampingWork += damp;
-	Real       springs = 0;
-	const Real contact = takeContactForceSum(springs);
-	unbalanced         = contact > 0 ? free / contact : 0;
+	unbalanced  = contact > 0 ? free / contact : 0;
 	// a non-finite state is named where it was before the step, before the contacts and nodes it spread to
 	for (size_t ic = 0; ic < cells.size(); ic++)
 		if (badStart[ic] != -2) throwNonFinite(cells[ic], badStart[ic], "at the start of iteration");

@@ -29,8 +29,6 @@ public:
 	void throwNonFinite(const CellRef& cr, int node, const char* when);
 	//! contacts created so far by the scene's Ip2_VgcmMat_VgcmMat_VgcmPhys functors
 	long contactsCreated() const;
-	//! sum of the contact point force magnitudes of this step (the laws'; resets them)
-	Real takeContactForceSum(Real& springs);
 	//! circle contacts ended so far by the scene's Law2_VgcmGeom_VgcmPhys_Vgcm functors
 	long contactsEnded() const;
 	//! one side of a real contact, as the node-force gather needs it (F23, F24)
@@ -39,6 +37,7 @@ public:
 		shared_ptr<IPhys> phys;
 		const Real*       g;   // the contact's point records (VgcmGeom, VgcmPhys)
 		const Real*       p;
+		Real              invEta; // 1/eta of the contact (0: no shear spring), for the spring energy
 		int               np, tri;
 		bool              isA;
 		//! shape-function values of point j in the side's triangle (flexible side)
@@ -48,6 +47,17 @@ public:
 		{
 			const Real* F = p + j * VgcmPhys::STRIDE + VgcmPhys::F;
 			return isA ? Vector2r(-F[0], -F[1]) : Vector2r(F[0], F[1]);
+		}
+		//! body 1's side adds |F| and the spring energy F_N^2/2k_n + F_S^2/2k_s of each point, once per contact, in
+		//! the cell's fixed order: the same sums whichever thread computed the contact (the law ran on any)
+		void addSums(Real& fsum, Real& esum) const
+		{
+			if (!isA) return;
+			for (int j = 0; j < np; j++) {
+				const Real* q = p + j * VgcmPhys::STRIDE;
+				fsum += Vector2r(q[VgcmPhys::F], q[VgcmPhys::F + 1]).norm();
+				esum += 0.5 * (q[VgcmPhys::FN] * q[VgcmPhys::FN] + q[VgcmPhys::FS] * q[VgcmPhys::FS] * invEta) / q[VgcmPhys::KN];
+			}
 		}
 		//! position of point j (rigid side: the moment arm)
 		Vector2r x(int j) const
@@ -71,7 +81,7 @@ public:
 	void checkEnergy(const std::vector<CellRef>& cells, const std::vector<Real>& ek, Real springs);
 	std::vector<Real> energyHistory; // not serialized: the last blowupWindow mechanical energies
 	struct Scratch {                 // not serialized: per-cell results of one step, kept to avoid allocations
-		std::vector<Real>     ek, ep, ee, wd, fu, torque;
+		std::vector<Real>     ek, ep, ee, wd, fu, torque, fc, es; // fc, es: |F| and spring energy of the contacts
 		std::vector<int>      badNode, badStart;
 		std::vector<Vector2r> force;
 	} scratch;

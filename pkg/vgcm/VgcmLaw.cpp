@@ -30,8 +30,6 @@ bool Law2_VgcmGeom_VgcmPhys_Vgcm::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& i
 	// counting them would store 1/2 k_n dx^2 that no force paid for (measured: 0.088 J for six new contacts 1e6 x
 	// stiffer than the bonds). The Laguerre contacts exist from the start: their first step counts.
 	const Real dt = !g.laguerre && I->isFresh(scene) ? Real(0) : scene->dt;
-	Real           fsum = 0, esum = 0;
-	const Real     invEta = p.eta > 0 ? 1 / p.eta : Real(0); // k_s = eta k_n; eta = 0: no shear spring, no energy
 	for (size_t j = 0; j < g.nPoints(); j++) {
 		const Vector2r x  = g.point(j);
 		const Vector2r vr = vgcm::sideVelocity(B, sB, g.triB, g.shape(j, false), x) - vgcm::sideVelocity(A, sA, g.triA, g.shape(j, true), x); // (F12)
@@ -69,8 +67,6 @@ bool Law2_VgcmGeom_VgcmPhys_Vgcm::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& i
 		const Vector2r F = s.fn * n + s.fs * t; // (F22) force on B
 		q[VgcmPhys::F]     = F[0];
 		q[VgcmPhys::F + 1] = F[1];
-		fsum += F.norm();
-		esum += 0.5 * (s.fn * s.fn + s.fs * s.fs * invEta) / q[VgcmPhys::KN]; // F_N^2/2k_n + F_S^2/2k_s, one division
 		if (!std::isfinite(F[0] + F[1])) {
 #pragma omp critical(vgcmNonFinite)
 			if (!nonFinite || std::make_pair(I->getId1(), I->getId2()) < std::make_pair(nonFinite1, nonFinite2)) {
@@ -80,8 +76,6 @@ bool Law2_VgcmGeom_VgcmPhys_Vgcm::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& i
 			}
 		}
 	}
-	forceSum += fsum;
-	springEnergy += esum;
 	return true;
 }
 

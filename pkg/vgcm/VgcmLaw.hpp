@@ -7,6 +7,7 @@
 // force and moment (rigid, §5, then also written to O.forces).
 #pragma once
 #include "VgcmContact.hpp"
+#include "VgcmExactSum.hpp"
 #include <core/Dispatching.hpp>
 #include <lib/base/openmp-accu.hpp>
 
@@ -28,12 +29,22 @@ public:
 	boost::python::tuple crackCounts();
 	//! elastic energy stored in the contact springs: sum over points of F_N^2/(2 k_n) + F_S^2/(2 k_s)
 	Real elasticEnergy();
-	void preSave(Law2_VgcmGeom_VgcmPhys_Vgcm&) { mergeCracks(); }
-	OpenMPAccumulator<int>  ended; // circle contacts ended (returned false: YADE resets them)
-	OpenMPAccumulator<Real> forceSum;     // sum of |F| over the points since VgcmIntegrator last took it (each step)
-	OpenMPAccumulator<Real> springEnergy; // sum of F_N^2/2k_n + F_S^2/2k_s over the points, the same way
-	OpenMPAccumulator<Real> damageWork;
-	OpenMPAccumulator<Real> frictionWork;
+	void preSave(Law2_VgcmGeom_VgcmPhys_Vgcm&)
+	{
+		mergeCracks();
+		savedDamage   = damageWork.get();
+		savedFriction = frictionWork.get();
+	}
+	void postLoad(Law2_VgcmGeom_VgcmPhys_Vgcm&)
+	{
+		damageWork.set(savedDamage);
+		frictionWork.set(savedFriction);
+	}
+	OpenMPAccumulator<int> ended; // circle contacts ended (returned false: YADE resets them)
+	// the dissipated energies, summed exactly (VgcmExactSum): the same numbers whichever thread computed which
+	// contact (VgcmIntegrator sums |F| and the spring energies per cell, for the same reason)
+	VgcmExactSum damageWork;
+	VgcmExactSum frictionWork;
 	//! true (and the ids, smallest pair first) if a contact force was not finite since the last call; resets
 	bool firstNonFinite(Body::id_t& id1, Body::id_t& id2);
 
@@ -53,6 +64,8 @@ public:
 		((vector<int>,crackPoint,,,"Crack log: local point index."))
 		((vector<int>,crackType,,,"Crack log: 1 tensile (formed in tension/shear), 2 shear (in compression/shear)."))
 		((vector<Vector2r>,crackPos,,,"Crack log: position [m]."))
+		((Real,savedDamage,0,Attr::hidden,"dissipatedDamage when last saved (internal: O.save/O.load keep the energy balance)."))
+		((Real,savedFriction,0,Attr::hidden,"dissipatedFriction when last saved (internal)."))
 		,
 		/* ctor */ threadCracks.resize(omp_get_max_threads());
 		,

@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// vgcm — a sum over OpenMP threads that does not depend on which thread added which term.
+//
+// YADE's InteractionLoop hands the contacts to the threads with a guided schedule, so the
+// split of the terms between threads changes from step to step and from run to run; a sum
+// of per-thread double partial sums (OpenMPAccumulator<Real>) then rounds differently each
+// time.  Here each thread adds into its own 128-bit fixed-point slot, in units of 2^-80
+// (8.3e-25; terms are truncated to that), so the slots and their total are exact integers:
+// the same total for any order and split, |total| < 2^46 (7e13; checked).
+#pragma once
+#include <lib/base/Math.hpp>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+#ifdef YADE_OPENMP
+#include <omp.h>
+#endif
+
+namespace yade {
+
+class VgcmExactSum {
+public:
+	static constexpr int SHIFT = 80; // the unit 2^-SHIFT (the literals 0x1p80, 0x1p-80 below)
+	VgcmExactSum()
+	        : slots(size_t(maxThreads()))
+	{
+	}
+	//! add x (from any thread of the team the sum was made for)
+	void add(Real x)
+	{
+		if (!(std::abs(x) < LIMIT)) throw std::range_error("VgcmExactSum: term " + std::to_string(double(x)) + " outside (-2^46, 2^46)");
+		slots[size_t(thread()) % slots.size()].v += static_cast<__int128>(double(x) * 0x1p80); // exact scaling by 2^SHIFT
+	}
+	VgcmExactSum& operator+=(Real x)
+	{
+		add(x);
+		return *this;
+	}
+	//! the total (serial)
+	Real get() const
+	{
+		__int128 s = 0;
+		for (const auto& sl : slots)
+			s += sl.v;
+		return Real(static_cast<double>(s) * 0x1p-80);
+	}
+	void reset()
+	{
+		for (auto& sl : slots)
+			sl.v = 0;
+	}
+	//! the total becomes x (after O.load)
+	void set(Real x)
+	{
+		reset();
+		add(x);
+	}
+
+private:
+	static constexpr double LIMIT = 70368744177664.0; // 2^46
+	struct alignas(64) Slot {                          // one cache line per thread
+		__int128 v = 0;
+	};
+	std::vector<Slot> slots;
+#ifdef YADE_OPENMP
+	static int maxThreads() { return omp_get_max_threads(); }
+	static int thread() { return omp_get_thread_num(); }
+#else
+	static int maxThreads() { return 1; }
+	static int thread() { return 0; }
+#endif
+};
+
+} // namespace yade
