@@ -97,10 +97,39 @@ def _boundary_facets(p, material):
 _SCENE = None   # the scene the relaxations run in, created once per process
 
 
+def _steps(O, n):
+    """n steps of the current scene on one OpenMP thread, whatever yade -j says, so that the packing of a seed
+    is the same for any thread count.  With more threads YADE adds each contact force to the buffer of the
+    thread that computed it (the InteractionLoop hands the contacts out at random, guided schedule) and erases
+    the collider's stale candidates in another order (InteractionContainer::conditionalyEraseNonReal): the
+    per-body sums round differently, and the same seed gave another specimen in each 2-thread process, and
+    another at 1 and 2 threads.  O.step() runs in this (Python) thread, whose OpenMP thread count libgomp's
+    omp_set_num_threads sets; O.run would step in YADE's own thread, which keeps the -j count."""
+    gomp = _libgomp()
+    before = gomp.omp_get_max_threads() if gomp else 1
+    if gomp:
+        gomp.omp_set_num_threads(1)
+    try:
+        for _ in range(n):
+            O.step()
+    finally:
+        if gomp:
+            gomp.omp_set_num_threads(before)
+
+
+def _libgomp():
+    """The OpenMP runtime YADE runs on (None for a YADE without OpenMP: one thread anyway)."""
+    import ctypes
+    try:
+        return ctypes.CDLL("libgomp.so.1")
+    except OSError:
+        return None
+
+
 def relax(p, centers, radii, stages=8, stage_steps=200, check_every=200):
     """(3) restore the radii in `stages` steps and relax in YADE until at rest.
 
-    Runs in a scene of its own; the caller's current scene is left as it was."""
+    Runs in a scene of its own, on one thread (`_steps`); the caller's current scene is left as it was."""
     from yade.wrapper import (Omega, FrictMat, ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb,
                               Bo1_Facet_Aabb, InteractionLoop, Ig2_Sphere_Sphere_ScGeom,
                               Ig2_Facet_Sphere_ScGeom, Ip2_FrictMat_FrictMat_FrictPhys,
@@ -121,16 +150,12 @@ def relax(p, centers, radii, stages=8, stage_steps=200, check_every=200):
             b = utils.sphere((float(x), float(y), 0.0), float(r), material=mat)
             b.state.blockedDOFs = "zXYZ"
             ids.append(O.bodies.append(b))
-        # one thread for the contacts and the collider, whatever yade -j says: YADE adds each contact's force to
-        # the buffer of the thread that computed it and the InteractionLoop hands the contacts to the threads
-        # at random (guided schedule), so with more threads the sums round differently from run to run and
-        # the same seed gave another specimen (tests/test_generator.py)
         O.engines = [
             ForceResetter(),
-            InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Facet_Aabb()], ompThreads=1),
+            InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Facet_Aabb()]),
             InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Facet_Sphere_ScGeom()],
                             [Ip2_FrictMat_FrictMat_FrictPhys()],
-                            [Law2_ScGeom_FrictPhys_CundallStrack()], ompThreads=1),
+                            [Law2_ScGeom_FrictPhys_CundallStrack()]),
             NewtonIntegrator(damping=0.7, gravity=(0, 0, 0)),
         ]
         O.dt = 0.5 * utils.PWaveTimeStep()
@@ -139,13 +164,13 @@ def relax(p, centers, radii, stages=8, stage_steps=200, check_every=200):
             f = 0.5 + 0.5 * s / stages
             for b, r in zip(bodies, radii):
                 b.shape.radius = float(f * r)
-            O.run(stage_steps, True)
+            _steps(O, stage_steps)
         unb = utils.unbalancedForce()
         while unb > p.unbalanced:
             if O.iter >= p.max_steps:
                 raise RuntimeError(f"vgcm: packing relaxation did not reach unbalanced force "
                                    f"{p.unbalanced} within max_steps={p.max_steps} (now {unb:.3g})")
-            O.run(check_every, True)
+            _steps(O, check_every)
             unb = utils.unbalancedForce()
         out = np.array([[b.state.pos[0], b.state.pos[1]] for b in bodies])
         steps = O.iter
