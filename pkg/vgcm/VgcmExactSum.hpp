@@ -6,12 +6,13 @@
 // of per-thread double partial sums (OpenMPAccumulator<Real>) then rounds differently each
 // time.  Here each thread adds into its own 128-bit fixed-point slot, in units of 2^-80
 // (8.3e-25; terms are truncated to that), so the slots and their total are exact integers:
-// the same total for any order and split, |total| < 2^46 (7e13; checked).
+// the same total for any order and split while |total| < 2^46 (7e13).  A term outside that
+// range (a run going unstable: inf, NaN) is kept aside as a double and added to the total, so
+// that it shows there as it would in a plain sum; nothing here throws (it runs inside the
+// parallel loop of the law, where an exception would abort the process).
 #pragma once
 #include <lib/base/Math.hpp>
 #include <cmath>
-#include <stdexcept>
-#include <string>
 #include <vector>
 #ifdef YADE_OPENMP
 #include <omp.h>
@@ -29,8 +30,9 @@ public:
 	//! add x (from any thread of the team the sum was made for)
 	void add(Real x)
 	{
-		if (!(std::abs(x) < LIMIT)) throw std::range_error("VgcmExactSum: term " + std::to_string(double(x)) + " outside (-2^46, 2^46)");
-		slots[size_t(thread()) % slots.size()].v += static_cast<__int128>(double(x) * 0x1p80); // exact scaling by 2^SHIFT
+		Slot& sl = slots[size_t(thread()) % slots.size()];
+		if (std::abs(x) < LIMIT) sl.v += static_cast<__int128>(double(x) * 0x1p80); // exact scaling by 2^SHIFT
+		else sl.odd += x; // out of range or not finite
 	}
 	VgcmExactSum& operator+=(Real x)
 	{
@@ -40,15 +42,18 @@ public:
 	//! the total (serial)
 	Real get() const
 	{
-		__int128 s = 0;
-		for (const auto& sl : slots)
+		__int128 s   = 0;
+		Real     odd = 0;
+		for (const auto& sl : slots) {
 			s += sl.v;
-		return Real(static_cast<double>(s) * 0x1p-80);
+			odd += sl.odd;
+		}
+		return Real(static_cast<double>(s) * 0x1p-80) + odd;
 	}
 	void reset()
 	{
 		for (auto& sl : slots)
-			sl.v = 0;
+			sl = Slot();
 	}
 	//! the total becomes x (after O.load)
 	void set(Real x)
@@ -59,8 +64,9 @@ public:
 
 private:
 	static constexpr double LIMIT = 70368744177664.0; // 2^46
-	struct alignas(64) Slot {                          // one cache line per thread
-		__int128 v = 0;
+	struct alignas(64) Slot { // one cache line per thread
+		__int128 v   = 0;
+		Real     odd = 0;
 	};
 	std::vector<Slot> slots;
 #ifdef YADE_OPENMP

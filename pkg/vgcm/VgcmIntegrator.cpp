@@ -222,8 +222,7 @@ const std::vector<VgcmIntegrator::ContactSide>& VgcmIntegrator::contactsOf(const
 		const auto& g   = *static_cast<const VgcmGeom*>(I->geom.get());
 		const auto& p   = *static_cast<const VgcmPhys*>(I->phys.get());
 		const bool  isA = I->getId1() == b.id;
-		cc.sides.push_back({ I->geom, I->phys, g.pt.data.data(), p.pt.data.data(), p.eta > 0 ? 1 / p.eta : Real(0), int(p.nPoints()),
-		                     isA ? g.triA : g.triB, isA });
+		cc.sides.push_back({ I->geom, I->phys, g.pt.data.data(), p.pt.data.data(), int(p.nPoints()), isA ? g.triA : g.triB, isA });
 	}
 	cc.created = created;
 	cc.ended   = ended;

@@ -37,7 +37,6 @@ public:
 		shared_ptr<IPhys> phys;
 		const Real*       g;   // the contact's point records (VgcmGeom, VgcmPhys)
 		const Real*       p;
-		Real              invEta; // 1/eta of the contact (0: no shear spring), for the spring energy
 		int               np, tri;
 		bool              isA;
 		//! shape-function values of point j in the side's triangle (flexible side)
@@ -53,6 +52,8 @@ public:
 		void addSums(Real& fsum, Real& esum) const
 		{
 			if (!isA) return;
+			const Real eta    = static_cast<const VgcmPhys*>(phys.get())->eta; // read now: Python may change it
+			const Real invEta = eta > 0 ? 1 / eta : Real(0);                 // eta = 0: no shear spring, no energy
 			for (int j = 0; j < np; j++) {
 				const Real* q = p + j * VgcmPhys::STRIDE;
 				fsum += Vector2r(q[VgcmPhys::F], q[VgcmPhys::F + 1]).norm();
