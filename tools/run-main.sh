@@ -9,4 +9,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 build=${VGCM_BUILD_DIR:-$root/build}
 "$root/tools/setup.sh"
 cd "$root"
-"$build/bin/yade" -n -x scripts/uniaxial.py OUT=out "$@"
+# two threads where the machine has them (VGCM_THREADS overrides): the same numbers as one thread
+# (tests/test_threads.py), in about half the time
+threads=${VGCM_THREADS:-$(( $(nproc) >= 2 ? 2 : 1 ))}
+"$build/bin/yade" -j "$threads" -n -x scripts/uniaxial.py OUT=out "$@"
