@@ -14,7 +14,7 @@ import numpy as np
 WAIT_POLICY_HINT = ("OMP_WAIT_POLICY is not set: with more than one thread, libgomp's threads spin between "
                     "YADE's parallel loops and take the first chunk of the InteractionLoop at random, so the "
                     "contacts and the cells of a step run on different cores (measured: 2-thread steps "
-                    "1.35 x slower, docs/performance.md). Start yade through build/bin/yade or export "
+                    "1.4-1.5 x slower, docs/performance.md). Start yade through build/bin/yade or export "
                     "OMP_WAIT_POLICY=passive before starting it.")
 
 
