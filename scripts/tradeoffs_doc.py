@@ -320,8 +320,9 @@ def document(a, folder, table=None):
            "start to the last one's end" if wall else "") + "):",
         "",
         "```sh", reduced_cmd, "```", "",
-        "The full-size variant (80 × 160 mm, D 80 mm disc; about 8× the reduced batch: ~5.5 CPU hours, ~3 hours on 2 "
-        "cores on the machine of 2026-12-16, where a flexible uniaxial run at the default 1/64 takes 4.7 min of CPU; its page, "
+        "The full-size variant (80 × 160 mm, D 80 mm disc; about 8× the reduced batch: 6.0 CPU hours for its 102 runs, "
+        "~3 hours on 2 cores on the machine of 2026-12-16, where a flexible uniaxial run at the default 1/64 takes 4.7 min "
+        "of CPU; its page, "
         "docs/tradeoffs-full.md, lists the lines that have not run; `--lines` of yade-batch runs a part of the table):",
         "",
         "```sh", full_cmd, "```", "",
