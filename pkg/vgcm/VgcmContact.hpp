@@ -227,6 +227,13 @@ public:
 REGISTER_SERIALIZABLE(Ip2_VgcmMat_VgcmMat_VgcmPhys);
 
 namespace vgcm {
+	//! 1/eta of a contact, 0 without a shear spring (eta = 0: no shear energy)
+	inline Real invEta(const VgcmPhys& p) { return p.eta > 0 ? 1 / p.eta : Real(0); }
+	//! spring energy F_N^2/2k_n + F_S^2/2k_s of one VgcmPhys point record q (k_s = eta k_n; one division)
+	inline Real springEnergy(const Real* q, Real invEta)
+	{
+		return 0.5 * (q[VgcmPhys::FN] * q[VgcmPhys::FN] + q[VgcmPhys::FS] * q[VgcmPhys::FS] * invEta) / q[VgcmPhys::KN];
+	}
 	//! (F13) signed-area shape functions in triangle (a, b, c), with the [fix] N_k = Area(i,j,x)/Area(i,j,k); the
 	//! triangle's area is inverted once for all the points it is asked for
 	struct TriangleShape {

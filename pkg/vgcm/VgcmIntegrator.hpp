@@ -52,12 +52,11 @@ public:
 		void addSums(Real& fsum, Real& esum) const
 		{
 			if (!isA) return;
-			const Real eta    = static_cast<const VgcmPhys*>(phys.get())->eta; // read now: Python may change it
-			const Real invEta = eta > 0 ? 1 / eta : Real(0);                 // eta = 0: no shear spring, no energy
+			const Real ie = vgcm::invEta(*static_cast<const VgcmPhys*>(phys.get())); // read now: Python may change eta
 			for (int j = 0; j < np; j++) {
 				const Real* q = p + j * VgcmPhys::STRIDE;
 				fsum += Vector2r(q[VgcmPhys::F], q[VgcmPhys::F + 1]).norm();
-				esum += 0.5 * (q[VgcmPhys::FN] * q[VgcmPhys::FN] + q[VgcmPhys::FS] * q[VgcmPhys::FS] * invEta) / q[VgcmPhys::KN];
+				esum += vgcm::springEnergy(q, ie);
 			}
 		}
 		//! position of point j (rigid side: the moment arm)

@@ -94,11 +94,9 @@ Real Law2_VgcmGeom_VgcmPhys_Vgcm::elasticEnergy()
 	for (const auto& I : *scene->interactions) {
 		const auto* p = dynamic_cast<const VgcmPhys*>(I->phys.get());
 		if (!I->isReal() || !p) continue;
-		for (size_t j = 0; j < p->nPoints(); j++) {
-			const Real* q = p->pt.row(j);
-			e += 0.5 * q[VgcmPhys::FN] * q[VgcmPhys::FN] / q[VgcmPhys::KN];
-			if (p->eta > 0) e += 0.5 * q[VgcmPhys::FS] * q[VgcmPhys::FS] / (p->eta * q[VgcmPhys::KN]);
-		}
+		const Real ie = vgcm::invEta(*p);
+		for (size_t j = 0; j < p->nPoints(); j++)
+			e += vgcm::springEnergy(p->pt.row(j), ie);
 	}
 	return e;
 }

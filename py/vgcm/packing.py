@@ -13,6 +13,7 @@
    data then lie close together in memory (measured: see docs/performance.md).
 """
 from dataclasses import dataclass
+import functools
 import math
 import numpy as np
 
@@ -117,6 +118,7 @@ def _steps(O, n):
             gomp.omp_set_num_threads(before)
 
 
+@functools.lru_cache(maxsize=None)
 def _libgomp():
     """The OpenMP runtime YADE runs on (None for a YADE without OpenMP: one thread anyway)."""
     import ctypes
