@@ -252,8 +252,9 @@ How to read the recommendations (and their limits):
 * The picks come from one-knob-at-a-time data: "≈ time × baseline" of a profile multiplies the picks'
   time ratios, and its largest change is a lower bound of the combined error — check a combined
   setting once against the publication one.  `scripts/tradeoffs_check.py` does that for the profiles
-  above: it runs each combined setting as one, and the baseline, on the reduced and on the full-size
-  specimens (docs/tradeoffs-check.md).
+  of the full-size page (docs/tradeoffs-full.md; give it runs/tradeoffs-reduced for the half-size
+  page's): it runs each combined setting as one, and the baseline, on the reduced and on the
+  full-size specimens (docs/tradeoffs-check.md).
 * The reference of the accuracy: for the *model* and the *mixed scene*, the full flexible model; for
   the Lobatto points, 5 points; for the grain size, the calibrated 2–4 mm (another grain size is
   another material: Table 1 was calibrated at 2–4 mm, so a coarser grain is a screening shortcut, a
