@@ -53,6 +53,15 @@ def test_envelope_fits(tmp_path):
     assert 0 < d["phi_deg"] < 90 and d["c"] > 0 and d["hb_m"] > 0
     assert d["material"]["kn"] == pytest.approx(109.83e11)            # rigid -> its Table-1 set
     assert (tmp_path / "e" / "envelope.png").stat().st_size > 0
+    # its unconfined run is the uniaxial test: OUT/uniaxial.* equal to scripts/uniaxial.py's, to the last bit
+    u = json.loads((tmp_path / "e" / "uniaxial.json").read_text())
+    yade("uniaxial.py", SMALL + ["model='rigid'", f"OUT={tmp_path}/u"], tmp_path)
+    alone = json.loads((tmp_path / "u" / "uniaxial.json").read_text())
+    assert u["test"] == "uniaxial" and u["part_of"] == "envelope" and u["peak_stress"] == d["sigma_c"]
+    for k in ("E", "nu", "peak_stress", "peak_strain", "steps", "cracks"):
+        assert u[k] == alone[k], k
+    assert (tmp_path / "e" / "uniaxial.csv").read_text() == (tmp_path / "u" / "uniaxial.csv").read_text()
+    assert (tmp_path / "e" / "uniaxial_pattern.png").stat().st_size > 0
 
 
 TABLE = "model law seed OUT\n'rigid' 'bilinear' 2 'runs/rb2'\n"

@@ -3,7 +3,9 @@
 
 `run(test, params)` builds the specimen and the scene, runs the protocol,
 measures the macro-properties (`vgcm.macro`) and writes OUT/<test>.json,
-OUT/<test>.csv, PNG plots and VTK files; it returns the JSON dict.
+OUT/<test>.csv, PNG plots and VTK files; it returns the JSON dict.  The envelope's
+unconfined run is the uniaxial test: it also writes OUT/uniaxial.* (JSON with
+`part_of: envelope`), so a campaign need not run it twice.
 `main(test)` is what the scripts in scripts/ call."""
 import os
 import time
@@ -73,11 +75,26 @@ def run(test, p):
     asm = cli.specimen(p, disc=(test == "brazilian"))
     t_spec, c_spec = time.time() - t_spec, time.process_time() - c_spec
     title = f"{test}: {p['model']}, {p['law']}, seed {p['seed']}, {len(asm.cells)} cells"
+    def single(name, res, h, title):
+        """The JSON dict of one test and its CSV/plots/VTK (of the scene just run)."""
+        d = _summary(res, p)
+        d.update(flexible_cells=h["flexible_cells"], loading_time_s=res.wall_time_s)
+        _outputs(name, out, res, asm, p, h["law"], title)
+        return d
+
+    def stamp(d, name):
+        # wall_time_s: the whole run; specimen_time_s: generating (or loading from the cache) the assembly,
+        # loading_time_s: the protocol's engine loop (without scene building and output files);
+        # cpu_time_s, specimen_cpu_s: the same in CPU seconds of this process (all its threads; less
+        # sensitive than wall time to other jobs sharing the cores)
+        d.update(test=name, cells=len(asm.cells), material=matkw, params=p, specimen_time_s=t_spec,
+                 specimen_cpu_s=c_spec, cpu_time_s=time.process_time() - c0, wall_time_s=time.time() - t0)
+        report.write_json(os.path.join(out, name + ".json"), d)
+        return d
+
     if test != "envelope":
         res, h = _one(test, asm, mat, p, confinement=p.get("confinement", 0.0) if test == "biaxial" else 0.0)
-        data = _summary(res, p)
-        data.update(flexible_cells=h["flexible_cells"], loading_time_s=res.wall_time_s)
-        _outputs(test, out, res, asm, p, h["law"], title)
+        data = single(test, res, h, title)
     else:
         confs = sorted(float(s) for s in p["confinements"])
         if not confs or confs[0] != 0:
@@ -88,6 +105,9 @@ def run(test, p):
             r = _summary(res, p)
             r["confinement"] = s3
             runs.append(r)
+            if s3 == 0:     # the uniaxial test itself: OUT/uniaxial.* as scripts/uniaxial.py writes them
+                stamp(dict(single("uniaxial", res, h, title.replace("envelope", "uniaxial", 1)), part_of="envelope"),
+                      "uniaxial")
             steps += res.steps
             t_load += res.wall_time_s
             name = f"envelope_p{s3 / 1e6:g}MPa"
@@ -105,14 +125,7 @@ def run(test, p):
                 "cracks": runs[0]["cracks"], "flexible_cells": h["flexible_cells"], "loading_time_s": t_load}
         if p["plots"]:
             report.plot_envelope(os.path.join(out, "envelope.png"), s3s, s1s, mc, hb, sc, title)
-    # wall_time_s: the whole run; specimen_time_s: generating (or loading from the cache) the assembly,
-    # loading_time_s: the protocol's engine loop (without scene building and output files);
-    # cpu_time_s, specimen_cpu_s: the same in CPU seconds of this process (all its threads; less
-    # sensitive than wall time to other jobs sharing the cores)
-    data.update(test=test, cells=len(asm.cells), material=matkw, params=p, specimen_time_s=t_spec,
-                specimen_cpu_s=c_spec, cpu_time_s=time.process_time() - c0, wall_time_s=time.time() - t0)
-    report.write_json(os.path.join(out, test + ".json"), data)
-    return data
+    return stamp(data, test)
 
 
 def describe(data):
