@@ -141,6 +141,12 @@ def comparisons(g, settings):
     return out
 
 
+def page_of(folder):
+    """The trade-off page made from a one-knob batch folder (SETUPS), else the folder itself."""
+    norm = os.path.normpath(folder)
+    return next((v["page"] for v in SETUPS.values() if os.path.normpath(v["out"]) == norm), folder)
+
+
 def specimen(size):
     b = SETUPS[size]["base"]
     return f"{b['width'] * 1e3:g} × {b['height'] * 1e3:g} mm, D {b['diameter'] * 1e3:g} mm"
@@ -156,7 +162,7 @@ def document(check_folder, source_folder):
            "```sh", f"python3 scripts/tradeoffs_check.py --table {source_folder}",
            f"build/bin/yade-batch -j 2 {TABLE}",
            f"python3 scripts/tradeoffs_check.py {check_folder} docs/tradeoffs-check.md {source_folder}", "```", "",
-           "`docs/tradeoffs.md` picks each knob one at a time, with the others at the baseline, and estimates a profile's "
+           f"`{page_of(source_folder)}` picks each knob one at a time, with the others at the baseline, and estimates a profile's "
            "combined setting from those runs: its time by the product of the picks' time ratios, its changes here by the sum "
            "of the picks' changes against the baseline (*estimate* below; from the one-knob batch "
            f"`{source_folder}`).  This batch runs each combined setting as one, and the baseline, on the reduced "
@@ -214,6 +220,29 @@ def reading(rows):
                      f"{est['time']:.2f} ×); largest change {label[big]} {ch[big][0]:+.1f} %{'†' if ch[big][1] else ''} "
                      f"(estimate {est[big]:+.1f} %); the estimate misses most on {label[miss]}: {ch[miss][0]:+.1f} % "
                      f"measured, {est[miss]:+.1f} % estimated.")
+    return lines + against_publication(rows, label, order)
+
+
+def against_publication(rows, label, order):
+    """The profiles' tolerances are on the distance from the publication setting: each other setting's largest
+    change against the measured publication setting of the same size, and whether it is within the tolerance of
+    every profile it stands for (markdown list items; none if the publication setting has not run)."""
+    tol = dict(PROFILES)
+    pub = {r["size"]: r for r in rows if "publication" in r["names"] and r["runs"]}
+    lines = []
+    for r in sorted((r for r in rows if r["size"] in pub and r["runs"] and r is not pub[r["size"]]),
+                    key=lambda r: order[tuple(r["names"])]):
+        ch = {k: change(r["stats"][k], pub[r["size"]]["stats"][k]) for k in label}
+        ch = {k: v for k, v in ch.items() if v[0] is not None}
+        if not ch:
+            continue
+        big = max(ch, key=lambda k: abs(ch[k][0]))
+        verdict = "; ".join(f"{'within' if abs(ch[big][0]) <= tol[n] else '**outside**'} the {tol[n]:g} % of {n}"
+                            for n in r["names"] if n in tol)
+        others = ", ".join(f"{label[k]} {ch[k][0]:+.1f} %" for k in label if k in ch and k != big)
+        lines.append(f"* against the publication setting, **{' / '.join(r['names'])}**, {r['size']}: largest change "
+                     f"{label[big]} {ch[big][0]:+.1f} %{'†' if ch[big][1] else ''} ({others})"
+                     + (f": {verdict}." if verdict else " (not a profile)."))
     return lines
 
 

@@ -271,3 +271,9 @@ def test_combined_settings_measured_against_the_estimate(one_knob, tmp_path):
     assert "| full | baseline / publication | 3/3 | 1 |" in text
     assert ("* **quick screening**, full: 0.15 × the baseline's time (estimate 0.10 ×); largest change E [GPa] +20.0 %† "
             "(estimate +10.0 %); the estimate misses most on E [GPa]: +20.0 % measured, +10.0 % estimated.") in text
+    # the tolerances are on the distance from the publication setting (here the baseline's)
+    assert ("* against the publication setting, **quick screening**, full: largest change E [GPa] +20.0 %† (ν +0.0 %, "
+            "σ_c [MPa] +0.0 %, σ_t,ind [MPa] +0.0 %): **outside** the 15 % of quick screening.") in text
+    assert "**calibration**, full: largest change σ_c [MPa] +6.0 %" in text and "**outside** the 5 % of calibration" in text
+    assert "**quick screening**, reduced: largest change E [GPa] +20.0 %†" in text
+    assert Check.page_of("runs/tradeoffs/") == "docs/tradeoffs-full.md" and Check.page_of(str(one_knob)) == str(one_knob)
