@@ -46,4 +46,4 @@ def test_negative_margin_is_refused(disc):
     vgcm.build(disc, vgcm.material(), model="rigid")
     O.engines[1].margin = -1e-6
     with pytest.raises(RuntimeError, match="margin must be >= 0"):
-        O.run(1, True)
+        vgcm.run(1)

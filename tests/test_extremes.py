@@ -360,7 +360,7 @@ def test_real_masses_dt_above_critical_is_refused(block):
     nodes = np.array(O.bodies[3].shape.nodes)
     O.dt = 2 * crit
     with pytest.raises(RuntimeError, match=rf"O\.dt = {2 * crit:.6g} is above dtSafety x critical step = 0\.8 x {crit:.6g}"):
-        O.run(10, True)
+        vgcm.run(10)
     assert O.iter == it and np.array_equal(np.array(O.bodies[3].shape.nodes), nodes)   # nothing moved
 
 
@@ -377,7 +377,7 @@ def test_nan_velocity_of_a_corner_node_names_body_and_node(block):
     c = int(block.node_cell[n])
     inject_nan(block, c, n - int(block.cells["first_node"][c]))
     with pytest.raises(RuntimeError, match=rf"body {c} \(node {n - block.cells['first_node'][c]}\) has a non-finite"):
-        omega().run(5, True)
+        vgcm.run(5)
 
 
 def test_nan_velocity_of_an_inner_node_names_body_and_node(block):
@@ -386,7 +386,37 @@ def test_nan_velocity_of_an_inner_node_names_body_and_node(block):
     k = int(block.cells["n_vertices"][c])                   # the inner node: in every triangle of the cell
     inject_nan(block, c, k)
     with pytest.raises(RuntimeError, match=rf"body {c} \(node {k}\)"):
-        omega().run(5, True)
+        vgcm.run(5)
+
+
+def test_an_error_yade_loses_is_still_raised(block):
+    """YADE's O.run(n, True) returns without raising when the engine thread has already stopped on the error
+    before the wait begins (ThreadRunner clears its running flag, wait() then returns at once): made certain
+    here by starting the run without waiting.  The integrator keeps the message; vgcm.run raises it."""
+    import re
+    import time
+    from yade.wrapper import VgcmIntegrator
+    vgcm.build(block, vgcm.material())
+    inject_nan(block, 7, 0)
+    O = omega()
+    O.run(5)
+    t0 = time.time()
+    while O.running and time.time() - t0 < 60:
+        time.sleep(0.01)
+    O.wait()                                                  # the error is lost here: no exception
+    I = next(e for e in O.engines if isinstance(e, VgcmIntegrator))
+    assert O.iter == 0 and re.search(r"body 7 \(node 0\) has a non-finite", I.lastError)
+    with pytest.raises(RuntimeError, match=r"body 7 \(node 0\) has a non-finite"):
+        vgcm.run(5)                                           # the same scene again: raised, every time
+    assert I.lastError.startswith("VgcmIntegrator: body 7")
+
+
+def test_run_counts_its_steps_and_refuses_bad_counts(block):
+    vgcm.build(block, vgcm.material())
+    assert vgcm.run(7) == 7 and omega().iter == 7
+    for bad in (0, -1, 2.5, True):
+        with pytest.raises(ValueError, match="steps must be an integer >= 1"):
+            vgcm.run(bad)
 
 
 def junction_grid():
@@ -466,7 +496,7 @@ def test_real_masses_new_contact_lowers_the_step():
             assert np.isfinite(I.kinetic)
         else:
             with pytest.raises(RuntimeError, match=r"O\.dt = .* is above dtSafety x critical step") as e:
-                O.run(20000, True)
+                vgcm.run(20000)
             assert f"{O.dt:.6g}" in str(e.value) and f"{I.criticalDt:.6g}" in str(e.value) and O.dt > 0.8 * I.criticalDt
             assert any(i.isReal and not i.geom.laguerre for i in O.interactions)
 
@@ -492,7 +522,7 @@ def test_unrefreshed_stiffness_jump_1e6_is_stopped(block):
     force first became non-finite)."""
     O, h = jump_existing_contact(block, 1e6)
     with pytest.raises(RuntimeError, match="unstable"):
-        O.run(50, True)
+        vgcm.run(50)
 
 
 def test_unrefreshed_stiffness_jump_100_is_stopped(block):
@@ -500,7 +530,7 @@ def test_unrefreshed_stiffness_jump_100_is_stopped(block):
     that the mechanical-energy growth check must stop (it used to break the unbreakable contact unreported)."""
     O, h = jump_existing_contact(block, 100.0)
     with pytest.raises(RuntimeError, match="unstable"):
-        O.run(3000, True)
+        vgcm.run(3000)
 
 
 # --- 10^6 steps at rest ----------------------------------------------------------------------

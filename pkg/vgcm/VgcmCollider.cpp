@@ -23,6 +23,16 @@ bool VgcmCollider::isActivated()
 
 void VgcmCollider::action()
 {
+	try {
+		sortStep();
+	} catch (const std::exception& e) {
+		lastError = e.what(); // YADE's wait() can lose the exception: vgcm.run raises this one
+		throw;
+	}
+}
+
+void VgcmCollider::sortStep()
+{
 	if (!(margin >= 0)) throw std::invalid_argument("VgcmCollider.margin must be >= 0 [m], got " + std::to_string(margin));
 	if (verletDist != 0) throw std::invalid_argument("VgcmCollider.verletDist must stay 0 (the stride is VgcmCollider.margin)");
 	for (const auto& f : boundDispatcher->functors)

@@ -10,7 +10,8 @@ namespace yade {
 class VgcmCollider : public InsertionSortCollider {
 public:
 	bool isActivated() override;
-	void action() override;
+	void action() override; // sortStep() recording an error's message in lastError
+	void sortStep();
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(VgcmCollider, InsertionSortCollider,
 		"Detects new contacts between :yref:`VgcmCell` circles (formulation §1) as :yref:`InsertionSortCollider` does, "
@@ -22,6 +23,7 @@ public:
 		((Real,margin,0,,"Enlargement of each box on every side, and the displacement that triggers a new sort [m], >= 0; 0: sort every step. ``vgcm.build`` sets 2 % of the smallest circle radius."))
 		((long,sorts,0,Attr::readonly,"Number of sorts run so far."))
 		((long,nBodiesSorted,-1,Attr::readonly,"Number of bodies at the last sort (internal)."))
+		((string,lastError,"",,"The message of the last error that stopped the run in this engine, empty if none: ``vgcm.run`` raises it when YADE's ``O.run(n, True)`` lost it (see :yref:`VgcmIntegrator.lastError`)."))
 		,
 		/* ctor */ verletDist = 0;
 		,

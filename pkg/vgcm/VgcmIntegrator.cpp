@@ -232,6 +232,16 @@ const std::vector<VgcmIntegrator::ContactSide>& VgcmIntegrator::contactsOf(const
 
 void VgcmIntegrator::action()
 {
+	try {
+		step();
+	} catch (const std::exception& e) {
+		lastError = e.what(); // YADE's wait() can lose the exception: vgcm.run raises this one
+		throw;
+	}
+}
+
+void VgcmIntegrator::step()
+{
 	// masses follow the stiffness: refresh when contacts are created (the Ip2 functor counts them; erased ones
 	// leave the masses on the safe side). Broken points keep their stiffness in the Gershgorin sums (F26), so
 	// cracks do not change the masses. After O.load the count restarts: the saved masses are kept.

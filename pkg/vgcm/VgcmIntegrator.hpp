@@ -18,7 +18,8 @@ public:
 		VgcmCell* cell;
 		VgcmMat*  mat;
 	};
-	void action() override;
+	void action() override; // step() recording an error's message in lastError
+	void step();
 	//! recompute node masses (scaled or real) and the critical step; throws if O.dt is above it
 	void refreshMasses();
 	//! the same; lowerDt: without mass scaling, lower O.dt instead of stopping when the critical step fell (new contacts)
@@ -126,6 +127,7 @@ public:
 		((Real,dampingWork,0,Attr::readonly,"Work done by the damping forces since the start [J] (<= 0)."))
 		((Real,massDt,-1,Attr::readonly,"The O.dt the masses were computed for (internal)."))
 		((long,nCells,-1,Attr::readonly,"Number of cells the masses were computed for (internal)."))
+		((string,lastError,"",,"The message of the last error that stopped the run in this engine (stability guard, bad input), empty if none; kept because YADE's ``O.run(n, True)`` returns without raising when the engine thread has already stopped on the error before it waits (its ``wait()`` checks the error only if the run is still going): ``vgcm.run`` raises it. Cleared by ``vgcm.run`` before it starts."))
 		,
 		/* ctor */,
 		.def("refreshMasses", static_cast<void (VgcmIntegrator::*)()>(&VgcmIntegrator::refreshMasses), "Recompute the node masses (scaled or real) and :yref:`criticalDt<VgcmIntegrator.criticalDt>` now.")

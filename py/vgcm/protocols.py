@@ -27,6 +27,7 @@ import numpy as np
 
 from .boundary import Faces, BOTTOM, RIGHT, TOP, LEFT
 from .macro import FirstPeak
+from .scene import run
 
 SOURCE_RATE = 6.25e-7   # m per step with O.dt = 1: the source's rate (formulation §8)
 #: default loading rate of the compression and tension tests: 1/64 of the source's.  The source's rate
@@ -196,12 +197,15 @@ def _run(sampler, every, max_steps):
     runner = PyRunner(iterPeriod=int(every), command="import vgcm.protocols as _p; _p._ACTIVE()", label="vgcmSampler")
     O.engines = [e for e in O.engines if e.label != "vgcmSampler"] + [runner]
     _ACTIVE = sampler
-    t0 = time.time()
+    t0, start = time.time(), O.iter
     try:
-        O.run(int(max_steps), True)
+        run(int(max_steps), expect_all=False)       # the sampler pauses O when a stop rule fires
     finally:
         _ACTIVE = None
         O.engines = [e for e in O.engines if e.label != "vgcmSampler"]
+    if not sampler.stop and O.iter - start < max_steps:
+        raise RuntimeError(f"the run stopped at iteration {O.iter}, {O.iter - start} of {int(max_steps)} steps, without a "
+                           "stop rule or an error of the vgcm engines: another engine stopped it; YADE's log above names the cause")
     return time.time() - t0
 
 
@@ -421,7 +425,7 @@ def hold_tests(asm, handles, material, levels, hold, load=None):
     for level in levels:
         while True:
             faces.prescribe(TOP, "y", min(1.0, (O.iter - start) / load.ramp_steps) * v)
-            O.run(int(load.sample_every), True)
+            run(int(load.sample_every))
             eps, before, c0 = state()
             if eps >= level or O.iter - start >= load.max_steps:
                 break
@@ -429,7 +433,7 @@ def hold_tests(asm, handles, material, levels, hold, load=None):
             raise RuntimeError(f"hold_tests: strain {level:g} not reached within max_steps = {load.max_steps}")
         O.saveTmp("vgcmHold")
         faces.prescribe(TOP, "y", 0.0)
-        O.run(int(hold), True)
+        run(int(hold))
         _, after, c1 = state()
         out.append({"strain": eps, "step": O.iter - hold - start, "before": before, "after": after, "cracks_before": c0,
                     "cracks_after": c1, "stable": bool(after >= (1 - load.peak_drop) * before)})

@@ -147,3 +147,29 @@ def build(asm, material=None, model="flexible", points=3, threads=1, damping=0.7
         O.dt = 0.9 * integrator.dtSafety * integrator.criticalDt
         integrator.refreshMasses()
     return {"law": law, "integrator": integrator, "loop": loop}
+
+
+def run(steps, expect_all=True):
+    """O.run(steps, True) that never loses an engine's error: YADE's wait() returns without raising when the
+    engine thread has already stopped on an exception before the wait begins (a run that fails in its first
+    steps), so the error a VgcmIntegrator or VgcmCollider recorded (`lastError`) is raised here as RuntimeError.  With
+    `expect_all`, a run that stopped before `steps` without any recorded error (a lost error of another engine:
+    YADE's log has it, "Exception occured") raises too; pass False when an engine may pause O on purpose (the
+    protocols' sampler).  Returns the number of steps taken."""
+    from yade.wrapper import Omega
+    O = Omega()
+    if not (isinstance(steps, int) and not isinstance(steps, bool) and steps >= 1):
+        raise ValueError(f"steps must be an integer >= 1, got {steps!r}")
+    guards = [e for e in O.engines if hasattr(e, "lastError")]          # VgcmIntegrator, VgcmCollider
+    for e in guards:
+        e.lastError = ""
+    start = O.iter
+    O.run(steps, True)
+    done = O.iter - start
+    err = next((e.lastError for e in guards if e.lastError), "")
+    if err:
+        raise RuntimeError(err)
+    if expect_all and done < steps:
+        raise RuntimeError(f"the run stopped after {done} of {steps} steps (iteration {O.iter}) without an error of "
+                           "the vgcm engines: another engine stopped it; YADE's log above names the cause")
+    return done
