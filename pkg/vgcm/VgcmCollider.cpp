@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // vgcm — VgcmCollider.
 #include "VgcmCollider.hpp"
+#include "VgcmKeptError.hpp"
 #include "VgcmCell.hpp"
 #include <core/Scene.hpp>
 #include <stdexcept>
@@ -23,12 +24,7 @@ bool VgcmCollider::isActivated()
 
 void VgcmCollider::action()
 {
-	try {
-		sortStep();
-	} catch (const std::exception& e) {
-		lastError = e.what(); // YADE's wait() can lose the exception: vgcm.run raises this one
-		throw;
-	}
+	vgcm::keepingError(lastError, [this] { sortStep(); }); // YADE's wait() can lose the exception: vgcm.run raises it
 }
 
 void VgcmCollider::sortStep()

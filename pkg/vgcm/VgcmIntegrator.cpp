@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // vgcm — VgcmIntegrator.
 #include "VgcmIntegrator.hpp"
+#include "VgcmKeptError.hpp"
 #include "VgcmLaw.hpp"
 #include "VgcmMat.hpp"
 #include <core/Interaction.hpp>
@@ -232,12 +233,7 @@ const std::vector<VgcmIntegrator::ContactSide>& VgcmIntegrator::contactsOf(const
 
 void VgcmIntegrator::action()
 {
-	try {
-		step();
-	} catch (const std::exception& e) {
-		lastError = e.what(); // YADE's wait() can lose the exception: vgcm.run raises this one
-		throw;
-	}
+	vgcm::keepingError(lastError, [this] { step(); }); // YADE's wait() can lose the exception: vgcm.run raises it
 }
 
 void VgcmIntegrator::step()
