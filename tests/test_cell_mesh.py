@@ -165,7 +165,7 @@ def test_step_above_critical_stops_with_a_diagnosis(one_cell):
     integ.massScaling = False
     O.dt = 1e-3                                       # far above the real-mass critical step (~1e-7 s)
     with pytest.raises(Exception, match="critical"):
-        O.run(1, True)
+        vgcm.run(1)
     assert O.iter == 0
 
 
