@@ -419,6 +419,19 @@ def test_run_counts_its_steps_and_refuses_bad_counts(block):
             vgcm.run(bad)
 
 
+def test_run_stopped_early_by_another_engine_raises_unless_intended(block):
+    """An engine that pauses O (here a PyRunner, once O.iter >= 3: in the 4th step, O.iter counting after the
+    engines): an error naming the steps taken, unless the caller says the stop was intended (as the protocols'
+    sampler does); then the steps taken (1: the runner pauses in the first step)."""
+    from yade.wrapper import PyRunner
+    vgcm.build(block, vgcm.material())
+    O = omega()
+    O.engines = O.engines + [PyRunner(iterPeriod=1, command="from yade import O\nif O.iter >= 3: O.pause()")]
+    with pytest.raises(RuntimeError, match=r"the run stopped after 4 of 10 steps \(iteration 4\)"):
+        vgcm.run(10)
+    assert vgcm.run(10, intended_stop=lambda: True) == 1 and O.iter == 5
+
+
 def junction_grid():
     """The 4 x 2 grid, R = 3.535 mm: diagonal neighbours' circles 1.07 um apart; a uniaxial strain of
     ~1.5e-4 makes them meet: new (non-Laguerre, PCM) contacts during the run (6 of them)."""

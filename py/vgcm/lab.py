@@ -4,8 +4,9 @@
 `run(test, params)` builds the specimen and the scene, runs the protocol,
 measures the macro-properties (`vgcm.macro`) and writes OUT/<test>.json,
 OUT/<test>.csv, PNG plots and VTK files; it returns the JSON dict.  The envelope's
-unconfined run is the uniaxial test: it also writes OUT/uniaxial.* (JSON with
-`part_of: envelope`), so a campaign need not run it twice.
+unconfined run is the uniaxial test: it writes OUT/uniaxial.* (JSON with
+`part_of: envelope`; the confined runs OUT/envelope_p<p>MPa.csv and _curve.png), so a
+campaign need not run it twice.
 `main(test)` is what the scripts in scripts/ call."""
 import os
 import time
@@ -105,11 +106,12 @@ def run(test, p):
             r = _summary(res, p)
             r["confinement"] = s3
             runs.append(r)
-            if s3 == 0:     # the uniaxial test itself: OUT/uniaxial.* as scripts/uniaxial.py writes them
-                stamp(dict(single("uniaxial", res, h, title.replace("envelope", "uniaxial", 1)), part_of="envelope"),
-                      "uniaxial")
             steps += res.steps
             t_load += res.wall_time_s
+            if s3 == 0:     # the uniaxial test itself: OUT/uniaxial.* (its CSV and curve too) as scripts/uniaxial.py writes them
+                stamp(dict(single("uniaxial", res, h, title.replace("envelope", "uniaxial", 1)), part_of="envelope"),
+                      "uniaxial")
+                continue
             name = f"envelope_p{s3 / 1e6:g}MPa"
             report.write_csv(os.path.join(out, name + ".csv"), res.curves)
             if p["plots"]:

@@ -197,15 +197,12 @@ def _run(sampler, every, max_steps):
     runner = PyRunner(iterPeriod=int(every), command="import vgcm.protocols as _p; _p._ACTIVE()", label="vgcmSampler")
     O.engines = [e for e in O.engines if e.label != "vgcmSampler"] + [runner]
     _ACTIVE = sampler
-    t0, start = time.time(), O.iter
+    t0 = time.time()
     try:
-        run(int(max_steps), expect_all=False)       # the sampler pauses O when a stop rule fires
+        run(int(max_steps), intended_stop=lambda: bool(sampler.stop))   # the sampler pauses O when a stop rule fires
     finally:
         _ACTIVE = None
         O.engines = [e for e in O.engines if e.label != "vgcmSampler"]
-    if not sampler.stop and O.iter - start < max_steps:
-        raise RuntimeError(f"the run stopped at iteration {O.iter}, {O.iter - start} of {int(max_steps)} steps, without a "
-                           "stop rule or an error of the vgcm engines: another engine stopped it; YADE's log above names the cause")
     return time.time() - t0
 
 

@@ -149,13 +149,13 @@ def build(asm, material=None, model="flexible", points=3, threads=1, damping=0.7
     return {"law": law, "integrator": integrator, "loop": loop}
 
 
-def run(steps, expect_all=True):
+def run(steps, intended_stop=None):
     """O.run(steps, True) that never loses an engine's error: YADE's wait() returns without raising when the
     engine thread has already stopped on an exception before the wait begins (a run that fails in its first
-    steps), so the error a VgcmIntegrator or VgcmCollider recorded (`lastError`) is raised here as RuntimeError.  With
-    `expect_all`, a run that stopped before `steps` without any recorded error (a lost error of another engine:
-    YADE's log has it, "Exception occured") raises too; pass False when an engine may pause O on purpose (the
-    protocols' sampler).  Returns the number of steps taken."""
+    steps), so the error a VgcmIntegrator or VgcmCollider recorded (`lastError`) is raised here as RuntimeError.
+    A run that stopped before `steps` without such an error raises too (a lost error of another engine: YADE's
+    log has it, "Exception occured"), unless `intended_stop` (a callable) returns True: an engine that pauses O
+    on purpose (the protocols' sampler, when a stop rule fires).  Returns the number of steps taken."""
     from yade.wrapper import Omega
     O = Omega()
     if not (isinstance(steps, int) and not isinstance(steps, bool) and steps >= 1):
@@ -169,7 +169,7 @@ def run(steps, expect_all=True):
     err = next((e.lastError for e in guards if e.lastError), "")
     if err:
         raise RuntimeError(err)
-    if expect_all and done < steps:
+    if done < steps and not (intended_stop and intended_stop()):
         raise RuntimeError(f"the run stopped after {done} of {steps} steps (iteration {O.iter}) without an error of "
                            "the vgcm engines: another engine stopped it; YADE's log above names the cause")
     return done
