@@ -198,3 +198,17 @@ def test_contact_keeps_the_current_displacements():
     O.run(3000, True)
     assert all(phys.broken)
     assert scene.law.dissipatedDamage == pytest.approx(mat.gfn * H * T, rel=1e-3)
+
+
+
+def test_default_reading_is_the_sources_current_displacements():
+    """formulation §4: 'current' is the default of the attribute and of vgcm.material, and it reaches the contacts."""
+    from yade.wrapper import Omega, VgcmMat
+    assert VgcmMat().damage == "current"
+    mat = vgcm.material(**vgcm.TABLE1["rigid-bilinear"])
+    assert mat.damage == "current"
+    asm = vgcm.from_circles([[0.005, 0.005], [0.015, 0.005]], [0.0055, 0.0055],
+                            [(0, 0), (0.02, 0), (0.02, 0.01), (0, 0.01)], thickness=0.08)
+    vgcm.build(asm, mat, model="rigid", new_contacts=False)
+    Omega().run(1, True)
+    assert Omega().interactions[0, 1].phys.currentDamage

@@ -138,3 +138,42 @@ def test_rate_table_means_changes_and_seed_one():
     assert rows[1][:6] == ["uniaxial", "1/64", "3", "110.00", "10.00", ""]
     assert rows[2][:8] == ["uniaxial", "1/128", "3", "108.00", "9.00", "-1.8 %", "99.00", "-1.0 %"]
     assert rows[2][8] == "2000"                                       # mean steps over the seeds
+
+
+def test_post_peak_ratio_of_a_piecewise_linear_curve():
+    """Peak 10 at strain 1, then down 30 per unit strain: 7 at 1.1, 5 at 1 + 1/6."""
+    e = np.linspace(0, 2, 201)
+    load = np.interp(e, [0, 1, 1.2, 2], [0, 10, 4, 4])
+    assert macro.post_peak_ratio(e, load) == pytest.approx(0.1, rel=1e-9)
+    assert macro.post_peak_ratio(e, load, fraction=0.5) == pytest.approx(1 / 6, rel=1e-9)
+    # between samples: the crossing is interpolated (samples at 1.05 and 1.15, crossing at 1.1)
+    coarse = np.array([0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.05, 1.15, 1.3])
+    assert macro.post_peak_ratio(coarse, np.interp(coarse, [0, 1, 1.2, 2], [0, 10, 4, 4])) == pytest.approx(0.1, rel=1e-9)
+    # tension: the strain's sign does not matter
+    assert macro.post_peak_ratio(-e, load) == pytest.approx(0.1, rel=1e-9)
+
+
+def test_post_peak_ratio_none_when_the_load_stays_up_or_never_peaks():
+    e = np.linspace(0, 2, 201)
+    plateau = np.interp(e, [0, 1, 1.1, 2], [0, 10, 8, 8])          # a confirmed peak, never below 7
+    assert macro.post_peak_ratio(e, plateau) is None
+    assert macro.post_peak_ratio(e, plateau, fraction=0.85) == pytest.approx(0.075, rel=1e-9)
+    assert macro.post_peak_ratio(e, 10 * e) is None                 # no peak
+    with pytest.raises(ValueError, match="fraction"):
+        macro.post_peak_ratio(e, plateau, fraction=1.0)
+    with pytest.raises(ValueError, match="strain at the peak"):
+        macro.post_peak_ratio(np.zeros(20), np.r_[np.arange(10.0), np.zeros(10)], skip=0)
+
+
+def test_post_peak_ratio_follows_the_first_peak_rule():
+    """A Brazilian-like curve: 10 at 1, a 15 % dip (splitting), compaction to 14 at 2, then down to 5 at 2.5."""
+    e = np.linspace(0, 3, 301)
+    load = np.interp(e, [0, 1, 1.2, 2, 2.5], [0, 10, 8.5, 14, 5])
+    # the first peak (10 at 1): the load first falls below 7 on the last branch, at 2 + 7/18
+    assert macro.post_peak_ratio(e, load) == pytest.approx(1 + 7 / 18, rel=1e-9)
+    # a 20 % drop rule ignores the dip: the peak is 14 at 2, below 9.8 at 2 + 4.2/18
+    assert macro.post_peak_ratio(e, load, peak_drop=0.2) == pytest.approx((4.2 / 18) / 2, rel=1e-9)
+    # a maximum during the start-up samples is no peak
+    early = np.interp(e, [0, 0.02, 0.04, 1, 1.3], [0, 5, 1, 10, 1])
+    assert macro.post_peak_ratio(e, early, skip=1) == pytest.approx(0.0075 / 0.02, rel=1e-9)   # 3.5 at 0.0275
+    assert macro.post_peak_ratio(e, early, skip=5) == pytest.approx(0.1, rel=1e-9)

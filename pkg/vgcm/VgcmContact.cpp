@@ -5,6 +5,7 @@
 #include <core/Interaction.hpp>
 #include <core/Scene.hpp>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 namespace yade {
@@ -39,6 +40,30 @@ namespace {
 		if (!m) throw std::invalid_argument("Ig2_VgcmCell_VgcmCell_VgcmGeom: body " + std::to_string(id) + " has no VgcmMat material");
 		return m->thickness;
 	}
+	std::string number(Real x)
+	{
+		std::ostringstream o;
+		o.precision(17);
+		o << x;
+		return o.str();
+	}
+}
+
+void Ig2_VgcmCell_VgcmCell_VgcmGeom::checkWidths() const
+{
+	if (!(circleWidth > 0 && std::isfinite(circleWidth)))
+		throw std::invalid_argument("Ig2_VgcmCell_VgcmCell_VgcmGeom.circleWidth must be > 0 (the width of a circle contact as a multiple of "
+		                            "the smaller radius; 2: the smaller diameter), got " + number(circleWidth));
+	if (!(platenWidth > 0 && std::isfinite(platenWidth)))
+		throw std::invalid_argument("Ig2_VgcmCell_VgcmCell_VgcmGeom.platenWidth must be > 0 (the width of a platen contact as a multiple of "
+		                            "the disc cell's radius; 2: its diameter), got " + number(platenWidth));
+}
+
+void Ip2_VgcmMat_VgcmMat_VgcmPhys::checkFriction() const
+{
+	if (!(platenFriction == -1 || (platenFriction >= 0 && std::isfinite(platenFriction))))
+		throw std::invalid_argument("Ip2_VgcmMat_VgcmMat_VgcmPhys.platenFriction must be -1 (the material's mu) or >= 0 (the friction "
+		                            "coefficient of the platen contacts), got " + number(platenFriction));
 }
 
 namespace vgcm {
@@ -89,6 +114,7 @@ bool Ig2_VgcmCell_VgcmCell_VgcmGeom::go(
 	const Real               un = f.overlap;
 	const int                kA = edgeTo(A, I->getId2()), kB = edgeTo(B, I->getId1());
 	if (!(kA >= 0 && kB >= 0) && !(un > 0 || force)) return false; // circles apart: nothing to create yet
+	checkWidths();
 	auto       geom = shared_ptr<VgcmGeom>(new VgcmGeom);
 	const Real th  = thicknessOf(scene, I->getId1());
 	std::vector<Real> offsets, areas;
@@ -107,9 +133,9 @@ bool Ig2_VgcmCell_VgcmCell_VgcmGeom::go(
 		}
 		geom->triA = A.flexible ? kA : -1;
 		geom->triB = B.flexible ? kB : -1;
-	} else { // circles meeting later: cohesionless PCM
+	} else { // circles meeting later: cohesionless PCM, of the chord circleWidth x the smaller radius (a platen: platenWidth x the cell's)
 		geom->laguerre    = false;
-		geom->width       = 2 * std::min(A.radius, B.radius);
+		geom->width       = A.platen != B.platen ? platenWidth * (A.platen ? B.radius : A.radius) : circleWidth * std::min(A.radius, B.radius);
 		geom->dv          = 0;
 		const Vector2r x0 = f.refPoint(0);
 		offsets           = { 0 };
@@ -130,6 +156,7 @@ bool Ig2_VgcmCell_VgcmCell_VgcmGeom::go(
 void Ip2_VgcmMat_VgcmMat_VgcmPhys::go(const shared_ptr<Material>& m1, const shared_ptr<Material>& m2, const shared_ptr<Interaction>& I)
 {
 	if (I->phys) return;
+	checkFriction();
 	const auto* a = static_cast<const VgcmMat*>(m1.get());
 	const auto* b = static_cast<const VgcmMat*>(m2.get());
 	if (a != b
@@ -142,6 +169,13 @@ void Ip2_VgcmMat_VgcmMat_VgcmPhys::go(const shared_ptr<Material>& m1, const shar
 	const auto  pp = a->pointParams(1.0); // per unit area
 	p->eta      = a->eta;
 	p->mu       = a->mu;
+	if (platenFriction >= 0 && !g->laguerre) { // a contact with a platen: its own friction (the bodies through the scene)
+		const auto platen = [&](Body::id_t id) {
+			const auto* c = dynamic_cast<const VgcmCell*>(Body::byId(id, scene)->shape.get());
+			return c && c->platen;
+		};
+		if (platen(I->getId1()) || platen(I->getId2())) p->mu = platenFriction;
+	}
 	p->sigmaT   = a->sigmaT;
 	p->tau      = a->tau;
 	p->cohesive = g->laguerre;

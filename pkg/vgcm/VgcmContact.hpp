@@ -88,7 +88,7 @@ public:
 		((Records,pt,,Attr::hidden,"Per point: offset, area, position, shape functions (the Python properties below)."))
 		((int,triA,-1,,"Flexible body 1: the triangle holding the points (the one its contact edge owns); -1 for a rigid body."))
 		((int,triB,-1,,"Flexible body 2: as :yref:`triA<VgcmGeom.triA>`."))
-		((Real,width,0,,"$\\bar W$: contact edge length (for a circle contact, the chord assumed: the smaller diameter) [m]."))
+		((Real,width,0,,"$\\bar W$: contact edge length; for a circle contact the chord assumed, :yref:`circleWidth<Ig2_VgcmCell_VgcmCell_VgcmGeom.circleWidth>` x the smaller radius (default: the smaller diameter), with a platen :yref:`platenWidth<Ig2_VgcmCell_VgcmCell_VgcmGeom.platenWidth>` x the disc cell's radius [m]."))
 		((bool,laguerre,false,,"True for a contact on a shared Laguerre edge (created cohesive), False for a contact found later between circles."))
 		,
 		/* ctor */ createIndex();
@@ -193,13 +193,26 @@ public:
 	{
 		throw std::logic_error("Ig2_VgcmCell_VgcmCell_VgcmGeom::goReverse: the functor is symmetric, this should not be called");
 	}
+	//! throws std::invalid_argument unless circleWidth and platenWidth are > 0 (finite)
+	void checkWidths() const;
+	void postLoad(Ig2_VgcmCell_VgcmCell_VgcmGeom&) { checkWidths(); }
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS(Ig2_VgcmCell_VgcmCell_VgcmGeom, IGeomFunctor,
 		"Creates :yref:`VgcmGeom` between two :yref:`VgcmCell` (formulation §3); the law updates it at every step "
 		"(``vgcm::updateGeom``, in the same pass as the forces). Laguerre neighbours "
 		"(listed in :yref:`VgcmCell.neighbours`) get :yref:`points<Ig2_VgcmCell_VgcmCell_VgcmGeom.points>` Lobatto "
-		"points on their shared edge; other cells get one point (PCM) when their circles overlap.",
+		"points on their shared edge; other cells get one point (PCM) when their circles overlap, with the chord "
+		":yref:`circleWidth<Ig2_VgcmCell_VgcmCell_VgcmGeom.circleWidth>` (:yref:`platenWidth<Ig2_VgcmCell_VgcmCell_VgcmGeom.platenWidth>` "
+		"with a platen) as its width.",
 		((int,points,3,,"Lobatto points per Laguerre edge: 1 (PCM: at the mid-overlap point, $d_v = 0$), 2, 3 or 5 (positions and weights: :yref:`VgcmLaguerre.lobatto`)."))
+		((Real,circleWidth,2,Attr::triggerPostLoad,"Width $\\bar W$ of a circle contact (cells that were not Laguerre neighbours), as a multiple of the smaller "
+			"of the two radii [-], > 0: $\\bar W$ = circleWidth x min($R^A$, $R^B$); the default 2 is the smaller diameter. The "
+			"source leaves this chord open. It sets the contact area $\\bar W t$ hence the stiffness $k_n = K_n \\bar W t$ (F27); "
+			"a circle contact is cohesionless (its strength is friction only, $\\mu_c F^N$, whatever the area), so the width "
+			"is a stiffness choice. Checked (std::invalid_argument naming it) whenever a contact is created."))
+		((Real,platenWidth,2,Attr::triggerPostLoad,"Width $\\bar W$ of a contact with a platen (:yref:`VgcmCell.platen`, the Brazilian test), as a multiple of "
+			"the disc cell's radius [-], > 0; used instead of :yref:`circleWidth<Ig2_VgcmCell_VgcmCell_VgcmGeom.circleWidth>` "
+			"(default 2: the cell's diameter). A stiffness choice as circleWidth: $k_n = K_n \\bar W t$."))
 	);
 	// clang-format on
 	FUNCTOR2D(VgcmCell, VgcmCell);
@@ -212,11 +225,18 @@ public:
 	void go(const shared_ptr<Material>& m1, const shared_ptr<Material>& m2, const shared_ptr<Interaction>& I) override;
 	OpenMPAccumulator<int>  created; // contacts created: VgcmIntegrator refreshes the masses when it changes
 	long getCreated() const { return long(created.get()); }
+	//! throws std::invalid_argument unless platenFriction is -1 (the material's) or >= 0 (finite)
+	void checkFriction() const;
+	void postLoad(Ip2_VgcmMat_VgcmMat_VgcmPhys&) { checkFriction(); }
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Ip2_VgcmMat_VgcmMat_VgcmPhys, IPhysFunctor,
 		"Creates :yref:`VgcmPhys` from two :yref:`VgcmMat` (F27-F30). Both cells of a contact must share one material "
 		"(a different pair raises an error: the formulation defines no mixing rule).",
-		/* attrs */,
+		((Real,platenFriction,-1,Attr::triggerPostLoad,"Friction coefficient of the contacts with a platen (:yref:`VgcmCell.platen`, the Brazilian test) [-]: "
+			"-1 (default): the material's $\\mu_c$ (:yref:`VgcmMat.mu`); >= 0: this value (0: frictionless platens). Any other "
+			"value is refused (std::invalid_argument naming it) whenever a contact is created. The bodies are reached through the "
+			"scene (the functor gets the materials only)."))
+		,
 		/* ctor */,
 		.add_property("created", &Ip2_VgcmMat_VgcmMat_VgcmPhys::getCreated, "Number of contacts (VgcmPhys) created so far by this functor.")
 	);

@@ -99,8 +99,8 @@ bool Law2_VgcmGeom_VgcmPhys_CohesiveFrictional::firstNonFinite(Body::id_t& id1, 
 
 Real Law2_VgcmGeom_VgcmPhys_CohesiveFrictional::elasticEnergy()
 {
-	// the loop sets `scene` when it first runs the functor; before the first step it is O's scene
-	const Scene* sc = scene ? scene : Omega::instance().getScene().get();
+	// O's scene: `scene` is set by the loop before it runs the functor, and is no pointer to rely on before (uninitialised)
+	const Scene* sc = Omega::instance().getScene().get();
 	Real         e  = 0;
 	for (const auto& I : *sc->interactions) {
 		const auto* p = dynamic_cast<const VgcmPhys*>(I->phys.get());
@@ -110,6 +110,28 @@ Real Law2_VgcmGeom_VgcmPhys_CohesiveFrictional::elasticEnergy()
 			e += vgcm::springEnergy(p->pt.at(j, VgcmPhys::FN), p->pt.at(j, VgcmPhys::FS), p->pt.at(j, VgcmPhys::KN), ie);
 	}
 	return e;
+}
+
+boost::python::tuple Law2_VgcmGeom_VgcmPhys_CohesiveFrictional::circleContacts()
+{
+	const Scene* sc = Omega::instance().getScene().get(); // as elasticEnergy
+	long         n = 0, compressed = 0;
+	const auto   platen = [&](Body::id_t id) {
+		const auto& b = (*sc->bodies)[id];
+		const auto* c = b ? dynamic_cast<const VgcmCell*>(b->shape.get()) : nullptr;
+		return c && c->platen;
+	};
+	for (const auto& I : *sc->interactions) {
+		const auto* g = dynamic_cast<const VgcmGeom*>(I->geom.get());
+		const auto* p = dynamic_cast<const VgcmPhys*>(I->phys.get());
+		if (!I->isReal() || !g || !p || g->laguerre || platen(I->getId1()) || platen(I->getId2())) continue;
+		Real fn = 0;
+		for (size_t j = 0; j < p->nPoints(); j++)
+			fn += p->pt.at(j, VgcmPhys::FN);
+		n++;
+		compressed += fn > 0;
+	}
+	return boost::python::make_tuple(n, compressed);
 }
 
 void Law2_VgcmGeom_VgcmPhys_CohesiveFrictional::mergeCracks()

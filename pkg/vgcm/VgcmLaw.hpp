@@ -29,6 +29,9 @@ public:
 	boost::python::tuple crackCounts();
 	//! elastic energy stored in the contact springs: sum over points of F_N^2/(2 k_n) + F_S^2/(2 k_s)
 	Real elasticEnergy();
+	//! (n, n_compressed): the real circle contacts (VgcmGeom.laguerre false) between two cells that are not platens, and
+	//! those of them whose normal force (summed over the points) is compressive
+	boost::python::tuple circleContacts();
 	void preSave(Law2_VgcmGeom_VgcmPhys_CohesiveFrictional&)
 	{
 		mergeCracks();
@@ -72,6 +75,10 @@ public:
 		,
 		.add_property("cracks", &Law2_VgcmGeom_VgcmPhys_CohesiveFrictional::pyCracks, "All cracks so far: list of dicts (iter, id1, id2, point, type, pos), ordered by iteration, contact and point.")
 		.def("crackCounts", &Law2_VgcmGeom_VgcmPhys_CohesiveFrictional::crackCounts, "(tensile, shear): number of cracks so far, without building the :yref:`cracks<Law2_VgcmGeom_VgcmPhys_CohesiveFrictional.cracks>` list.")
+		.def("circleContacts", &Law2_VgcmGeom_VgcmPhys_CohesiveFrictional::circleContacts, "(n, n_compressed) now: n the real circle "
+			"contacts (:yref:`VgcmGeom.laguerre` False: cells that were not Laguerre neighbours, found by :yref:`VgcmCollider`) "
+			"between two cells neither of which is a platen (:yref:`VgcmCell.platen`); n_compressed those of them whose normal "
+			"force $\\sum_J F^N_J$ is > 0 (compression). Read only: it changes nothing.")
 		.def("elasticEnergy", &Law2_VgcmGeom_VgcmPhys_CohesiveFrictional::elasticEnergy, "Elastic energy in the contact springs now, $\\sum_J F_N^2/2k_n + F_S^2/2k_s$ [J].")
 		.add_property("dissipatedDamage", &Law2_VgcmGeom_VgcmPhys_CohesiveFrictional::getDamageWork, "Work of softening (bilinear) and spring energy released at brittle breaks, since the start [J].")
 		.add_property("dissipatedFriction", &Law2_VgcmGeom_VgcmPhys_CohesiveFrictional::getFrictionWork, "Frictional sliding work since the start [J].")

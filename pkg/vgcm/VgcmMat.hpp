@@ -35,10 +35,10 @@ public:
 		((Real,gfn,0,,"$G_{f,n}$: mode-I fracture energy per unit area, bilinear law only [N/m]; must be >= the elastic energy at the tensile peak $\\sigma_{n,t}^2/(2K_n)$ (equality = brittle)."))
 		((Real,gfs,0,,"$G_{f,s}$: mode-II fracture energy per unit area, bilinear law only [N/m]; must be >= $\\tau^2/(2\\eta K_n)$."))
 		((std::string,law,"brittle",,"Contact law: ``'brittle'`` (Mohr-Coulomb with tension cut-off) or ``'bilinear'`` (linear softening with damage, fracture energies :yref:`gfn<VgcmMat.gfn>`, :yref:`gfs<VgcmMat.gfs>`)."))
-		((std::string,damage,"plastic",,"How the bilinear law grows its damage D_c = min(1, D_n + D_s), which lowers both strengths to "
+		((std::string,damage,"current",,"How the bilinear law grows its damage D_c = min(1, D_n + D_s), which lowers both strengths to "
 			"$F_{n,max}(1-D_c)$ and $C_{max}(1-D_c) + \\mu_c F^N$ (formulation §4); no effect on ``law='brittle'``, the limit "
-			"$G_f$ = elastic energy of both. ``'plastic'`` (default): from the irreversible displacement u_p of the returns to "
-			"the strength, $D_n = u_{p,n}/u_{f,n}$, $D_s = u_{p,s}/u_{f,s}$. ``'current'`` (the source's wording): from the current "
+			"$G_f$ = elastic energy of both. ``'plastic'``: from the irreversible displacement u_p of the returns to "
+			"the strength, $D_n = u_{p,n}/u_{f,n}$, $D_s = u_{p,s}/u_{f,s}$. ``'current'`` (default, the source's wording): from the current "
 			"total displacements, $D_n = (U_n - u_{e,n})/(u_{f,n} - u_{e,n})$ with the opening $U_n$ and $u_{e,n} = \\sigma_{n,t}/K_n$; "
 			"$D_s = (|U_s| - u_{e,s})/(u_{f,s} - u_{e,s})$ with the shear displacement $U_s$ and the onset at the current $F^N$, "
 			"$u_{e,s} = \\max(0, C_{max} + \\mu_c F^N)/k_s$; each clipped to [0, 1] and never decreasing. In both "

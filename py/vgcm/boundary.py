@@ -21,7 +21,7 @@ conditions, for flexible and rigid cells alike:
 
 `specimen_faces` holds the bottom face of a rectangular specimen as the
 compression and tension tests do; `add_platens` adds the two rigid platens of
-the Brazilian test to a disc.
+the Brazilian test to a disc (with their contact width and friction).
 
 Body id = cell index (as `vgcm.build` makes them)."""
 import numpy as np
@@ -210,18 +210,37 @@ def bottom_anchor(faces):
     return [faces.vertices[BOTTOM][int(np.argmin(abs(pos[:, 0] - mid)))]]
 
 
-def add_platens(scene, radius_factor=1e4):
+def add_platens(scene, radius_factor=1e4, width=2.0, friction=None):
     """Two rigid loading platens on the disc of `scene` (Brazilian test, formulation §8), appended
     after its cells: returns (top id, bottom id), also kept as `scene.platens`.
 
-    A platen is a non-dynamic rigid VgcmCell whose generating circle has radius
-    R_p = radius_factor x D: platen-cell contacts are then the model's cohesionless
-    one-point (PCM) circle contacts, created as the disc flattens.  Over a contact zone of
-    half-width a the platen departs from a plane by a^2/(2 R_p) (1.6e-8 m at a = 5 mm for the
-    default D = 80 mm).  Each platen starts touching the outermost circle (zero overlap)."""
+    A platen is a non-dynamic rigid VgcmCell (`VgcmCell.platen` = True) whose generating circle has
+    radius R_p = radius_factor x D: platen-cell contacts are then the model's cohesionless
+    one-point (PCM) circle contacts, created as the disc flattens (by VgcmCollider: the scene must
+    be built with new_contacts=True).  Over a contact zone of half-width a the platen departs from
+    a plane by a^2/(2 R_p) (1.6e-8 m at a = 5 mm for the default D = 80 mm).  Each platen starts
+    touching the outermost circle (zero overlap).
+
+    width     the width of a platen contact as a multiple of the disc cell's radius, > 0 (default 2:
+              the cell's diameter, as any circle contact); sets its stiffness k_n = K_n x width x t
+              (Ig2_VgcmCell_VgcmCell_VgcmGeom.platenWidth)
+    friction  the friction coefficient of the platen contacts, >= 0; None (default): the material's
+              mu_c (Ip2_VgcmMat_VgcmMat_VgcmPhys.platenFriction = -1)"""
     from yade.wrapper import Omega, Body, State, VgcmCell
+    from .scene import check_circle_width
     if not radius_factor >= 100:
         raise ValueError(f"radius_factor must be >= 100 (a flat platen), got {radius_factor!r}")
+    width = check_circle_width(width, "width", "the disc cell's radius")
+    friction = check_platen_friction(friction, "friction")
+    if scene.collider is None:
+        raise ValueError("add_platens: the scene was built with new_contacts=False: the platens touch the disc through new "
+                         "(circle) contacts only, which VgcmCollider finds")
+    loop = scene.loop
+    ig2 = [f for f in loop.geomDispatcher.functors if f.__class__.__name__ == "Ig2_VgcmCell_VgcmCell_VgcmGeom"]
+    ip2 = [f for f in loop.physDispatcher.functors if f.__class__.__name__ == "Ip2_VgcmMat_VgcmMat_VgcmPhys"]
+    if len(ig2) != 1 or len(ip2) != 1:
+        raise ValueError("add_platens: the scene's InteractionLoop must hold one Ig2_VgcmCell_VgcmCell_VgcmGeom and one "
+                         "Ip2_VgcmMat_VgcmMat_VgcmPhys (as vgcm.build makes it)")
     O = Omega()
     asm = scene.assembly
     n = len(asm.cells)
@@ -235,7 +254,7 @@ def add_platens(scene, radius_factor=1e4):
     ids = []
     for sign, y in ((1, float((c[:, 1] + r).max())), (-1, float((c[:, 1] - r).min()))):
         b = Body()
-        b.shape = VgcmCell(radius=rp, flexible=False,
+        b.shape = VgcmCell(radius=rp, flexible=False, platen=True,
                            vertices=[(-half, -sign * rp), (half, -sign * rp), (half, -sign * (rp - 0.05 * diameter)),
                                      (-half, -sign * (rp - 0.05 * diameter))][::sign])
         b.material = scene.material
@@ -245,5 +264,17 @@ def add_platens(scene, radius_factor=1e4):
         b.state.inertia = (1.0, 1.0, 1.0)
         b.state.blockedDOFs = "xyzXYZ"
         ids.append(O.bodies.append(b))
+    ig2[0].platenWidth = width
+    ip2[0].platenFriction = -1.0 if friction is None else friction
     scene.platens = tuple(ids)
     return scene.platens
+
+
+def check_platen_friction(friction, name="platen friction"):
+    """None (the material's mu_c), else the friction coefficient as a float; ValueError unless a finite number >= 0."""
+    if friction is None:
+        return None
+    import numbers
+    if isinstance(friction, bool) or not isinstance(friction, numbers.Real) or not (0 <= friction < float("inf")):
+        raise ValueError(f"{name} must be None (the material's mu_c) or a friction coefficient >= 0, got {friction!r}")
+    return float(friction)

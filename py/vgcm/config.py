@@ -37,6 +37,10 @@ PARAMETERS = dict(
     threads=0,                 # OpenMP threads; 0: as many as yade runs (yade -j N)
     damping=0.7,               # local non-viscous damping alpha
     mass_scaling=True,         # Gershgorin mass scaling with O.dt = 1 (else real masses)
+    new_contacts=True,         # detect contacts between cells that were not Laguerre neighbours (VgcmCollider)
+    # width of such a circle contact as a multiple of the smaller radius, > 0 (2: the smaller diameter):
+    # its stiffness k_n = K_n x width x thickness (cohesionless: no strength from it)
+    circle_width=2.0,
     # mixed scene.  None: every cell as the model says.  A float f in (0, 1]: the cells whose area
     # centroid lies within the central horizontal band of height f x the specimen height (|y - y_mid|
     # <= f H / 2; Brazilian disc: H = D, the band around the horizontal diameter, containing the disc
@@ -132,7 +136,24 @@ def check(p):
         raise ValueError(f"confinements must list two or more pressures >= 0 [Pa], got {c!r}")
     check_fit_range(p)
     check_band(p)
+    check_contacts(p)
     make_loading(p)
+
+
+def check_contacts(p):
+    """ValueError unless new_contacts is a bool, circle_width a number > 0 and (Brazilian) platen_width a
+    number > 0 and platen_friction None or a number >= 0; the Brazilian test needs new_contacts=True
+    (its platens touch the disc through new contacts only)."""
+    from .boundary import check_platen_friction
+    from .scene import check_circle_width
+    if not isinstance(p.get("new_contacts", True), bool):
+        raise ValueError(f"new_contacts must be True or False, got {p['new_contacts']!r}")
+    check_circle_width(p.get("circle_width", 2.0))
+    if "platen_width" in p or "platen_friction" in p:       # the Brazilian test's own
+        check_circle_width(p.get("platen_width", 2.0), "platen_width", "the disc cell's radius")
+        check_platen_friction(p.get("platen_friction"), "platen_friction")
+        if not p.get("new_contacts", True):
+            raise ValueError("new_contacts=False: the Brazilian platens touch the disc through new (circle) contacts only")
 
 
 def check_fit_range(p):
@@ -205,13 +226,14 @@ def make_specimen(p, disc=False):
 
 
 def make_scene(asm, material, p):
-    """`vgcm.build` with p's model, points, threads (0: as many as yade runs), damping, mass scaling and
-    flexible band; returns the Scene."""
+    """`vgcm.build` with p's model, points, threads (0: as many as yade runs), damping, mass scaling,
+    new contacts, circle width and flexible band; returns the Scene."""
     from yade.wrapper import Omega
     from .scene import build
     threads = p["threads"] or Omega().numThreads
     return build(asm, material, model=p["model"], points=p["points"], threads=threads, damping=p["damping"],
-                 mass_scaling=p["mass_scaling"], flexible=flexible_mask(asm, p))
+                 mass_scaling=p["mass_scaling"], flexible=flexible_mask(asm, p), new_contacts=p.get("new_contacts", True),
+                 circle_width=p.get("circle_width", 2.0))
 
 
 def _number(text):

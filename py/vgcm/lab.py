@@ -26,7 +26,7 @@ import os
 import time
 from typing import Callable, Optional
 
-from . import config, macro, outputs, plots, protocols
+from . import boundary, config, macro, outputs, plots, protocols
 from .loading import BRAZILIAN_RATE, Loading
 
 
@@ -97,6 +97,7 @@ def _summary(res, p):
         s, e = macro.peak(c["eps_a"], c["sigma_t"], drop=res.extra["peak_drop"], skip=res.extra["peak_skip"])
         summary.update(peak_stress=s, peak_strain=e, tensile_strength_indirect=s, peak_load=float(c["P"].max()))
         summary.update(_evidence(res, c["eps_a"], c["sigma_t"], s, e))
+        summary.update(_circle_contacts(c, _peak_row(c["eps_a"], c["sigma_t"], s, e)))
         return summary
     tension = res.name == "tension"
     strain = -c["eps_a"] if tension else c["eps_a"]
@@ -116,7 +117,25 @@ def _summary(res, p):
         s3 = res.extra["confinement"]
         summary.update(peak_stress=s + s3, peak_deviator=s, confinement=s3, iso_steps=res.extra["iso_steps"])
     summary.update(_evidence(res, strain, c["load"], s, e))
+    summary.update(_circle_contacts(c, _peak_row(strain, c["load"], s, e)))
     return summary
+
+
+def _peak_row(strain, load, peak, peak_strain):
+    """The index of the first row of the curves at (peak_strain, peak), as vgcm.macro.peak found them; None if none is."""
+    import numpy as np
+    at = np.flatnonzero((strain == peak_strain) & (load == peak))
+    return int(at[0]) if len(at) else None
+
+
+def _circle_contacts(c, i):
+    """circle_contacts_at_peak, circle_contacts_compressed_at_peak: the circle contacts (cells that were not Laguerre
+    neighbours, platens left out: Law2_VgcmGeom_VgcmPhys_CohesiveFrictional.circleContacts) and those of them in
+    compression, in the row i of the peak (None without one)."""
+    if "circle_contacts" not in c:
+        return {}
+    at = lambda k: int(c[k][i]) if i is not None else None
+    return {"circle_contacts_at_peak": at("circle_contacts"), "circle_contacts_compressed_at_peak": at("circle_contacts_compressed")}
 
 
 def _evidence(res, strain, load, peak, peak_strain):
@@ -126,15 +145,13 @@ def _evidence(res, strain, load, peak, peak_strain):
     sample: speed_at_peak (the speed factor, a multiple of loading.rate), rate_at_peak [m per step],
     rate_at_peak_vs_default (over the test's default rate, vgcm.loading.RATE or BRAZILIAN_RATE),
     unbalanced_at_peak (VgcmIntegrator.unbalanced)."""
-    import numpy as np
     x = res.extra
     if "loading" not in x:
         return {}
     c = res.curves
-    at = np.flatnonzero((strain == peak_strain) & (load == peak))
+    i = _peak_row(strain, load, peak, peak_strain)
     qs = None
-    if len(at):
-        i = int(at[0])
+    if i is not None:
         rate = float(c["speed"][i]) * x["loading"]["rate"]
         qs = {"speed_at_peak": float(c["speed"][i]), "rate_at_peak": rate, "rate_at_peak_vs_default": rate / x["default_rate"],
               "unbalanced_at_peak": float(c["unbalanced"][i])}
@@ -202,13 +219,22 @@ def _holds(run):
     return data
 
 
+def _platens(scene, p):
+    """The Brazilian platens on the disc of `scene`, with p's platen_width and platen_friction."""
+    boundary.add_platens(scene, width=p["platen_width"], friction=p["platen_friction"])
+    return scene
+
+
 TESTS = {
     "uniaxial": LabTest({}, "rectangle", _one, lambda scene, p, load: protocols.compression(scene, load=load)),
     "biaxial": LabTest({"confinement": 10e6, "iso_steps": Loading.iso_steps}, "rectangle", _one,
                        lambda scene, p, load: protocols.compression(scene, confinement=p["confinement"], load=load)),
     "tension": LabTest({}, "rectangle", _one, lambda scene, p, load: protocols.compression(scene, tension=True, load=load)),
     # sigma_t,ind needs a slower rate than sigma_c (vgcm.loading)
-    "brazilian": LabTest({"rate": BRAZILIAN_RATE}, "disc", _one, lambda scene, p, load: protocols.brazilian(scene, load)),
+    # platen_width: the platen contacts' width / the disc cell's radius (> 0); platen_friction: their friction
+    # coefficient (None: the material's mu_c, else >= 0); vgcm.boundary.add_platens, checked by vgcm.config.check_contacts
+    "brazilian": LabTest({"rate": BRAZILIAN_RATE, "platen_width": 2.0, "platen_friction": None}, "disc", _one,
+                         lambda scene, p, load: protocols.brazilian(_platens(scene, p), load)),
     # fit_range: None, or (lo, hi) [Pa]: the Mohr-Coulomb fits again over the peaks with lo <= sigma_3 <= hi
     # (vgcm.macro.mohr_coulomb_fits; checked by vgcm.config.check_fit_range)
     "envelope": LabTest({"confinements": (0.0, 5e6, 10e6, 20e6, 30e6), "iso_steps": Loading.iso_steps, "fit_range": None},
@@ -267,6 +293,9 @@ def describe(data):
         lines.append(f"    {where}: " + (f["error"] if "error" in f else
                                           f"{f['c'] / 1e6:.2f} MPa, {f['phi_deg']:.2f} deg, {f['k']:.3f}, {f['rms'] / 1e6:.2f} MPa"))
     lines.append(f"  cracks: {data['cracks']['tensile']} tensile, {data['cracks']['shear']} shear")
+    if data.get("circle_contacts_at_peak") is not None:
+        lines.append(f"  circle contacts at the peak: {data['circle_contacts_at_peak']} "
+                     f"({data['circle_contacts_compressed_at_peak']} in compression)")
     return "\n".join(lines)
 
 

@@ -180,8 +180,11 @@ class Speed:
 
 
 class Sampler:
-    """One row of the curves per call (`measure()` -> dict, plus step and crack counts), the peak
-    watch and the stop rules of `load`, progress lines; pauses O when a stop rule fires.
+    """One row of the curves per call (`measure()` -> dict, plus step, crack counts and the circle
+    contacts now, Law2_VgcmGeom_VgcmPhys_CohesiveFrictional.circleContacts: `circle_contacts`, the
+    contacts between cells that were not Laguerre neighbours, platens left out, and
+    `circle_contacts_compressed`, those in compression), the peak watch and the stop rules of
+    `load`, progress lines; pauses O when a stop rule fires.
 
     name        the test (progress lines)
     measure     callable -> dict of the row's quantities
@@ -202,6 +205,7 @@ class Sampler:
         row = self.measure()
         row["step"] = self.O.iter - self.start
         row["cracks_tensile"], row["cracks_shear"] = self.scene.law.crackCounts()
+        row["circle_contacts"], row["circle_contacts_compressed"] = self.scene.law.circleContacts()
         self.rows.append(row)
         v, eps = row[self.key], row[self.strain_key]
         if not np.isfinite(v):

@@ -16,6 +16,12 @@ Methods (all stresses and strains compression-positive):
   drop, the largest load of the curve.  A Brazilian disc splits, then the
   platens compact the halves and the load can rise again: the strength is the
   first peak.
+* post-peak ratio — how far the strain goes past the peak before the load has fallen to
+  `fraction` (0.7) of it, over the strain at the peak: (eps_f - eps_p) / eps_p, the peak by the
+  rule above.  Small: a sudden drop (brittle); large: a gradual one.  The lab tests stop once
+  the load is below `Loading.stop_fraction` (0.7) of the peak or past
+  `Loading.post_peak_strain` (1.5) x the strain at the peak, so 0.7 is the deepest drop a
+  default run records and a run that stops on the strain rule has a ratio > 0.5 (None here).
 * Brazilian — sigma_t,ind = 2 P_max / (pi D t).
 * Mohr-Coulomb — a line sigma_1 = intercept + k sigma_3 through the peaks;
   sin(phi) = (k - 1)/(k + 1), c = intercept (1 - sin phi) / (2 cos phi).  Two
@@ -77,6 +83,35 @@ def peak(strain, load, drop=0.05, skip=5):
         if fp.add(v, e):
             break
     return tuple(float(x) for x in (fp.found or (fp.max, fp.max_strain)))
+
+
+def post_peak_ratio(strain, load, fraction=0.7, peak_drop=0.05, skip=5):
+    """(eps_f - eps_p) / eps_p: eps_p the strain at the first peak (`FirstPeak` with `peak_drop`, `skip`),
+    eps_f where the load first falls below fraction x the peak after it (linear interpolation between the
+    samples either side).  None without a confirmed peak or when the load never falls that far.
+    The lab tests stop at Loading.stop_fraction (0.7) x the peak: a lower fraction finds no crossing in their
+    curves.  The strain's sign does not matter (tension: pass eps_a or -eps_a).  ValueError unless
+    0 < fraction < 1 or if the strain at the peak is 0."""
+    strain, load = np.asarray(strain, float), np.asarray(load, float)
+    if not 0 < fraction < 1:
+        raise ValueError(f"fraction must be in (0, 1), got {fraction!r}")
+    fp = FirstPeak(peak_drop, skip)
+    for v, e in zip(load, strain):
+        if fp.add(v, e):
+            break
+    if fp.found is None:
+        return None
+    ip, top = fp.max_index, fp.max
+    e_p = strain[ip]
+    if e_p == 0:
+        raise ValueError("the strain at the peak is 0: no ratio")
+    below = np.flatnonzero(load[ip:] < fraction * top)
+    if not len(below):
+        return None
+    j = ip + int(below[0])                      # load[j - 1] >= fraction * top > load[j]
+    t = (fraction * top - load[j - 1]) / (load[j] - load[j - 1])
+    e_f = strain[j - 1] + t * (strain[j] - strain[j - 1])
+    return float((e_f - e_p) / e_p)
 
 
 def brazilian_strength(p_max, diameter, thickness):

@@ -31,7 +31,7 @@ _DEFAULT = dict(TABLE1["flexible-brittle"], **FE_DEFAULTS)
 
 
 def material(kn=_DEFAULT["kn"], eta=_DEFAULT["eta"], mu=_DEFAULT["mu"], sigma_t=_DEFAULT["sigma_t"], tau=_DEFAULT["tau"],
-             gfn=None, gfs=None, law=_DEFAULT["law"], damage="plastic", fe_young=_DEFAULT["fe_young"], fe_poisson=_DEFAULT["fe_poisson"],
+             gfn=None, gfs=None, law=_DEFAULT["law"], damage="current", fe_young=_DEFAULT["fe_young"], fe_poisson=_DEFAULT["fe_poisson"],
              density=_DEFAULT["density"], thickness=_DEFAULT["thickness"], label=""):
     """A validated VgcmMat (defaults: the flexible-brittle set of Table 1).
 
@@ -42,9 +42,9 @@ def material(kn=_DEFAULT["kn"], eta=_DEFAULT["eta"], mu=_DEFAULT["mu"], sigma_t=
     tau [Pa]         cohesion (F30)
     gfn, gfs [N/m]   fracture energies; required with law='bilinear', refused with 'brittle'
     law              'brittle' (Mohr-Coulomb + tension cut-off) or 'bilinear' (softening)
-    damage           how the bilinear law grows its damage (VgcmMat.damage, formulation §4): 'plastic'
-                     (from the irreversible displacement) or 'current' (from the current displacements,
-                     the source's wording); no effect on law='brittle'
+    damage           how the bilinear law grows its damage (VgcmMat.damage, formulation §4): 'current' (default)
+                     (from the current displacements, the source's wording) or 'plastic' (from the irreversible
+                     displacement); no effect on law='brittle'
     fe_young [Pa], fe_poisson [-]   inner constant-strain triangles (plane stress)
     density [kg/m^3], thickness [m]
 

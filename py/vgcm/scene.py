@@ -175,7 +175,7 @@ class Scene:
 
 
 def build(asm, material=None, model="flexible", points=3, threads=1, damping=0.7, mass_scaling=True,
-          new_contacts=True, flexible=None):
+          new_contacts=True, flexible=None, circle_width=2.0):
     """Turn an Assembly into a running YADE scene (the current scene is reset); returns its `Scene`.
 
     asm           a vgcm.Assembly (vgcm.generate)
@@ -190,6 +190,9 @@ def build(asm, material=None, model="flexible", points=3, threads=1, damping=0.7
                   2 % of the smallest radius); False runs no collider at all
     flexible      optional per-cell booleans: a mixed scene (flexible where True, rigid elsewhere);
                   default: all cells as the model says
+    circle_width  width of a circle contact (cells that were not Laguerre neighbours) as a multiple of the
+                  smaller radius, > 0 (Ig2_VgcmCell_VgcmCell_VgcmGeom.circleWidth; 2: the smaller diameter);
+                  a stiffness choice: k_n = K_n x width x thickness, the contact is cohesionless
     Body id = cell index.  Engines: ForceResetter, VgcmCollider (new_contacts), the InteractionLoop
     (Ig2_VgcmCell_VgcmCell_VgcmGeom, Ip2_VgcmMat_VgcmMat_VgcmPhys, Law2_VgcmGeom_VgcmPhys_CohesiveFrictional),
     VgcmIntegrator; the Laguerre contacts are created bonded."""
@@ -211,6 +214,9 @@ def build(asm, material=None, model="flexible", points=3, threads=1, damping=0.7
     points = forced or points
     if not 0 <= damping < 1:
         raise ValueError(f"damping must lie in [0, 1), got {damping!r}")
+    check_circle_width(circle_width)
+    if not isinstance(new_contacts, bool):
+        raise ValueError(f"new_contacts must be True or False, got {new_contacts!r}")
     O = Omega()
     if threads != O.numThreads:
         raise ValueError(f"threads={threads!r} but yade runs {O.numThreads} OpenMP thread(s): start it as yade -j {threads}")
@@ -222,7 +228,7 @@ def build(asm, material=None, model="flexible", points=3, threads=1, damping=0.7
     O.materials.append(mat)
     O.bodies.append([cell_body(asm, c, mat, flexible=bool(mask[c])) for c in range(len(asm.cells))])
     law = Law2_VgcmGeom_VgcmPhys_CohesiveFrictional(label=LABELS["law"])
-    loop = InteractionLoop([Ig2_VgcmCell_VgcmCell_VgcmGeom(points=points)], [Ip2_VgcmMat_VgcmMat_VgcmPhys()], [law],
+    loop = InteractionLoop([Ig2_VgcmCell_VgcmCell_VgcmGeom(points=points, circleWidth=float(circle_width))], [Ip2_VgcmMat_VgcmMat_VgcmPhys()], [law],
                            label=LABELS["loop"])
     integrator = VgcmIntegrator(damping=damping, massScaling=mass_scaling, label=LABELS["integrator"])
     engines = [ForceResetter()]
@@ -239,6 +245,15 @@ def build(asm, material=None, model="flexible", points=3, threads=1, damping=0.7
         O.dt = 0.9 * integrator.dtSafety * integrator.criticalDt
         integrator.refreshMasses()
     return Scene(asm, mat, model, points, mask)
+
+
+def check_circle_width(value, name="circle_width", of="the smaller radius"):
+    """ValueError unless `value` (a contact width as a multiple of a radius) is a finite number > 0."""
+    import numbers
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not (0 < value < float("inf")):
+        raise ValueError(f"{name} must be a number > 0 (the contact width as a multiple of {of}; 2: the diameter), "
+                         f"got {value!r}")
+    return float(value)
 
 
 def run(steps, intended_stop=None):
