@@ -162,9 +162,12 @@ def finish(job, out, code, wall, log_path):
 
 
 def failure(data):
-    """Why the JSON of a finished run is not a result ('' if it is): no confirmed peak, or a
-    non-finite number."""
+    """Why the JSON of a finished run is not a result ('' if it is): no confirmed peak, a peak
+    without a crack (`not_a_strength`, vgcm.lab), or a non-finite number."""
     for run in [data] + list(data.get("runs") or []):
+        if run.get("not_a_strength"):
+            where = f" at confinement {run['confinement'] / 1e6:g} MPa" if "confinement" in run else ""
+            return f"{run['not_a_strength']}{where}"
         stop = str(run.get("stop", ""))
         if stop.startswith(NO_PEAK):
             where = f" at confinement {run['confinement'] / 1e6:g} MPa" if "confinement" in run else ""

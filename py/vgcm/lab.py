@@ -97,7 +97,9 @@ def _summary(res, p):
         s, e = macro.peak(c["eps_a"], c["sigma_t"], drop=res.extra["peak_drop"], skip=res.extra["peak_skip"])
         summary.update(peak_stress=s, peak_strain=e, tensile_strength_indirect=s, peak_load=float(c["P"].max()))
         summary.update(_evidence(res, c["eps_a"], c["sigma_t"], s, e))
-        summary.update(_circle_contacts(c, _peak_row(c["eps_a"], c["sigma_t"], s, e)))
+        i = _peak_row(c["eps_a"], c["sigma_t"], s, e)
+        summary.update(_circle_contacts(c, i))
+        summary.update(_cracks_at_peak(c, i, "the disc turned or slid between the platens (raise platen_friction)"))
         return summary
     tension = res.name == "tension"
     strain = -c["eps_a"] if tension else c["eps_a"]
@@ -117,8 +119,21 @@ def _summary(res, p):
         s3 = res.extra["confinement"]
         summary.update(peak_stress=s + s3, peak_deviator=s, confinement=s3, iso_steps=res.extra["iso_steps"])
     summary.update(_evidence(res, strain, c["load"], s, e))
-    summary.update(_circle_contacts(c, _peak_row(strain, c["load"], s, e)))
+    i = _peak_row(strain, c["load"], s, e)
+    summary.update(_circle_contacts(c, i))
+    summary.update(_cracks_at_peak(c, i, "the specimen moved as a rigid body or its faces slipped"))
     return summary
+
+
+def _cracks_at_peak(c, i, cause):
+    """cracks_at_peak {tensile, shear} in the row i of the peak, and not_a_strength: '' or, when no contact point
+    had broken by the peak, why that peak is no strength (a load that rises and falls without a crack is a
+    mechanism, not a fracture: `cause`); vgcm.jobs keeps such a run out of the results."""
+    if i is None:
+        return {}
+    n = {"tensile": int(c["cracks_tensile"][i]), "shear": int(c["cracks_shear"][i])}
+    why = "" if n["tensile"] + n["shear"] else f"no crack at the peak: {cause}; the peak is not a strength"
+    return {"cracks_at_peak": n, "not_a_strength": why}
 
 
 def _peak_row(strain, load, peak, peak_strain):
@@ -326,5 +341,7 @@ def main(test):
     p = config.parameters(test)
     data = run(test, p)
     print(describe(data))
+    if data.get("not_a_strength"):
+        print(f"WARNING: {data['not_a_strength']}")
     print(f"wrote {os.path.join(p['OUT'], test + '.json')}")
     return data

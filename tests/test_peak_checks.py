@@ -1,0 +1,35 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""A peak without a crack is no strength: the lab JSON says why (`not_a_strength`) and vgcm.jobs keeps such a run
+out of the results.  Frictionless platens on a small disc let it turn between them (two vertical forces at the
+ends of a slightly tilted chord): the load rises and falls with no broken contact."""
+import json
+
+import pytest
+
+from vgcm import jobs
+from test_lab_scripts import yade
+
+DISC = ["diameter=0.03", "plots=False", "vtk=False"]
+
+
+@pytest.mark.parametrize("friction", [0.0, None])
+def test_frictionless_platens_turn_a_small_disc(tmp_path, friction):
+    out = tmp_path / "b"
+    text = yade("brazilian.py", DISC + [f"platen_friction={friction}", f"OUT={out}"], tmp_path)
+    d = json.loads((out / "brazilian.json").read_text())
+    n = d["cracks_at_peak"]["tensile"] + d["cracks_at_peak"]["shear"]
+    if friction == 0.0:
+        assert n == 0 and d["not_a_strength"].startswith("no crack at the peak: the disc turned or slid")
+        assert "WARNING: no crack at the peak" in text
+        assert d["tensile_strength_indirect"] < 0.2 * 11e6         # far below the strength with friction
+        assert jobs.failure(d).startswith("no crack at the peak")
+    else:
+        assert n > 10 and d["not_a_strength"] == "" and jobs.failure(d) == ""
+        assert d["tensile_strength_indirect"] > 5e6
+
+
+def test_failure_names_the_confinement_of_an_envelope_run():
+    d = {"stop": "load below 0.7 x peak", "runs": [{"confinement": 0.0, "not_a_strength": ""},
+                                                     {"confinement": 20e6, "not_a_strength": "no crack at the peak: x"}]}
+    assert jobs.failure(d) == "no crack at the peak: x at confinement 20 MPa"
+    assert jobs.failure({"stop": "load below 0.7 x peak", "not_a_strength": ""}) == ""
