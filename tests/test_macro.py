@@ -140,6 +140,18 @@ def test_rate_table_means_changes_and_seed_one():
     assert rows[2][8] == "2000"                                       # mean steps over the seeds
 
 
+
+def test_rate_table_groups_by_model_and_law_when_they_vary():
+    """Two models (the law from the material record): one row group per (model, law, test), the change per model."""
+    from vgcm.studies import tables
+    R = 6.25e-7
+    runs = [dict(test="tension", tensile_strength_direct=v, steps=1, material=dict(law="bilinear"),
+                 params=dict(model=m, rate=r, seed=1)) for m, r, v in (("rigid", R / 64, 10e6), ("rigid", R / 128, 9.9e6),
+                                                                     ("flexible", R / 64, 11e6), ("flexible", R / 128, 11.22e6))]
+    rows = [[c.strip() for c in r.split("|")[1:-1]] for r in tables.rate_table(runs).splitlines()[2:]]
+    assert [r[0] for r in rows] == ["flexible bilinear tension"] * 2 + ["rigid bilinear tension"] * 2
+    assert rows[1][7] == "+2.0 %" and rows[3][7] == "-1.0 %"
+
 def test_post_peak_ratio_of_a_piecewise_linear_curve():
     """Peak 10 at strain 1, then down 30 per unit strain: 7 at 1.1, 5 at 1 + 1/6."""
     e = np.linspace(0, 2, 201)

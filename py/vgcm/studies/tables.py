@@ -54,15 +54,20 @@ def rate_table(jsons, key=None, source_rate=SOURCE_RATE):
     """Markdown table of a rate-convergence batch: per test and loading rate, the mean and sample
     standard deviation over the seeds of the strength (`key`, default STRENGTH_KEY of the test), the
     change of the mean from the next faster rate (where both have >= 2 seeds) and, for seed 1 alone,
-    the same change (one assembly, no seed scatter).
+    the same change (one assembly, no seed scatter).  Runs of more than one (model, law) are grouped by
+    model, law and test ("rigid bilinear uniaxial"), else by test.
     jsons: result dicts (OUT/<test>.json) with params 'rate' and 'seed'."""
     groups, steps_of = {}, {}
+    # the runs' model and law (the law from the material when params leave it at its default)
+    kind = lambda d: (d["params"].get("model", "flexible"), (d.get("material") or {}).get("law") or d["params"].get("law", "brittle"))
+    kinds = {kind(d) for d in jsons}
     for d in jsons:
         k = key or STRENGTH_KEY.get(d.get("test"))
         if k is None or d.get(k) is None:
             continue
-        groups.setdefault(d["test"], {}).setdefault(d["params"]["rate"], {})[d["params"]["seed"]] = d[k]
-        steps_of.setdefault(d["test"], {}).setdefault(d["params"]["rate"], {})[d["params"]["seed"]] = d["steps"]
+        g = " ".join(kind(d)) + " " + d["test"] if len(kinds) > 1 else d["test"]
+        groups.setdefault(g, {}).setdefault(d["params"]["rate"], {})[d["params"]["seed"]] = d[k]
+        steps_of.setdefault(g, {}).setdefault(d["params"]["rate"], {})[d["params"]["seed"]] = d["steps"]
     lines = ["| test | rate (× source) | seeds | mean [MPa] | std [MPa] | Δ mean | seed 1 [MPa] | Δ seed 1 | steps (mean) |",
              "|---|---|---|---|---|---|---|---|---|"]
     for test in sorted(groups):
@@ -92,9 +97,9 @@ def write_summary(folder):
     return table
 
 
-def write_rate_table(folder, key=None):
-    """FOLDER/rates.md: the rate-convergence table of the runs below folder; returns the table."""
-    table = rate_table(load_runs(folder), key)
+def write_rate_table(folder, key=None, more=()):
+    """FOLDER/rates.md: the rate-convergence table of the runs below folder and the folders `more`; returns it."""
+    table = rate_table([d for f in (folder, *more) for d in load_runs(f)], key)
     with open(os.path.join(folder, "rates.md"), "w") as f:
         f.write(table)
     return table
