@@ -121,6 +121,25 @@ def test_envelope_fits_use_the_confinements_that_exist(tmp_path):
     assert "two or more" in one["free"] and "sigma_3 > 0" in one["anchored"]
 
 
+
+def test_a_run_without_a_peak_is_a_lower_bound_outside_the_fits(tmp_path):
+    """An envelope run that ended on the strain limit (no 5 % drop): shown as >= its largest load, left out of the
+    fits, and the flexible-above-rigid comparison decided only when the bound is on the right side."""
+    make_runs(tmp_path)
+    for model, value in (("flexible", 500e6), ("rigid", 300e6)):
+        f = tmp_path / "validation-envelopes" / f"{model}-bilinear" / "s1" / "biaxial-30" / "biaxial.json"
+        d = json.loads(f.read_text())
+        f.write_text(json.dumps(dict(d, peak_stress=value, stop="strain limit 0.02")))
+    v = V.collect(str(tmp_path))
+    pts = V.envelope_points(v, "flexible", "bilinear", "flexible-bilinear-current")
+    assert [p[0] for p in pts] == [0, 5e6, 10e6, 20e6]
+    assert V.envelope_bounds(v, "rigid", "bilinear", "rigid-bilinear-current") == {30e6: 300e6}
+    table = V.envelope_table(v)
+    assert "| flexible, bilinear | 180/205/230/280/≥ 500 |" in table and "left out" in table
+    rows = {f: (vd, ev) for f, vd, ev in V.findings(v)}
+    vd, ev = next(x for f, x in rows.items() if "flexible envelope lies above" in f)
+    assert "σ_1 at 30 MPa (seed 1) ≥ 500.0 vs ≥ 300.0" in ev and "not checked here (30 MPa)" in vd
+
 def test_post_peak_ratios_and_slopes_from_the_curves(tmp_path):
     v = make_runs(tmp_path, censored={("flexible-brittle", 2, "biaxial")})
     m, sd, n, cens, above = V.post_peak(v, "rigid-brittle", "tension")
