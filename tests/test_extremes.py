@@ -329,7 +329,7 @@ def test_rate_100x_faster(block):
     r = protocols.compression(scene, load=loading.Loading(progress=0, rate=100 * loading.RATE, ramp_steps=100,
                                                           sample_every=1))
     c = r.curves
-    assert r.stop.startswith("strain limit") and np.all(np.isfinite(c["sigma_a"]))
+    assert r.stop.replace(loading.AFTER_PEAK, "").startswith("strain limit") and np.all(np.isfinite(c["sigma_a"]))
     assert 0 < stored_energy(scene) <= energy_in(r, mat.thickness)
     assert c["sigma_a"].max() > slow.curves["sigma_a"].max() > 0
 
@@ -458,7 +458,7 @@ def test_new_contacts_mass_scaling_adapts(factor):
     asm = junction_grid()
     scene, r, masses, mat = compress_with_new_contacts(asm, factor)
     new = [i for i in omega().interactions if i.isReal and not i.geom.laguerre]
-    assert len(new) >= 2 and r.stop.startswith("strain limit") and np.all(np.isfinite(r.curves["sigma_a"]))
+    assert len(new) >= 2 and "strain limit" in r.stop and np.all(np.isfinite(r.curves["sigma_a"]))
     assert all(k == pytest.approx(factor * KN * a) for i in new for k, a in zip(i.phys.kn, i.phys.areas))
     grown = max(np.max(np.array(omega().bodies[c].shape.nodeMass) / masses[c]) for i in new for c in (i.id1, i.id2))
     assert grown >= (1e5 if factor > 1 else 1.5)

@@ -33,3 +33,20 @@ def test_failure_names_the_confinement_of_an_envelope_run():
                                                      {"confinement": 20e6, "not_a_strength": "no crack at the peak: x"}]}
     assert jobs.failure(d) == "no crack at the peak: x at confinement 20 MPa"
     assert jobs.failure({"stop": "load below 0.7 x peak", "not_a_strength": ""}) == ""
+
+
+def test_a_strain_limit_after_the_peak_keeps_the_peak():
+    """Sampler: the strain limit (or the step budget) reached after a confirmed peak is prefixed AFTER_PEAK, and a
+    campaign takes the run; before any peak it stays a 'no peak' failure."""
+    from types import SimpleNamespace
+    from vgcm.loading import AFTER_PEAK, budget_stop
+    from vgcm.macro import FirstPeak
+    assert jobs.failure({"stop": AFTER_PEAK + "strain limit 0.04"}) == ""
+    assert jobs.failure({"stop": "strain limit 0.04"}).startswith("no peak")
+    fp = FirstPeak(0.05, 0)
+    for v in (1.0, 2.0, 3.0):
+        fp.add(v, v)
+    s = SimpleNamespace(peak=fp)
+    assert budget_stop(s, 10) == "step budget 10"
+    fp.add(2.5, 4.0)                                  # a drop of more than 5 %: the peak is confirmed
+    assert budget_stop(s, 10) == AFTER_PEAK + "step budget 10"

@@ -240,9 +240,13 @@ def _platens(scene, p):
     return scene
 
 
+#: the strain limit and step budget of the biaxial test and the envelope (docs/lab-tests.md, stop rules)
+CONFINED = {"max_strain": 0.04, "max_steps": 1_000_000}
+
 TESTS = {
     "uniaxial": LabTest({}, "rectangle", _one, lambda scene, p, load: protocols.compression(scene, load=load)),
-    "biaxial": LabTest({"confinement": 10e6, "iso_steps": Loading.iso_steps}, "rectangle", _one,
+    # confined tests reach their peak later (1.3-2.2 % strain at 30 MPa): a wider strain limit and step budget
+    "biaxial": LabTest(dict(CONFINED, confinement=10e6, iso_steps=Loading.iso_steps), "rectangle", _one,
                        lambda scene, p, load: protocols.compression(scene, confinement=p["confinement"], load=load)),
     "tension": LabTest({}, "rectangle", _one, lambda scene, p, load: protocols.compression(scene, tension=True, load=load)),
     # sigma_t,ind needs a slower rate than sigma_c (vgcm.loading)
@@ -252,7 +256,7 @@ TESTS = {
                          lambda scene, p, load: protocols.brazilian(_platens(scene, p), load)),
     # fit_range: None, or (lo, hi) [Pa]: the Mohr-Coulomb fits again over the peaks with lo <= sigma_3 <= hi
     # (vgcm.macro.mohr_coulomb_fits; checked by vgcm.config.check_fit_range)
-    "envelope": LabTest({"confinements": (0.0, 5e6, 10e6, 20e6, 30e6), "iso_steps": Loading.iso_steps, "fit_range": None},
+    "envelope": LabTest(dict(CONFINED, confinements=(0.0, 5e6, 10e6, 20e6, 30e6), iso_steps=Loading.iso_steps, fit_range=None),
                         "rectangle", _envelope),
     "holds": LabTest({"levels": (), "hold": 20000}, "rectangle", _holds),
 }

@@ -16,7 +16,8 @@ The curves are sampled inside YADE's engine loop (a PyRunner every
 `Loading.sample_every` steps, `run_sampled`), which also stops the run: after
 the peak, once the load has fallen below `Loading.stop_fraction` of it, or past
 `Loading.post_peak_strain` x the strain at the peak, or at `Loading.max_strain`,
-or after `Loading.max_steps` steps.
+or after `Loading.max_steps` steps (those two prefixed AFTER_PEAK when the peak was
+confirmed before: the peak is then a result, vgcm.jobs).
 
 Only the standard library is imported at the top (the rates and `Loading` are
 read by code that runs without numpy or YADE)."""
@@ -179,6 +180,15 @@ class Speed:
         return self.factor
 
 
+#: the prefix of a strain-limit or step-budget stop that came after a confirmed peak (the peak is a result)
+AFTER_PEAK = "after the peak: "
+
+
+def budget_stop(sampler, max_steps):
+    """The stop reason of a run that used its step budget (AFTER_PEAK when the peak was confirmed by then)."""
+    return AFTER_PEAK * (sampler.peak.found is not None) + f"step budget {max_steps}"
+
+
 class Sampler:
     """One row of the curves per call (`measure()` -> dict, plus step, crack counts and the circle
     contacts now, Law2_VgcmGeom_VgcmPhys_CohesiveFrictional.circleContacts: `circle_contacts`, the
@@ -222,7 +232,7 @@ class Sampler:
         elif first is not None and abs(eps) >= self.load.post_peak_strain * first[1]:
             self.stop = f"strain {self.load.post_peak_strain:g} x the strain at the peak"
         elif abs(eps) >= self.load.max_strain:
-            self.stop = f"strain limit {self.load.max_strain:g}"
+            self.stop = AFTER_PEAK * (first is not None) + f"strain limit {self.load.max_strain:g}"
         if self.load.progress and (time.time() - self.tlast >= self.load.progress or self.stop):
             self.tlast = time.time()
             rate = abs(eps) / max(time.time() - self.t0, 1e-9)

@@ -22,7 +22,7 @@ import math
 import warnings
 
 from .boundary import BOTTOM, RIGHT, TOP, LEFT, specimen_faces, add_platens
-from .loading import BRAZILIAN_RATE, RATE, Loading, Sampler, drive, peak_skip, run_sampled, speed_of
+from .loading import BRAZILIAN_RATE, RATE, Loading, Sampler, budget_stop, drive, peak_skip, run_sampled, speed_of
 from .scene import run
 
 
@@ -121,7 +121,7 @@ def compression(scene, confinement=0.0, tension=False, load=None):
             faces.set_pressure({RIGHT: pressure, LEFT: pressure})
     sampler = Sampler(name, load, measure, "load", "eps_a", scene)
     wall, steps = drive(sampler, speed, restore)
-    sampler.stop = sampler.stop or f"step budget {load.max_steps}"
+    sampler.stop = sampler.stop or budget_stop(sampler, load.max_steps)
     c = sampler.curves()
     return Result(name, c, int(steps), wall + wall_iso, sampler.stop,
                   {"confinement": pressure, "iso_steps": iso_steps, "height0": height0, "width0": width0,
@@ -180,7 +180,7 @@ def brazilian(scene, load=None):
                 "P_top": ft[1], "P_bottom": -fb[1], "speed": s, "unbalanced": scene.integrator.unbalanced}
     sampler = Sampler("brazilian", load, measure, "sigma_t", "eps_a", scene)
     wall, steps = drive(sampler, speed)       # measure() sets the platen's velocity at every sample
-    sampler.stop = sampler.stop or f"step budget {load.max_steps}"
+    sampler.stop = sampler.stop or budget_stop(sampler, load.max_steps)
     return Result("brazilian", sampler.curves(), int(steps), wall, sampler.stop,
                   {"diameter": dia, "velocity": velocity, "peak_drop": load.peak_drop, "peak_skip": peak_skip(load),
                    **_control(load, speed, BRAZILIAN_RATE)})
