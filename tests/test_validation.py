@@ -139,6 +139,14 @@ def test_a_run_without_a_peak_is_a_lower_bound_outside_the_fits(tmp_path):
     rows = {f: (vd, ev) for f, vd, ev in V.findings(v)}
     vd, ev = next(x for f, x in rows.items() if "flexible envelope lies above" in f)
     assert "σ_1 at 30 MPa (seed 1) ≥ 500.0 vs ≥ 300.0" in ev and "not checked here (30 MPa)" in vd
+    # a strain-limit stop whose curve shows the drop after its maximum has its peak (runs made before AFTER_PEAK)
+    f = tmp_path / "validation-envelopes" / "rigid-bilinear" / "s1" / "biaxial-30"
+    strain, load, _ = curve(270e6, 26e9, -0.1, 0.05)
+    with open(f / "biaxial.csv", "w", newline="") as fh:
+        csv.writer(fh).writerows([("eps_a", "load")] + list(zip(strain, load)))
+    v = V.collect(str(tmp_path))
+    assert V.envelope_bounds(v, "rigid", "bilinear", "rigid-bilinear-current") == {}
+    assert dict(V.envelope_points(v, "rigid", "bilinear", "rigid-bilinear-current"))[30e6] == 300e6
 
 def test_post_peak_ratios_and_slopes_from_the_curves(tmp_path):
     v = make_runs(tmp_path, censored={("flexible-brittle", 2, "biaxial")})

@@ -65,6 +65,7 @@ class Run:
     post_peak: float = None        # macro.post_peak_ratio at FRACTION; None: no CSV or never that low
     post_peak_above: float = None  # never that low: the ratio is larger than this (the curve's end)
     slopes: tuple = None           # uniaxial: the regression moduli over SLOPE_RANGES [Pa]
+    peak_in_curve: bool = False    # the CSV shows the first-peak rule's drop after a maximum (a confirmed peak)
 
 
 @dataclasses.dataclass
@@ -125,8 +126,11 @@ def load_run(path, campaign, folder, model, law, seed, test, confinement):
     csv_path = path[:-len(".json")] + ".csv"
     strain, load = read_curve(csv_path, test) if os.path.exists(csv_path) else ([], [])
     if len(strain) > 2:
-        run.post_peak, run.post_peak_above, run.slopes = curve_measures(strain, load, d.get("loading") or p,
-                                                                        test == "uniaxial")
+        loading = d.get("loading") or p
+        run.post_peak, run.post_peak_above, run.slopes = curve_measures(strain, load, loading, test == "uniaxial")
+        skip = peak_skip(SimpleNamespace(**{k: loading[k] for k in ("ramp_steps", "sample_every")}))
+        fp = macro.FirstPeak(loading["peak_drop"], skip)
+        run.peak_in_curve = any(fp.add(v, abs(e)) for v, e in zip(load, strain))
     return run
 
 
@@ -181,8 +185,9 @@ def envelope_runs(v, model, law, folder):
 
 def confirmed(run):
     """Did the run find its peak (a drop after it), or stop on the strain limit or step budget with its largest load
-    only (vgcm.jobs.NO_PEAK: a lower bound of the strength)?"""
-    return not str(run.result.get("stop", "")).startswith(NO_PEAK)
+    only (vgcm.jobs.NO_PEAK: a lower bound of the strength)?  A strain-limit stop whose curve shows the drop (a run
+    made before such stops were marked vgcm.loading.AFTER_PEAK) has its peak."""
+    return not str(run.result.get("stop", "")).startswith(NO_PEAK) or run.peak_in_curve
 
 
 def envelope_points(v, model, law, folder):
