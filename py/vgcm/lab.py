@@ -245,7 +245,7 @@ CONFINED = {"max_strain": 0.04, "max_steps": 1_000_000}
 
 TESTS = {
     "uniaxial": LabTest({}, "rectangle", _one, lambda scene, p, load: protocols.compression(scene, load=load)),
-    # confined tests reach their peak later (1.3-2.2 % strain at 30 MPa): a wider strain limit and step budget
+    # confined tests reach their peak later (1.6-2.1 % strain at 30 MPa): a wider strain limit and step budget
     "biaxial": LabTest(dict(CONFINED, confinement=10e6, iso_steps=Loading.iso_steps), "rectangle", _one,
                        lambda scene, p, load: protocols.compression(scene, confinement=p["confinement"], load=load)),
     "tension": LabTest({}, "rectangle", _one, lambda scene, p, load: protocols.compression(scene, tension=True, load=load)),
