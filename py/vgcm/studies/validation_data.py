@@ -185,8 +185,8 @@ def envelope_runs(v, model, law, folder):
 
 def confirmed(run):
     """Did the run find its peak (a drop after it), or stop on the strain limit or step budget with its largest load
-    only (vgcm.jobs.NO_PEAK: a lower bound of the strength)?  A strain-limit stop whose curve shows the drop (a run
-    made before such stops were marked vgcm.loading.AFTER_PEAK) has its peak."""
+    only (vgcm.jobs.NO_PEAK: a lower bound of the strength)?  A strain-limit stop whose curve shows the drop has its
+    peak, whether or not its stop reason carries vgcm.loading.AFTER_PEAK."""
     return not str(run.result.get("stop", "")).startswith(NO_PEAK) or run.peak_in_curve
 
 
