@@ -1,13 +1,14 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """The adaptive loading control (vgcm.loading.Loading.control = 'adaptive'): its logic on synthetic
-inputs (vgcm.loading.Adaptive, no scene), its settings' checks, and one small specimen loaded at the
+inputs (vgcm.adaptive.Adaptive, no scene), its settings' checks, and one small specimen loaded at the
 constant default rate and adaptively."""
 import json
 
 import pytest
 
 from vgcm import loading
-from vgcm.loading import Adaptive, Loading
+from vgcm.adaptive import Adaptive, late_peak
+from vgcm.loading import Loading
 
 
 def adaptive(**kw):
@@ -35,6 +36,10 @@ def test_default_is_the_constant_rate():
     ("settle_unbalanced", float("nan"), "settle_unbalanced must be > 0"),
     ("hold_max", 0, "hold_max must be >= 1"),
     ("after_peak", 0.0, "after_peak must be > 0"),
+    ("fallback", 1.0, r"fallback must be in \(0, 1\)"),
+    ("fallback", 0.0, r"fallback must be in \(0, 1\)"),
+    ("probe", 1.0, r"probe must be in \[0, 1\)"),
+    ("probe", -0.1, r"probe must be in \[0, 1\)"),
     ("fast", True, "fast must be >= 1"),
 ])
 def test_bad_settings_are_refused_by_name(field, value, message):
@@ -68,7 +73,7 @@ def test_speed_ramps_to_fast_then_stops_and_restarts_slow():
         speeds.append(ctl.update(it, 0, 1e-2))
     assert speeds[0] == pytest.approx(L.fast * L.sample_every / L.ramp_steps)
     assert all(b >= a for a, b in zip(speeds, speeds[1:])) and speeds[-1] == L.fast
-    ctl.add_snapshot(it, 10, 1e-3, 1e-3)
+    ctl.add_snapshot(it, 10, 1e-3)
     snap = ctl.snapshots[-1]
     ctl.rewound(snap, it + 500, 0, 7, (1e8, 2e-3))
     assert ctl.phase == "hold" and ctl.record["discarded_steps"] == 500 and ctl.record["fast_peak"] == [1e8, 2e-3]
@@ -96,7 +101,7 @@ def test_peak_in_the_fast_pass_or_hold_changes_nothing():
     ctl = adaptive()
     ctl.peak_confirmed(100)
     assert ctl.phase == "fast"
-    ctl.add_snapshot(0, 0, 0.0, None)
+    ctl.add_snapshot(0, 0, 0.0)
     ctl.rewound(ctl.snapshots[0], 100, 0, 0, (1.0, 1.0))
     ctl.peak_confirmed(120)
     assert ctl.phase == "hold"
@@ -108,7 +113,7 @@ def test_hold_ends_when_settled():
     ctl = adaptive()
     L = ctl.load
     ctl.factor = 0.0
-    ctl.add_snapshot(0, 0, 0.0, None)
+    ctl.add_snapshot(0, 0, 0.0)
     ctl.rewound(ctl.snapshots[0], 100, 0, 5, (1.0, 1.0))
     ctl.factor = ctl.span = 0.0
     it, cracks = 0, 5
@@ -131,7 +136,7 @@ def test_hold_ends_when_settled():
 
 def test_hold_ends_at_hold_max():
     ctl = adaptive(hold_max=200)
-    ctl.add_snapshot(0, 0, 0.0, None)
+    ctl.add_snapshot(0, 0, 0.0)
     ctl.rewound(ctl.snapshots[0], 100, 0, 0, (1.0, 1.0))
     it = 0
     while ctl.phase == "hold":
@@ -144,16 +149,16 @@ def test_rate_goes_down_when_the_cracks_burst():
     """A synthetic fast pass (the strain follows the speed: kappa per unit of travel, factor x steps):
     the load rises linearly, then the cracks burst and the load falls (the peak the sampler's rule
     confirms); the control rewinds to the last snapshot from which the face, braked over ramp_steps,
-    stops before rewind x the peak strain, and the speed after it is below the fast pass's.  Snapshots
-    no rewind can need are freed as the running maximum moves on."""
+    stops before rewind x the peak strain, and the speed after it is below the fast pass's.  Every
+    snapshot is kept (the probe, the hold and the fallbacks each go back to one)."""
     from vgcm.macro import FirstPeak
     ctl = adaptive(rewind=0.8)
     L = ctl.load
     kappa = 2.5e-7
     fp = FirstPeak(L.peak_drop, loading.peak_skip(L))
     ctl.mark()
-    ctl.add_snapshot(0, 0, 0.0, None)
-    rows, it, eps, s, freed, found = [], 0, 0.0, 0.0, [], None
+    ctl.add_snapshot(0, 0, 0.0)
+    rows, it, eps, s, found = [], 0, 0.0, 0.0, None
     for k in range(1, 400):
         it += L.sample_every
         eps += s * L.sample_every * kappa
@@ -166,10 +171,11 @@ def test_rate_goes_down_when_the_cracks_burst():
             break
         if ctl.wants_snapshot(it):
             ctl.mark()
-            freed += ctl.add_snapshot(it, len(rows), eps, fp.max_strain)
+            ctl.add_snapshot(it, len(rows), eps)
     assert found is not None and found[1] == pytest.approx(1e-3, rel=0.02)
-    assert freed and len(ctl.snapshots) < it / L.snapshot_every
-    snap, limit = ctl.choose(found[1]), L.rewind * found[1]
+    assert len(ctl.snapshots) == 1 + sum(1 for _ in range(L.snapshot_every, it, L.snapshot_every))
+    limit = L.rewind * found[1]
+    snap = ctl.choose(limit)
     braking = 0.5 * snap.factor * L.ramp_steps * kappa         # the face stops this far beyond the snapshot
     assert ctl.stop_strain(snap) == pytest.approx(snap.strain + braking, rel=0.02) and ctl.stop_strain(snap) <= limit
     assert all(ctl.stop_strain(x) > limit for x in ctl.snapshots if x.iteration > snap.iteration)
@@ -184,45 +190,89 @@ def test_rate_goes_down_when_the_cracks_burst():
 def test_choose_falls_back_to_the_start():
     ctl = adaptive()
     ctl.mark()
-    ctl.add_snapshot(0, 0, 0.0, None)
+    ctl.add_snapshot(0, 0, 0.0)
     ctl.mark()
-    ctl.add_snapshot(50, 5, 5e-4, None)
+    ctl.add_snapshot(50, 5, 5e-4)
     assert ctl.choose(1e-4).iteration == 0 and ctl.choose(1e-3).iteration == 50
 
 
 @pytest.fixture(scope="module")
 def small_runs(tmp_path_factory):
-    """The 20 x 40 mm specimen (seed 1) at the constant default rate and adaptively (defaults)."""
+    """The 20 x 40 mm specimen (seed 1) at the constant default rate, adaptively (defaults) and adaptively
+    with a fast pass at 6 x rate (its peak overshoots: the first hold fails and the control falls back)."""
     from vgcm import config, lab
     out = {}
-    for control in ("constant", "adaptive"):
+    for name, kw in (("constant", {}), ("adaptive", {"control": "adaptive"}), ("fast6", {"control": "adaptive", "fast": 6.0})):
         p = config.defaults("uniaxial")
-        p.update(width=0.02, height=0.04, plots=False, vtk=False, progress=0, control=control,
-                 OUT=str(tmp_path_factory.mktemp(control)))
+        p.update(width=0.02, height=0.04, plots=False, vtk=False, progress=0, OUT=str(tmp_path_factory.mktemp(name)), **kw)
         lab.run("uniaxial", p)
-        out[control] = json.loads(open(f"{p['OUT']}/uniaxial.json").read())
+        out[name] = json.loads(open(f"{p['OUT']}/uniaxial.json").read())
     return out
 
 
 def test_small_specimen_adaptive_matches_the_constant_rate(small_runs):
     """sigma_c and E within 1 % of the constant default rate, in fewer steps (measured, constant /
-    adaptive: sigma_c 160.72 / 160.27 MPa, E 26.18 / 26.39 GPa, 29 101 / 26 482 steps)."""
+    adaptive: sigma_c 160.72 / 160.45 MPa, E 26.18 / 26.14 GPa, 29 101 / 20 383 steps)."""
     c, a = small_runs["constant"], small_runs["adaptive"]
     assert a["peak_stress"] == pytest.approx(c["peak_stress"], rel=0.01)
     assert a["E"] == pytest.approx(c["E"], rel=0.01)
     assert a["steps"] < c["steps"]
     r = a["control"]
-    # every step spent counts: the fast pass (its discarded part included), the hold, the slow pass, the rest
-    assert r["steps_spent"] == a["steps"] == r["fast_steps"] + r["hold_steps"] + r["slow_steps"] + r["after_steps"]
-    assert r["after_steps"] > 0
-    assert r["hold_end"] == "settled" and r["rewind_strain"] <= 0.8 * r["fast_peak"][1]
+    # every step spent counts: the fast pass (its discarded part included), the probe, the hold, the slow pass, the rest
+    assert r["steps_spent"] == a["steps"] == (r["fast_steps"] + r["probe_steps"] + r["hold_steps"] + r["slow_steps"]
+                                              + r["after_steps"])
+    assert r["after_steps"] > 0 and r["fallbacks"] == [] and r["late_peak"] is None
+    assert r["hold_end"] == "settled" and r["hold_strain"] <= 0.9 * r["fast_peak"][1]
+    assert a["peak_strain"] > r["hold_strain"]          # the peak is the slow pass's, after the hold
+
+
+def test_probe_gives_the_secants_at_rest(small_runs):
+    """E and nu of an adaptive run are the secants to the probe's settled state, in the elastic range;
+    the fast pass's own curve gives them too (E_curve, nu_curve)."""
+    from vgcm.macro import secant_moduli
+    a = small_runs["adaptive"]
+    r = a["control"]
+    assert r["probe_end"] == "settled" and r["probe_row"]["speed"] == 0.0
+    assert 0.1 * r["fast_peak"][0] <= r["probe_row"]["load"] <= 0.25 * r["fast_peak"][0]
+    assert (a["E"], a["nu"]) == pytest.approx(secant_moduli(r["probe_origin"], r["probe_row"]))
+    assert a["modulus_method"].startswith("secants") and a["E_curve"] > 0 and a["nu_curve"] > 0
+
+
+def test_a_late_peak_falls_back(small_runs):
+    """At 6 x rate the fast peak overshoots: the hold at 0.9 x its strain is past the quasi-static peak,
+    the load falls at rest, and the control goes back to <= 0.9 x that hold's strain; the steps of the
+    failed attempt count, and the peak is the second slow pass's (within 2.5 % of the constant rate:
+    the fast pass at 6 x rate leaves more damage than one at 4 x, docs/studies/adaptive-loading.md)."""
+    c, f = small_runs["constant"], small_runs["fast6"]
+    r = f["control"]
+    assert len(r["fallbacks"]) == 1 and r["fallbacks"][0]["why"] == "the load fell during the hold"
+    assert r["hold_strain"] <= 0.9 * r["fallbacks"][0]["hold_strain"] and r["late_peak"] is None
+    assert r["steps_spent"] == f["steps"] == (r["fast_steps"] + r["probe_steps"] + r["fallbacks"][0]["steps"]
+                                              + r["hold_steps"] + r["slow_steps"] + r["after_steps"])
+    assert r["hold_strain"] < f["peak_strain"] < r["fallbacks"][0]["hold_strain"]
+    assert f["peak_stress"] == pytest.approx(c["peak_stress"], rel=0.025)
+
+
+def test_late_peak_rule():
+    """The peak fed from the rewind on is late if it came at rest or within the restart ramp."""
+    from vgcm.macro import FirstPeak
+    L = Loading(control="adaptive", ramp_steps=100, sample_every=10)      # restart ramp: 10 samples
+    rule = FirstPeak(L.peak_drop, 0)
+    for v in (10.0, 9.9, 9.0):          # the load falls at rest
+        rule.add(v, 0.0)
+    assert late_peak(rule, None, L) == "the load fell during the hold"
+    assert late_peak(rule, 0, L) == "the peak came within the restart ramp"
+    rule = FirstPeak(L.peak_drop, 0)
+    for k, v in enumerate([9.0] * 3 + [9.0 + 0.1 * j for j in range(30)] + [9.0]):
+        rule.add(v, 1e-4 * k)
+    assert rule.found is not None and late_peak(rule, 3, L) == ""
 
 
 def test_json_carries_the_evidence(small_runs):
     c, a = small_runs["constant"], small_runs["adaptive"]
     assert c["loading"]["control"] == "constant" and c["control"] is None
     assert c["quasi_static"]["speed_at_peak"] == 1.0 and c["quasi_static"]["rate_at_peak_vs_default"] == 1.0
-    assert a["loading"]["control"] == "adaptive" and a["loading"]["fast"] == 4.0
+    assert a["loading"]["control"] == "adaptive" and a["loading"]["fast"] == 4.0 and a["loading"]["probe"] == 0.25
     assert a["quasi_static"]["rate_at_peak_vs_default"] == pytest.approx(a["loading"]["slow"])
     assert a["quasi_static"]["unbalanced_at_peak"] > 0
 

@@ -58,7 +58,8 @@ PARAMETERS = dict(
     sample_every=Loading.sample_every,
     servo=Loading.servo,       # quasi-static servo on the unbalanced force ratio; 0: constant rate
     control=Loading.control,   # 'constant' | 'adaptive' (fast pass, rewind, hold, slow pass: vgcm.loading.Loading)
-    fast=Loading.fast, slow=Loading.slow, rewind=Loading.rewind, snapshot_every=Loading.snapshot_every,
+    fast=Loading.fast, slow=Loading.slow, rewind=Loading.rewind, fallback=Loading.fallback, probe=Loading.probe,
+    snapshot_every=Loading.snapshot_every,
     settle_steps=Loading.settle_steps, settle_unbalanced=Loading.settle_unbalanced, hold_max=Loading.hold_max,
     after_peak=Loading.after_peak,
     progress=Loading.progress,  # seconds between progress lines; 0: silent
@@ -208,7 +209,7 @@ def flexible_mask(asm, p):
 def make_loading(p):
     """The `vgcm.loading.Loading` of p (ValueError naming a bad field)."""
     kw = {k: p[k] for k in ("rate", "ramp_steps", "peak_drop", "stop_fraction", "post_peak_strain", "max_strain", "max_steps",
-                            "sample_every", "servo", "progress", "control", "fast", "slow", "rewind", "snapshot_every",
+                            "sample_every", "servo", "progress", "control", "fast", "slow", "rewind", "fallback", "probe", "snapshot_every",
                             "settle_steps", "settle_unbalanced", "hold_max", "after_peak")}
     if "iso_steps" in p:
         kw["iso_steps"] = p["iso_steps"]

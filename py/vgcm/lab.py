@@ -94,17 +94,18 @@ def _summary(res, p):
     summary = {"steps": res.steps, "stop": res.stop,
          "cracks": {"tensile": int(c["cracks_tensile"][-1]), "shear": int(c["cracks_shear"][-1])}}
     if res.name == "brazilian":
-        s, e = macro.peak(c["eps_a"], c["sigma_t"], drop=res.extra["peak_drop"], skip=res.extra["peak_skip"])
-        summary.update(peak_stress=s, peak_strain=e, tensile_strength_indirect=s, peak_load=float(c["P"].max()))
-        summary.update(_evidence(res, c["eps_a"], c["sigma_t"], s, e))
+        s, e = _peak(res, c["eps_a"], c["sigma_t"])
         i = _peak_row(c["eps_a"], c["sigma_t"], s, e)
+        summary.update(peak_stress=s, peak_strain=e, tensile_strength_indirect=s,
+                       peak_load=float(c["P"][i]) if i is not None else float(c["P"].max()))
+        summary.update(_evidence(res, c["eps_a"], c["sigma_t"], s, e))
         summary.update(_circle_contacts(c, i))
         summary.update(_cracks_at_peak(c, i, "the disc turned or slid between the platens (raise platen_friction)"))
         return summary
     tension = res.name == "tension"
     strain = -c["eps_a"] if tension else c["eps_a"]
     lat = -c["eps_l"] if tension else c["eps_l"]
-    s, e = macro.peak(strain, c["load"], drop=res.extra["peak_drop"], skip=res.extra["peak_skip"])
+    s, e = _peak(res, strain, c["load"])
     lo, hi = p["modulus_range"]
     summary.update(peak_strain=e, modulus_method=f"least squares over the pre-peak samples at "
                                                  f"{100 * lo:g}-{100 * hi:g} % of the peak load")
@@ -113,6 +114,13 @@ def _summary(res, p):
                                                            skip=res.extra["peak_skip"], drop=res.extra["peak_drop"])
     except ValueError as err:          # keep the strengths of a long run; say why E is missing
         summary["E"], summary["nu"], summary["modulus_error"] = None, None, str(err)
+    probe = (res.extra.get("control") or {}).get("probe_row")
+    if probe:                          # the adaptive control's probe: secants at rest (vgcm.adaptive)
+        origin = res.extra["control"]["probe_origin"]
+        E, nu = macro.secant_moduli(origin, probe, -1.0 if tension else 1.0)
+        summary.update(E_curve=summary["E"], nu_curve=summary["nu"], E=E, nu=nu,
+                       modulus_method=f"secants from the start of the loading to the adaptive probe's state at rest "
+                                      f"({100 * probe['load'] / res.extra['control']['fast_peak'][0]:.0f} % of the fast peak load)")
     if tension:
         summary.update(peak_stress=s, tensile_strength_direct=s)
     else:
@@ -123,6 +131,13 @@ def _summary(res, p):
     summary.update(_circle_contacts(c, i))
     summary.update(_cracks_at_peak(c, i, "the specimen moved as a rigid body or its faces slipped"))
     return summary
+
+
+def _peak(res, strain, load):
+    """(peak load, strain at the peak) by vgcm.macro.peak; after an adaptive rewind, sought from the hold's
+    first row on (`control.peak_from`: the fast pass's earlier rows carry its overstress)."""
+    k = (res.extra.get("control") or {}).get("peak_from", 0)
+    return macro.peak(strain[k:], load[k:], drop=res.extra["peak_drop"], skip=0 if k else res.extra["peak_skip"])
 
 
 def _cracks_at_peak(c, i, cause):
@@ -156,7 +171,7 @@ def _circle_contacts(c, i):
 def _evidence(res, strain, load, peak, peak_strain):
     """What says how the run was loaded and how quasi-static its peak is: `loading` (every field of its
     vgcm.loading.Loading: the control and its settings), `control` (adaptive: steps per phase, the
-    rewind and the hold, vgcm.loading.Adaptive.record; constant: None) and `quasi_static` at the peak
+    rewind and the hold, vgcm.adaptive.Adaptive.record; constant: None) and `quasi_static` at the peak
     sample: speed_at_peak (the speed factor, a multiple of loading.rate), rate_at_peak [m per step],
     rate_at_peak_vs_default (over the test's default rate, vgcm.loading.RATE or BRAZILIAN_RATE),
     unbalanced_at_peak (VgcmIntegrator.unbalanced)."""

@@ -10,7 +10,7 @@ Loading is by prescribed velocity: `Loading.rate` metres per step (the velocity
 is rate / O.dt).  The source's rate is not quasi-static in this model; the
 defaults are where the strengths have converged with the rate
 (docs/studies/quasi-static.md).  `Loading.control = 'adaptive'` spends the
-steps where the strength is decided instead (`Adaptive`, `drive`).
+steps where the strength is decided instead (`vgcm.adaptive`).
 
 The curves are sampled inside YADE's engine loop (a PyRunner every
 `Loading.sample_every` steps, `run_sampled`), which also stops the run: after
@@ -64,8 +64,8 @@ class Loading:
                    rate x sample_every/ramp_steps per sample, >= 0
     progress       seconds of wall time between progress lines on stdout; 0: silent
     control        'constant' (default): the speed is the ramp (and the servo); 'adaptive': a fast
-                   pass, a rewind, a hold, a slow pass and the rest after the peak (`Adaptive`,
-                   `drive`); the fields below act only then
+                   pass, a probe of E and nu at rest, a rewind, a hold, a slow pass and the rest
+                   after the peak (`vgcm.adaptive`); the fields below act only then
     fast           adaptive: the fast pass loads at fast x rate until the peak is confirmed (the
                    peak_drop rule), >= 1
     slow           adaptive: the slow pass (from the rewind to its confirmed peak) loads at slow x rate,
@@ -77,11 +77,19 @@ class Loading:
     rewind         adaptive: after the fast pass, the scene goes back to its last snapshot from which
                    the face, braked over ramp_steps, stops at an axial strain <= rewind x the strain
                    at the fast pass's peak, in (0, 1)
+    fallback       adaptive: if the slow pass's peak comes during the hold (the load fell by
+                   peak_drop at rest) or within its restart ramp, the hold began past the
+                   quasi-static peak: the scene goes back to <= fallback x that hold's strain, and
+                   the hold and slow pass run again, as often as needed, in (0, 1)
+    probe          adaptive, tests that measure E and nu: after the fast pass the specimen rests at a
+                   load of (0.4 to 1) x probe x the fast peak, and E and nu are the secants from the
+                   start of the loading to the settled state (the fast pass's curve lags: its nu is
+                   a few % low), in [0, 1); 0: E and nu from the curve (modulus_range)
     snapshot_every adaptive: steps between two snapshots (O.saveTmp) of the fast pass, >= sample_every
-    settle_steps   adaptive: the hold after the rewind ends once no point has broken for this many
+    settle_steps   adaptive: a rest (probe, hold) ends once no point has broken for this many
                    steps and the unbalanced force ratio is <= settle_unbalanced, >= sample_every
     settle_unbalanced  adaptive: see settle_steps, > 0
-    hold_max       adaptive: ... or after this many steps of hold, >= 1
+    hold_max       adaptive: ... or after this many steps of rest, >= 1
 
     Why 'adaptive' should beat a constant rate where the servo did not: the servo reads the
     unbalanced force ratio, whose inertial floor is proportional to the rate, so it only picks a
@@ -111,7 +119,9 @@ class Loading:
     control: str = "constant"
     fast: float = 4.0
     slow: float = 0.5
-    rewind: float = 0.8
+    rewind: float = 0.9
+    fallback: float = 0.9
+    probe: float = 0.25
     snapshot_every: int = 500
     settle_steps: int = 1000
     settle_unbalanced: float = 1e-4
@@ -136,6 +146,8 @@ class Loading:
                   ("fast", self.fast >= 1, ">= 1 (a multiple of rate)"),
                   ("slow", 0 < self.slow <= 1, "in (0, 1] (a fraction of rate)"),
                   ("rewind", 0 < self.rewind < 1, "in (0, 1) (a fraction of the strain at the fast peak)"),
+                  ("fallback", 0 < self.fallback < 1, "in (0, 1) (a fraction of the failed hold's strain)"),
+                  ("probe", 0 <= self.probe < 1, "in [0, 1) (a fraction of the fast peak load; 0: no probe)"),
                   ("snapshot_every", self.snapshot_every >= self.sample_every, ">= sample_every [steps]"),
                   ("settle_steps", self.settle_steps >= self.sample_every, ">= sample_every [steps]"),
                   ("settle_unbalanced", self.settle_unbalanced > 0, "> 0"),
@@ -225,7 +237,9 @@ class Sampler:
         first = self.peak.add(v, abs(eps))        # (load, |strain|) at the peak, once confirmed
         if self.hook is not None:
             self.hook(row)
-        if first is not None and self.stop_at_peak:
+        if self.stop:                             # set by the hook (the adaptive control)
+            pass
+        elif first is not None and self.stop_at_peak:
             self.stop = "peak of the fast pass"
         elif first is not None and v < self.load.stop_fraction * first[0]:
             self.stop = f"load below {self.load.stop_fraction:g} x peak"
@@ -270,199 +284,21 @@ def run_sampled(sampler, every, max_steps):
     return time.time() - t0
 
 
-class Adaptive:
-    """The adaptive control (Loading.control = 'adaptive') one sample at a time, without YADE (the
-    driver is `drive`; `AdaptiveSpeed` feeds it from the scene).
-
-    phase     'fast' (load at fast x rate until the peak is confirmed) -> 'hold' (after the rewind:
-              the face stops; ends once settled, `update`) -> 'slow' (slow x rate until the peak is
-              confirmed again, `peak_confirmed`) -> 'after' (after_peak x rate to the stop rules)
-    factor    the speed now, as a multiple of rate; towards the phase's target it changes by at
-              most max(speed at the phase's start, target) x sample_every/ramp_steps per sample,
-              so every change of speed (the start, the braking into the hold, the restart) takes
-              ramp_steps
-    snapshots [Snapshot]: the fast pass's saved states, oldest first
-    record    what happened (JSON 'control'): fast_steps (the fast pass, discarded_steps of them
-              after the snapshot), rewind_strain (the snapshot's), hold_strain (its stop_strain),
-              fast_peak (load, strain), hold_steps, hold_end (why), hold_cracks (broken points at
-              its start and end), slow_steps, after_steps, steps_spent (fast + hold + slow + after)"""
-
-    def __init__(self, load):
-        if load.control != "adaptive":
-            raise ValueError(f"Adaptive needs control='adaptive', got {load.control!r}")
-        self.load, self.phase, self.factor, self.span = load, "fast", 0.0, load.fast
-        self.snapshots, self.free, self._mark = [], [], None
-        self.travel, self.last_iteration = 0.0, None     # fast pass: sum of factor x steps (rate x steps = metres)
-        self.hold_start = self.stopped_at = self.quiet_since = self.cracks_last = None
-        self.after_start = None
-        self.record = {"fast_steps": 0, "discarded_steps": 0, "rewind_strain": None, "fast_peak": None,
-                       "hold_steps": 0, "hold_end": None, "hold_cracks": None, "slow_steps": 0, "after_steps": 0}
-
-    def target(self):
-        L = self.load
-        return {"fast": L.fast, "hold": 0.0, "slow": L.slow, "after": L.after_peak}[self.phase]
-
-    def peak_confirmed(self, iteration):
-        """The sampler has confirmed the peak: in the slow pass, go on at after_peak x rate."""
-        if self.phase == "slow":
-            self.phase, self.span, self.after_start = "after", max(self.factor, self.load.after_peak), int(iteration)
-
-    def update(self, iteration, cracks, unbalanced):
-        """The speed factor for the next sample_every steps, from the iteration, the broken points
-        so far and the unbalanced force ratio now; in the hold, switches to 'slow' once no point
-        has broken for settle_steps steps with the face stopped and unbalanced <= settle_unbalanced,
-        or after hold_max steps."""
-        L = self.load
-        if self.phase == "fast" and self.last_iteration is not None:
-            self.travel += self.factor * (iteration - self.last_iteration)
-        self.last_iteration = iteration
-        if self.phase == "hold":
-            if self.factor == 0.0 and self.stopped_at is None:
-                self.stopped_at = self.quiet_since = iteration
-            if cracks != self.cracks_last:
-                self.cracks_last, self.quiet_since = cracks, iteration
-            quiet = self.stopped_at is not None and iteration - max(self.quiet_since, self.stopped_at) >= L.settle_steps
-            if quiet and unbalanced <= L.settle_unbalanced:
-                self._end_hold(iteration, cracks, "settled")
-            elif iteration - self.hold_start >= L.hold_max:
-                self._end_hold(iteration, cracks, f"hold_max {L.hold_max} steps")
-        target = self.target()
-        step = self.span * L.sample_every / L.ramp_steps
-        self.factor = target if abs(target - self.factor) <= step else self.factor + math.copysign(step, target - self.factor)
-        return self.factor
-
-    def _end_hold(self, iteration, cracks, why):
-        self.phase, self.span = "slow", max(self.factor, self.load.slow)
-        self.record.update(hold_steps=int(iteration - self.hold_start), hold_end=why,
-                           hold_cracks=[self.record["hold_cracks"][0], int(cracks)])
-
-    # snapshots of the fast pass ------------------------------------------------
-    def wants_snapshot(self, iteration):
-        return self.phase == "fast" and (not self.snapshots or iteration - self.snapshots[-1].iteration >= self.load.snapshot_every)
-
-    def add_snapshot(self, iteration, rows, strain, peak_strain):
-        """Register a snapshot (saved under the name `mark()` returned last); returns the marks no rewind can
-        need any more: those before the last one at <= rewind x `peak_strain` (the strain at the
-        running maximum of the load, which the confirmed peak cannot precede)."""
-        mark, self._mark = self._mark or self.mark(), None
-        self.snapshots.append(Snapshot(mark, int(iteration), int(rows), abs(float(strain)), self.factor, self.travel))
-        keep = self._index(peak_strain)
-        freed = [s.mark for s in self.snapshots[:keep]]
-        self.snapshots = self.snapshots[keep:]
-        self.free.extend(freed)
-        return freed
-
-    def mark(self):
-        """The name of the next snapshot (a freed one is reused: O.saveTmp overwrites it)."""
-        self._mark = self.free.pop() if self.free else f"vgcmAdaptive{len(self.snapshots)}"
-        while any(s.mark == self._mark for s in self.snapshots):
-            self._mark += "+"
-        return self._mark
-
-    def stop_strain(self, snapshot):
-        """The strain where the face stops after a rewind to `snapshot`: its strain plus the braking
-        distance (from snapshot.factor to 0 over ramp_steps), at the strain per unit of travel
-        (factor x steps) of the fast pass so far."""
-        moved = [s for s in self.snapshots if s.travel > 0 and s.strain > 0]
-        per_travel = moved[-1].strain / moved[-1].travel if moved else 0.0
-        return snapshot.strain + 0.5 * snapshot.factor * self.load.ramp_steps * per_travel
-
-    def _index(self, peak_strain):
-        limit = self.load.rewind * abs(peak_strain) if peak_strain is not None else 0.0
-        i = 0
-        for j, s in enumerate(self.snapshots):
-            if self.stop_strain(s) <= limit:
-                i = j
-        return i
-
-    def choose(self, peak_strain):
-        """The snapshot to rewind to: the last whose `stop_strain` (where the hold begins) is <=
-        rewind x peak_strain (the first, at the start of the loading, if no other is)."""
-        if not self.snapshots:
-            raise RuntimeError("adaptive loading: no snapshot to rewind to")
-        return self.snapshots[self._index(peak_strain)]
-
-    def rewound(self, snapshot, iteration_before, start, cracks, peak):
-        """The scene is back at `snapshot` (from iteration_before, start: the loading's first
-        iteration; peak: (load, strain) of the fast pass): the hold begins."""
-        self.phase, self.factor, self.span = "hold", snapshot.factor, snapshot.factor
-        self.hold_start, self.cracks_last = snapshot.iteration, None
-        self.record.update(fast_steps=int(iteration_before - start), discarded_steps=int(iteration_before - snapshot.iteration),
-                           rewind_strain=snapshot.strain, hold_strain=self.stop_strain(snapshot),
-                           fast_peak=[float(peak[0]), float(peak[1])],
-                           hold_cracks=[int(cracks), None])
-
-
-@dataclass
-class Snapshot:
-    """A saved state of the fast pass: O.saveTmp mark, iteration, rows of the curves then, |strain|,
-    speed factor, travel (sum of factor x steps so far)."""
-    mark: str
-    iteration: int
-    rows: int
-    strain: float
-    factor: float
-    travel: float = 0.0
-
-
-class AdaptiveSpeed:
-    """`Adaptive` fed from the scene: the speed factor at each sample (as `Speed`)."""
-
-    def __init__(self, load, scene):
-        from yade.wrapper import Omega
-        self.O, self.scene, self.control = Omega(), scene, Adaptive(load)
-
-    def __call__(self):
-        return self.control.update(self.O.iter, sum(self.scene.law.crackCounts()), self.scene.integrator.unbalanced)
-
-
 def speed_of(load, scene):
-    """The speed of `load.control`: `Speed` ('constant') or `AdaptiveSpeed`."""
-    return AdaptiveSpeed(load, scene) if load.control == "adaptive" else Speed(load, scene)
+    """The speed of `load.control`: `Speed` ('constant') or vgcm.adaptive.AdaptiveSpeed."""
+    if load.control == "adaptive":
+        from .adaptive import AdaptiveSpeed
+        return AdaptiveSpeed(load, scene)
+    return Speed(load, scene)
 
 
-def drive(sampler, speed, restore=lambda: None):
+def drive(sampler, speed, restore=lambda: None, probe=False):
     """Run the loading of `sampler` under its Loading's control; returns (wall time [s], steps spent).
-
-    'constant': `run_sampled` to a stop rule or max_steps.  'adaptive' (`speed` an AdaptiveSpeed):
-    the fast pass with snapshots to the confirmed peak, O.loadTmp of the snapshot `Adaptive.choose`
-    picks, the curves cut back to it, `restore()` (the protocol re-applies what O.loadTmp does not
-    restore: its cached face velocity, the pressures), then the hold, the slow pass to the confirmed
-    peak and the rest at after_peak x rate to a stop rule; max_steps bounds the steps spent, discarded ones included."""
+    'constant': `run_sampled` to a stop rule or max_steps; 'adaptive': `vgcm.adaptive.drive` (restore:
+    what the protocol re-applies after O.loadTmp; probe: the test measures E and nu)."""
     load, O = sampler.load, sampler.O
+    if load.control == "adaptive":
+        from .adaptive import drive as adaptive_drive
+        return adaptive_drive(sampler, speed, restore, probe)
     start = O.iter
-    if load.control != "adaptive":
-        return run_sampled(sampler, load.sample_every, load.max_steps), O.iter - start
-    ctl = speed.control
-
-    def hook(row):
-        if ctl.wants_snapshot(O.iter):
-            O.saveTmp(ctl.mark())
-            ctl.add_snapshot(O.iter, len(sampler.rows), row[sampler.strain_key], sampler.peak.max_strain)
-    O.saveTmp(ctl.mark())                                        # the start: always a snapshot
-    ctl.add_snapshot(O.iter, 0, 0.0, None)
-    sampler.hook, sampler.stop_at_peak = hook, True
-    wall = run_sampled(sampler, load.sample_every, load.max_steps)
-    sampler.hook, sampler.stop_at_peak = None, False
-    fast = O.iter - start
-    if sampler.stop != "peak of the fast pass":
-        ctl.record.update(fast_steps=int(fast), steps_spent=int(fast))
-        return wall, fast
-    peak = sampler.peak.found
-    snap = ctl.choose(peak[1])
-    O.loadTmp(snap.mark)
-    sampler.rows = sampler.rows[:snap.rows]
-    sampler.peak = type(sampler.peak)(load.peak_drop, peak_skip(load))
-    for r in sampler.rows:
-        sampler.peak.add(r[sampler.key], abs(r[sampler.strain_key]))
-    sampler.stop = ""
-    ctl.rewound(snap, start + fast, start, sum(sampler.scene.law.crackCounts()), peak)
-    restore()
-    sampler.hook = lambda row: ctl.peak_confirmed(O.iter) if sampler.peak.found is not None else None
-    wall += run_sampled(sampler, load.sample_every, max(1, load.max_steps - fast))
-    sampler.hook = None
-    spent = fast + O.iter - snap.iteration
-    after = O.iter - ctl.after_start if ctl.after_start is not None else 0
-    ctl.record.update(steps_spent=int(spent), after_steps=int(after),
-                      slow_steps=int(O.iter - snap.iteration - ctl.record["hold_steps"] - after))
-    return wall, spent
+    return run_sampled(sampler, load.sample_every, load.max_steps), O.iter - start

@@ -56,6 +56,16 @@ def elastic_moduli(eps_a, load, eps_l=None, lo=0.1, hi=0.5, skip=5, drop=0.05):
     return E, nu
 
 
+def secant_moduli(origin, state, sign=1.0):
+    """(E, nu) as secants from `origin` to `state` (rows of a compression curve: eps_a, eps_l, load;
+    sign -1 for tension, whose strains are negative): E = d load / d eps_a, nu = -d eps_l / d eps_a.
+    The adaptive control's probe (vgcm.adaptive): `state` at rest in the elastic range."""
+    de = sign * (state["eps_a"] - origin["eps_a"])
+    if not de > 0:
+        raise ValueError(f"the probe's axial strain {state['eps_a']!r} is not beyond the origin's {origin['eps_a']!r}")
+    return (state["load"] - origin["load"]) / de, -sign * (state["eps_l"] - origin["eps_l"]) / de
+
+
 class FirstPeak:
     """The peak rule, one sample at a time: the first maximum followed by a drop of `drop` x it,
     ignoring maxima among the first `skip` samples.  Used by `peak` and by the running tests

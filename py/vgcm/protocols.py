@@ -120,7 +120,7 @@ def compression(scene, confinement=0.0, tension=False, load=None):
         if pressure > 0:
             faces.set_pressure({RIGHT: pressure, LEFT: pressure})
     sampler = Sampler(name, load, measure, "load", "eps_a", scene)
-    wall, steps = drive(sampler, speed, restore)
+    wall, steps = drive(sampler, speed, restore, probe=True)
     sampler.stop = sampler.stop or budget_stop(sampler, load.max_steps)
     c = sampler.curves()
     return Result(name, c, int(steps), wall + wall_iso, sampler.stop,
@@ -188,7 +188,7 @@ def brazilian(scene, load=None):
 
 def _control(load, speed, default_rate):
     """Result.extra's record of the loading control: the Loading's fields, the test's default rate and
-    (adaptive) what the control did (`vgcm.loading.Adaptive.record`)."""
+    (adaptive) what the control did (`vgcm.adaptive.Adaptive.record`)."""
     return {"loading": load.as_dict(), "default_rate": default_rate,
             "control": dict(speed.control.record) if load.control == "adaptive" else None}
 

@@ -1,0 +1,289 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""The adaptive loading control (`Loading.control = 'adaptive'`, docs/lab-tests.md, loading control):
+
+    fast pass  the face loads at fast x rate, with a snapshot (O.saveTmp) every snapshot_every steps,
+               until the peak is confirmed (Loading.peak_drop)
+    probe      (E and nu wanted, Loading.probe > 0) back to the last snapshot from which the face,
+               braked over ramp_steps, stops at a load <= probe x the fast peak; the specimen rests
+               until settled; E and nu are the secants from the start of the loading to that state
+    hold       back to the last snapshot from which the face stops at <= rewind x the strain at the
+               fast peak; the specimen rests until settled (the cracks the fast pass left behind grow
+               at constant strain)
+    slow pass  slow x rate until the peak is confirmed again
+    fallback   the slow pass must rise to its peak after its restart: a peak confirmed during the
+               hold (the load fell by peak_drop at rest) or within the restart ramp means the hold
+               began past the quasi-static peak; the scene then goes back to <= fallback x that
+               hold's strain limit, rests, and runs the slow pass again from there, and so on (the
+               first snapshot, at the start, is the last resort)
+    after      after_peak x rate to the stop rules
+
+`Adaptive` is the logic one sample at a time, without YADE; `AdaptiveSpeed` feeds it from the scene;
+`drive` runs the phases on a `vgcm.loading.Sampler`."""
+from dataclasses import dataclass
+import math
+
+from .loading import peak_skip, run_sampled
+
+
+class Adaptive:
+    """The adaptive control one sample at a time (the driver is `drive`).
+
+    phase     'fast' -> 'probe' (at rest; ends once settled: 'probed') -> 'hold' (at rest; ends once
+              settled) -> 'slow' (until the peak is confirmed, `peak_confirmed`) -> 'after'
+    factor    the speed now, as a multiple of rate; towards the phase's target it changes by at
+              most max(speed at the phase's start, target) x sample_every/ramp_steps per sample,
+              so every change of speed (the start, the braking into a rest, the restart) takes
+              ramp_steps
+    snapshots [Snapshot]: the fast pass's saved states, oldest first
+    record    what happened (JSON 'control'): fast_steps (the fast pass, discarded_steps of them after
+              the hold's snapshot), fast_peak (load, strain), probe_steps, probe_end, probe_strain (where
+              the probe's rest began), rewind_strain (the hold's snapshot), hold_strain (its
+              stop_strain), hold_steps, hold_end (why), hold_cracks (broken points at its start and
+              end), slow_steps, after_steps, fallbacks (the failed attempts: hold_strain, steps spent,
+              why), late_peak (why the peak is late when no snapshot was left to fall back to, else
+              None), peak_from (the first row of the curves where the peak is sought: the hold's),
+              steps_spent (every step, discarded ones included)"""
+
+    def __init__(self, load):
+        if load.control != "adaptive":
+            raise ValueError(f"Adaptive needs control='adaptive', got {load.control!r}")
+        self.load, self.phase, self.factor, self.span = load, "fast", 0.0, load.fast
+        self.snapshots, self._mark = [], None
+        self.travel, self.last_iteration = 0.0, None     # fast pass: sum of factor x steps (rate x steps = metres)
+        self.rest_start = self.stopped_at = self.quiet_since = self.cracks_last = None
+        self.after_start = None
+        self.record = {"fast_steps": 0, "discarded_steps": 0, "fast_peak": None, "probe_steps": 0, "probe_end": None,
+                       "probe_strain": None, "rewind_strain": None, "hold_strain": None, "hold_steps": 0, "hold_end": None,
+                       "hold_cracks": None, "slow_steps": 0, "after_steps": 0, "fallbacks": [], "late_peak": None,
+                       "peak_from": 0}
+
+    def target(self):
+        L = self.load
+        return {"fast": L.fast, "probe": 0.0, "probed": 0.0, "hold": 0.0, "slow": L.slow, "after": L.after_peak}[self.phase]
+
+    def peak_confirmed(self, iteration):
+        """The sampler has confirmed the peak: in the slow pass, go on at after_peak x rate."""
+        if self.phase == "slow":
+            self.phase, self.span, self.after_start = "after", max(self.factor, self.load.after_peak), int(iteration)
+
+    def update(self, iteration, cracks, unbalanced):
+        """The speed factor for the next sample_every steps, from the iteration, the broken points
+        so far and the unbalanced force ratio now.  At rest (probe, hold) the phase ends once no
+        point has broken for settle_steps steps with the face stopped and unbalanced <=
+        settle_unbalanced, or after hold_max steps."""
+        L = self.load
+        if self.phase == "fast" and self.last_iteration is not None:
+            self.travel += self.factor * (iteration - self.last_iteration)
+        self.last_iteration = iteration
+        if self.phase in ("probe", "hold"):
+            if self.factor == 0.0 and self.stopped_at is None:
+                self.stopped_at = self.quiet_since = iteration
+            if cracks != self.cracks_last:
+                self.cracks_last, self.quiet_since = cracks, iteration
+            quiet = self.stopped_at is not None and iteration - max(self.quiet_since, self.stopped_at) >= L.settle_steps
+            if quiet and unbalanced <= L.settle_unbalanced:
+                self._end_rest(iteration, cracks, "settled")
+            elif iteration - self.rest_start >= L.hold_max:
+                self._end_rest(iteration, cracks, f"hold_max {L.hold_max} steps")
+        target = self.target()
+        step = self.span * L.sample_every / L.ramp_steps
+        self.factor = target if abs(target - self.factor) <= step else self.factor + math.copysign(step, target - self.factor)
+        return self.factor
+
+    def _end_rest(self, iteration, cracks, why):
+        steps = int(iteration - self.rest_start)
+        if self.phase == "probe":
+            self.phase = "probed"
+            self.record.update(probe_steps=steps, probe_end=why)
+            return
+        self.phase, self.span = "slow", max(self.factor, self.load.slow)
+        self.record.update(hold_steps=steps, hold_end=why, hold_cracks=[self.record["hold_cracks"][0], int(cracks)])
+
+    def _rest(self, snapshot, phase):
+        self.phase, self.factor, self.span = phase, snapshot.factor, snapshot.factor
+        self.rest_start, self.stopped_at, self.quiet_since, self.cracks_last = snapshot.iteration, None, None, None
+
+    # snapshots of the fast pass ------------------------------------------------
+    def wants_snapshot(self, iteration):
+        return self.phase == "fast" and (not self.snapshots or iteration - self.snapshots[-1].iteration >= self.load.snapshot_every)
+
+    def add_snapshot(self, iteration, rows, strain):
+        """Register a snapshot, saved under the name `mark()` returned last (every snapshot of the fast pass is
+        kept: the probe, the hold and the fallbacks each go back to one)."""
+        mark, self._mark = self._mark or self.mark(), None
+        self.snapshots.append(Snapshot(mark, int(iteration), int(rows), abs(float(strain)), self.factor, self.travel))
+
+    def mark(self):
+        """The name of the next snapshot."""
+        self._mark = f"vgcmAdaptive{len(self.snapshots)}"
+        return self._mark
+
+    def stop_strain(self, snapshot):
+        """The strain where the face stops after a rewind to `snapshot`: its strain plus the braking
+        distance (from snapshot.factor to 0 over ramp_steps), at the strain per unit of travel
+        (factor x steps) of the fast pass so far."""
+        moved = [s for s in self.snapshots if s.travel > 0 and s.strain > 0]
+        per_travel = moved[-1].strain / moved[-1].travel if moved else 0.0
+        return snapshot.strain + 0.5 * snapshot.factor * self.load.ramp_steps * per_travel
+
+    def choose(self, limit):
+        """The snapshot to rewind to: the last whose `stop_strain` (where the rest begins) is <= limit
+        (the first, at the start of the loading, if no other is)."""
+        if not self.snapshots:
+            raise RuntimeError("adaptive loading: no snapshot to rewind to")
+        ok = [s for s in self.snapshots if self.stop_strain(s) <= limit]
+        return ok[-1] if ok else self.snapshots[0]
+
+    def choose_probe(self, strains, loads, peak_load):
+        """The probe's snapshot: the last from which the face stops where the fast pass's curve (strains,
+        loads) was at <= probe x peak_load, and >= 0.4 x that (else None: no elastic state to rest in)."""
+        import numpy as np
+        top = self.load.probe * peak_load
+        best = None
+        for s in self.snapshots:
+            at = float(np.interp(self.stop_strain(s), np.abs(strains), loads))
+            if 0.4 * top <= at <= top and s.strain > 0:
+                best = s
+        return best
+
+    def rewound(self, snapshot, iteration_before, start, cracks, peak):
+        """The scene is back at `snapshot` after the fast pass (iteration_before; start: the loading's first
+        iteration; peak: (load, strain) of the fast pass): the hold begins."""
+        self._rest(snapshot, "hold")
+        self.record.update(fast_steps=int(iteration_before - start), discarded_steps=int(iteration_before - snapshot.iteration),
+                           rewind_strain=snapshot.strain, hold_strain=self.stop_strain(snapshot),
+                           fast_peak=[float(peak[0]), float(peak[1])], hold_cracks=[int(cracks), None])
+
+    def probing(self, snapshot):
+        """The scene is back at `snapshot` for the probe: the rest begins."""
+        self._rest(snapshot, "probe")
+        self.record.update(probe_strain=self.stop_strain(snapshot))
+
+    def fell_back(self, snapshot, steps, why, cracks):
+        """The slow pass found its peak at the hold (`why`): the scene is back at `snapshot`, after `steps`
+        steps of hold and slow pass that no result keeps; the hold begins again."""
+        r = self.record
+        r["fallbacks"].append({"hold_strain": r["hold_strain"], "hold_steps": r["hold_steps"], "steps": int(steps), "why": why})
+        self._rest(snapshot, "hold")
+        self.after_start = None
+        r.update(rewind_strain=snapshot.strain, hold_strain=self.stop_strain(snapshot), hold_steps=0, hold_end=None,
+                 hold_cracks=[int(cracks), None])
+
+
+@dataclass
+class Snapshot:
+    """A saved state of the fast pass: O.saveTmp mark, iteration, rows of the curves then, |strain|,
+    speed factor, travel (sum of factor x steps so far)."""
+    mark: str
+    iteration: int
+    rows: int
+    strain: float
+    factor: float
+    travel: float = 0.0
+
+
+class AdaptiveSpeed:
+    """`Adaptive` fed from the scene: the speed factor at each sample (as vgcm.loading.Speed)."""
+
+    def __init__(self, load, scene):
+        from yade.wrapper import Omega
+        self.O, self.scene, self.control = Omega(), scene, Adaptive(load)
+
+    def __call__(self):
+        return self.control.update(self.O.iter, sum(self.scene.law.crackCounts()), self.scene.integrator.unbalanced)
+
+
+def late_peak(peak_rule, rest_rows, load):
+    """Why the peak `peak_rule` (fed from the rewind on) confirmed cannot be the strength ('' if it can): it
+    came during the rest (rest_rows None: the rest has not ended) or within the restart ramp after it
+    (rest_rows: the rows fed when the rest ended)."""
+    if rest_rows is None:
+        return "the load fell during the hold"
+    if peak_rule.max_index < rest_rows + peak_skip(load):
+        return "the peak came within the restart ramp"
+    return ""
+
+
+def drive(sampler, speed, restore, probe):
+    """Run the adaptive loading of `sampler` (`speed` an AdaptiveSpeed); returns (wall time [s], steps spent).
+
+    The fast pass with snapshots to the confirmed peak; if `probe` (the test measures E and nu) and
+    Loading.probe > 0, O.loadTmp of the probe's snapshot and a rest, its settled row kept in the record
+    (probe_origin: the curves' first row); O.loadTmp of the hold's snapshot, the curves cut back to it,
+    the hold, the slow pass (the peak is sought from the hold on: the fast pass's loads carry its
+    overstress), the fallbacks while the slow pass's peak is late, the rest at after_peak x rate to a stop
+    rule.  `restore()` re-applies after every O.loadTmp what it does not restore (the protocol's cached
+    face velocity, the pressures).  max_steps bounds the steps spent, discarded ones included."""
+    load, O = sampler.load, sampler.O
+    ctl = speed.control
+    start = O.iter
+
+    def snapshot_hook(row):
+        if ctl.wants_snapshot(O.iter):
+            O.saveTmp(ctl.mark())
+            ctl.add_snapshot(O.iter, len(sampler.rows), row[sampler.strain_key])
+    O.saveTmp(ctl.mark())                                        # the start: always a snapshot
+    ctl.add_snapshot(O.iter, 0, 0.0)
+    sampler.hook, sampler.stop_at_peak = snapshot_hook, True
+    wall = run_sampled(sampler, load.sample_every, load.max_steps)
+    sampler.hook, sampler.stop_at_peak = None, False
+    spent = O.iter - start
+    if sampler.stop != "peak of the fast pass":
+        ctl.record.update(fast_steps=int(spent), steps_spent=int(spent))
+        return wall, spent
+    peak, fast_rows, fast_end = sampler.peak.found, sampler.rows, O.iter
+    PeakRule = type(sampler.peak)
+
+    def rewind_to(snap, rows):
+        O.loadTmp(snap.mark)
+        sampler.rows, sampler.stop = rows, ""
+        sampler.peak = PeakRule(load.peak_drop, 0)       # fed from here on (the rest starts smoothly: no skip)
+        restore()
+
+    if probe and load.probe > 0:
+        strains = [r[sampler.strain_key] for r in fast_rows]
+        snap = ctl.choose_probe(strains, [r[sampler.key] for r in fast_rows], peak[0])
+        if snap is None:
+            ctl.record["probe_end"] = "no snapshot in the elastic range"
+        else:
+            rewind_to(snap, [])
+            ctl.probing(snap)
+            sampler.hook = lambda row: setattr(sampler, "stop", "probe settled") if ctl.phase == "probed" else None
+            wall += run_sampled(sampler, load.sample_every, max(1, load.max_steps - spent))
+            spent += O.iter - snap.iteration
+            ctl.record.update(probe_steps=int(O.iter - snap.iteration), probe_row=dict(sampler.rows[-1]) if sampler.rows else None, probe_origin=dict(fast_rows[0]))
+    limit = load.rewind * abs(peak[1])
+    snap = ctl.choose(limit)
+    rewind_to(snap, fast_rows[:snap.rows])
+    ctl.rewound(snap, fast_end, start, sum(sampler.scene.law.crackCounts()), peak)
+    while True:
+        rest_rows, fed0 = [], len(sampler.rows)
+
+        def hook(row):
+            if ctl.phase == "slow" and not rest_rows:
+                rest_rows.append(len(sampler.rows) - fed0 - 1)
+            if sampler.peak.found is not None and ctl.phase in ("hold", "slow"):
+                why = late_peak(sampler.peak, rest_rows[0] if rest_rows else None, load)
+                if why and snap is not ctl.snapshots[0]:
+                    sampler.stop = "late peak: " + why
+                    return
+                if why and ctl.record["late_peak"] is None:
+                    ctl.record["late_peak"] = why            # no snapshot left to fall back to: flagged
+                ctl.peak_confirmed(O.iter)
+        sampler.hook = hook
+        ctl.record["peak_from"] = fed0
+        wall += run_sampled(sampler, load.sample_every, max(1, load.max_steps - spent))
+        if not sampler.stop.startswith("late peak: "):
+            break
+        used = O.iter - snap.iteration
+        spent += used
+        limit = load.fallback * min(limit, ctl.stop_strain(snap))
+        why, snap = sampler.stop[len("late peak: "):], ctl.choose(limit)
+        rewind_to(snap, fast_rows[:snap.rows])
+        ctl.fell_back(snap, used, why, sum(sampler.scene.law.crackCounts()))
+    sampler.hook = None
+    spent += O.iter - snap.iteration
+    after = O.iter - ctl.after_start if ctl.after_start is not None else 0
+    ctl.record.update(steps_spent=int(spent), after_steps=int(after),
+                      slow_steps=int(O.iter - snap.iteration - ctl.record["hold_steps"] - after))
+    return wall, spent
