@@ -224,6 +224,7 @@ def test_small_specimen_adaptive_matches_the_constant_rate(small_runs):
     assert r["after_steps"] > 0 and r["fallbacks"] == [] and r["late_peak"] is None
     assert r["hold_end"] == "settled" and r["hold_strain"] <= 0.9 * r["fast_peak"][1]
     assert a["peak_strain"] > r["hold_strain"]          # the peak is the slow pass's, after the hold
+    assert r["peak_from"] > 0
 
 
 def test_probe_gives_the_secants_at_rest(small_runs):
@@ -240,12 +241,13 @@ def test_probe_gives_the_secants_at_rest(small_runs):
 
 def test_a_late_peak_falls_back(small_runs):
     """At 6 x rate the fast peak overshoots: the hold at 0.9 x its strain is past the quasi-static peak,
-    the load falls at rest, and the control goes back to <= 0.9 x that hold's strain; the steps of the
+    the specimen fails at rest or does not rise after it, and the control goes back to <= 0.9 x that hold's strain; the steps of the
     failed attempt count, and the peak is the second slow pass's (within 2.5 % of the constant rate:
     the fast pass at 6 x rate leaves more damage than one at 4 x, docs/studies/adaptive-loading.md)."""
     c, f = small_runs["constant"], small_runs["fast6"]
     r = f["control"]
-    assert len(r["fallbacks"]) == 1 and r["fallbacks"][0]["why"] == "the load fell during the hold"
+    assert len(r["fallbacks"]) == 1 and r["fallbacks"][0]["why"] in ("the load fell during the hold",
+                                                                      "the peak came within the restart ramp")
     assert r["hold_strain"] <= 0.9 * r["fallbacks"][0]["hold_strain"] and r["late_peak"] is None
     assert r["steps_spent"] == f["steps"] == (r["fast_steps"] + r["probe_steps"] + r["fallbacks"][0]["steps"]
                                               + r["hold_steps"] + r["slow_steps"] + r["after_steps"])
@@ -253,19 +255,21 @@ def test_a_late_peak_falls_back(small_runs):
     assert f["peak_stress"] == pytest.approx(c["peak_stress"], rel=0.025)
 
 
-def test_late_peak_rule():
-    """The peak fed from the rewind on is late if it came at rest or within the restart ramp."""
+def test_late_peak_and_collapse_rules():
+    """The slow pass's peak (fed from its first row) is late if it came within the restart ramp; at rest
+    the specimen has collapsed once the load is below stop_fraction x its value at the rest's start."""
+    from vgcm.adaptive import collapsed
     from vgcm.macro import FirstPeak
     L = Loading(control="adaptive", ramp_steps=100, sample_every=10)      # restart ramp: 10 samples
     rule = FirstPeak(L.peak_drop, 0)
-    for v in (10.0, 9.9, 9.0):          # the load falls at rest
+    for v in (10.0, 9.9, 9.0):          # no rise after the rest
         rule.add(v, 0.0)
-    assert late_peak(rule, None, L) == "the load fell during the hold"
-    assert late_peak(rule, 0, L) == "the peak came within the restart ramp"
+    assert rule.found is not None and late_peak(rule, L) == "the peak came within the restart ramp"
     rule = FirstPeak(L.peak_drop, 0)
-    for k, v in enumerate([9.0] * 3 + [9.0 + 0.1 * j for j in range(30)] + [9.0]):
+    for k, v in enumerate([9.0 + 0.1 * j for j in range(30)] + [9.0]):
         rule.add(v, 1e-4 * k)
-    assert rule.found is not None and late_peak(rule, 3, L) == ""
+    assert rule.found is not None and late_peak(rule, L) == ""
+    assert collapsed(6.9, 10.0, L) and not collapsed(7.1, 10.0, L)      # stop_fraction 0.7
 
 
 def test_json_carries_the_evidence(small_runs):

@@ -10,9 +10,10 @@
                fast peak; the specimen rests until settled (the cracks the fast pass left behind grow
                at constant strain)
     slow pass  slow x rate until the peak is confirmed again
-    fallback   the slow pass must rise to its peak after its restart: a peak confirmed during the
-               hold (the load fell by peak_drop at rest) or within the restart ramp means the hold
-               began past the quasi-static peak; the scene then goes back to <= fallback x that
+    fallback   the slow pass must rise to its peak after its restart: a load at rest below
+               stop_fraction x its value when the rest began (the specimen fails at constant strain),
+               or a peak within the restart ramp (the load does not rise after the rest), means the
+               hold began past the quasi-static peak; the scene then goes back to <= fallback x that
                hold's strain limit, rests, and runs the slow pass again from there, and so on (the
                first snapshot, at the start, is the last resort)
     after      after_peak x rate to the stop rules
@@ -41,7 +42,7 @@ class Adaptive:
               stop_strain), hold_steps, hold_end (why), hold_cracks (broken points at its start and
               end), slow_steps, after_steps, fallbacks (the failed attempts: hold_strain, steps spent,
               why), late_peak (why the peak is late when no snapshot was left to fall back to, else
-              None), peak_from (the first row of the curves where the peak is sought: the hold's),
+              None), peak_from (the first row of the curves where the peak is sought: the slow pass's),
               steps_spent (every step, discarded ones included)"""
 
     def __init__(self, load):
@@ -193,15 +194,17 @@ class AdaptiveSpeed:
         return self.control.update(self.O.iter, sum(self.scene.law.crackCounts()), self.scene.integrator.unbalanced)
 
 
-def late_peak(peak_rule, rest_rows, load):
-    """Why the peak `peak_rule` (fed from the rewind on) confirmed cannot be the strength ('' if it can): it
-    came during the rest (rest_rows None: the rest has not ended) or within the restart ramp after it
-    (rest_rows: the rows fed when the rest ended)."""
-    if rest_rows is None:
-        return "the load fell during the hold"
-    if peak_rule.max_index < rest_rows + peak_skip(load):
-        return "the peak came within the restart ramp"
-    return ""
+def late_peak(peak_rule, load):
+    """Why the slow pass's confirmed peak (`peak_rule`, fed from the slow pass's first row on) cannot be
+    the strength ('' if it can): it came within the restart ramp (the load did not rise after the
+    rest: the hold was past the quasi-static peak)."""
+    return "the peak came within the restart ramp" if peak_rule.max_index < peak_skip(load) else ""
+
+
+def collapsed(load_now, load_at_rest_start, load):
+    """At rest, the specimen fails at constant strain: the load is below stop_fraction x its value when the
+    rest began."""
+    return load_now < load.stop_fraction * load_at_rest_start
 
 
 def drive(sampler, speed, restore, probe):
@@ -210,8 +213,8 @@ def drive(sampler, speed, restore, probe):
     The fast pass with snapshots to the confirmed peak; if `probe` (the test measures E and nu) and
     Loading.probe > 0, O.loadTmp of the probe's snapshot and a rest, its settled row kept in the record
     (probe_origin: the curves' first row); O.loadTmp of the hold's snapshot, the curves cut back to it,
-    the hold, the slow pass (the peak is sought from the hold on: the fast pass's loads carry its
-    overstress), the fallbacks while the slow pass's peak is late, the rest at after_peak x rate to a stop
+    the hold, the slow pass (the peak is sought from its first row on: the loads of the fast pass and of the
+    braking into the rest carry the fast pass's overstress), the fallbacks while the slow pass's peak is late, the rest at after_peak x rate to a stop
     rule.  `restore()` re-applies after every O.loadTmp what it does not restore (the protocol's cached
     face velocity, the pressures).  max_steps bounds the steps spent, discarded ones included."""
     load, O = sampler.load, sampler.O
@@ -233,11 +236,12 @@ def drive(sampler, speed, restore, probe):
         return wall, spent
     peak, fast_rows, fast_end = sampler.peak.found, sampler.rows, O.iter
     PeakRule = type(sampler.peak)
+    Never = PeakRule(load.peak_drop, 10 ** 12)         # at rest no peak is sought
 
     def rewind_to(snap, rows):
         O.loadTmp(snap.mark)
         sampler.rows, sampler.stop = rows, ""
-        sampler.peak = PeakRule(load.peak_drop, 0)       # fed from here on (the rest starts smoothly: no skip)
+        sampler.peak = Never
         restore()
 
     if probe and load.probe > 0:
@@ -257,21 +261,34 @@ def drive(sampler, speed, restore, probe):
     rewind_to(snap, fast_rows[:snap.rows])
     ctl.rewound(snap, fast_end, start, sum(sampler.scene.law.crackCounts()), peak)
     while True:
-        rest_rows, fed0 = [], len(sampler.rows)
+        first = [None, None]                           # the rest's first load, the slow pass's first row
 
         def hook(row):
-            if ctl.phase == "slow" and not rest_rows:
-                rest_rows.append(len(sampler.rows) - fed0 - 1)
-            if sampler.peak.found is not None and ctl.phase in ("hold", "slow"):
-                why = late_peak(sampler.peak, rest_rows[0] if rest_rows else None, load)
-                if why and snap is not ctl.snapshots[0]:
-                    sampler.stop = "late peak: " + why
-                    return
-                if why and ctl.record["late_peak"] is None:
-                    ctl.record["late_peak"] = why            # no snapshot left to fall back to: flagged
+            if ctl.phase == "hold":
+                first[0] = row[sampler.key] if first[0] is None else first[0]
+                sampler.peak = Never
+                if collapsed(row[sampler.key], first[0], load):
+                    fall_back("the load fell during the hold")
+                return
+            if ctl.phase == "slow" and first[1] is None:   # the peak is sought from the end of the rest on
+                first[1] = len(sampler.rows) - 1
+                ctl.record["peak_from"] = first[1]
+                sampler.peak = PeakRule(load.peak_drop, 0)
+                sampler.peak.add(row[sampler.key], abs(row[sampler.strain_key]))
+            if sampler.peak.found is not None and ctl.phase == "slow":
+                why = late_peak(sampler.peak, load)
+                if why:
+                    fall_back(why)
+                    if sampler.stop:
+                        return
                 ctl.peak_confirmed(O.iter)
+
+        def fall_back(why):
+            if snap is not ctl.snapshots[0]:
+                sampler.stop = "late peak: " + why
+            elif ctl.record["late_peak"] is None:
+                ctl.record["late_peak"] = why                # no snapshot left to fall back to: flagged
         sampler.hook = hook
-        ctl.record["peak_from"] = fed0
         wall += run_sampled(sampler, load.sample_every, max(1, load.max_steps - spent))
         if not sampler.stop.startswith("late peak: "):
             break

@@ -77,9 +77,9 @@ class Loading:
     rewind         adaptive: after the fast pass, the scene goes back to its last snapshot from which
                    the face, braked over ramp_steps, stops at an axial strain <= rewind x the strain
                    at the fast pass's peak, in (0, 1)
-    fallback       adaptive: if the slow pass's peak comes during the hold (the load fell by
-                   peak_drop at rest) or within its restart ramp, the hold began past the
-                   quasi-static peak: the scene goes back to <= fallback x that hold's strain, and
+    fallback       adaptive: if the load at rest falls below stop_fraction x its value when the hold
+                   began, or the slow pass's peak comes within its restart ramp, the hold began past
+                   the quasi-static peak: the scene goes back to <= fallback x that hold's strain, and
                    the hold and slow pass run again, as often as needed, in (0, 1)
     probe          adaptive, tests that measure E and nu: after the fast pass the specimen rests at a
                    load of (0.4 to 1) x probe x the fast peak, and E and nu are the secants from the
