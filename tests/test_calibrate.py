@@ -171,3 +171,18 @@ def test_named_spec_augig_granite_is_valid():
         kw = prob.point(u)
         prob.check_point(kw)
         assert kw["gfs"] >= kw["tau"] ** 2 / (2 * 0.285 * kw["kn"]) * (1 - 1e-12)
+
+
+def test_reproduce_gives_each_test_its_own_parameters():
+    """The commands that reproduce the best set pass each script only the fixed parameters it has (the
+    envelope's confinements are no Brazilian parameter) and every free one."""
+    spec_ = json.loads(json.dumps(calibrate.SPECS["augig-granite"]))
+    spec_["fixed"]["confinements"] = (0.0, 5e6, 10e6, 20e6)
+    prob = calibrate.Problem(spec_)
+    best = prob.point([0.5] * len(prob.names))
+    cmd = calibrate.reproduce(prob, best)
+    assert set(cmd) == {"envelope", "brazilian"}
+    assert "confinements=" in cmd["envelope"] and "confinements=" not in cmd["brazilian"]
+    for c in cmd.values():
+        assert all(f"{k}={best[k]!r}" in c for k in prob.names) and c.endswith(f"OUT=runs/best/{c.split('scripts/')[1].split('.py')[0]}")
+

@@ -19,13 +19,25 @@ def test_frictionless_platens_turn_a_small_disc(tmp_path, friction):
     d = json.loads((out / "brazilian.json").read_text())
     n = d["cracks_at_peak"]["tensile"] + d["cracks_at_peak"]["shear"]
     if friction == 0.0:
-        assert n == 0 and d["not_a_strength"].startswith("no crack at the peak: the disc turned or slid")
+        assert n == 0 and d["cracks"]["tensile"] + d["cracks"]["shear"] == 0
+        assert d["not_a_strength"].startswith("no crack at the peak nor after it: the disc turned or slid")
         assert "WARNING: no crack at the peak" in text
         assert d["tensile_strength_indirect"] < 0.2 * 11e6         # far below the strength with friction
         assert jobs.failure(d).startswith("no crack at the peak")
     else:
         assert n > 10 and d["not_a_strength"] == "" and jobs.failure(d) == ""
         assert d["tensile_strength_indirect"] > 5e6
+
+
+def test_a_softening_peak_before_the_first_break_is_a_strength():
+    """Bilinear law: the contact points soften before they break, so the peak can come with no broken point;
+    cracks after it make it a fracture (a Brazilian disc of the calibration: 0 at the peak, 73 at the end)."""
+    import numpy as np
+    from vgcm.lab import _cracks_at_peak
+    c = {"cracks_tensile": np.array([0, 0, 0, 40, 73]), "cracks_shear": np.zeros(5, int)}
+    assert _cracks_at_peak(c, 2, "x") == {"cracks_at_peak": {"tensile": 0, "shear": 0}, "not_a_strength": ""}
+    c["cracks_tensile"][:] = 0
+    assert _cracks_at_peak(c, 2, "x")["not_a_strength"] == "no crack at the peak nor after it: x; the peak is not a strength"
 
 
 def test_failure_names_the_confinement_of_an_envelope_run():

@@ -478,16 +478,24 @@ def _result(prob, spec, history, best, per_seed, search, wall):
         targets[n] = {"target": t["value"], "weight": t["weight"], "scatter": t["scatter"], "search": best["measured"][n],
                       "mean": mean, "std": statistics.stdev(vals) if len(vals) > 1 else None, "seeds": len(vals),
                       "error": None if mean is None else (mean - t["value"]) / t["value"]}
-    args = " ".join(f"{k}={v!r}" for k, v in sorted(dict(prob.fixed, **best["params"]).items()))
     return {"best": best["params"], "misfit": best["misfit"], "targets": targets, "posterior": post,
             "posterior_ess": ess, "free": {k: {"bounds": list(v["bounds"]), "scale": v["scale"]} for k, v in prob.free.items()},
             "fixed": prob.fixed, "tests": prob.tests, "seed": prob.seed, "final_seeds": prob.final_seeds,
             "backend": prob.backend, "evaluations": len(history), "failed": sum(bool(h["failed"]) for h in history),
             "runs": (len(history) + len([s for s in prob.final_seeds if s != prob.seed])) * len(prob.tests),
             "wall_time_s": wall, "history": history,
-            "reproduce": {t: f"build/bin/yade -j 1 -n -x scripts/{t}.py {args} seed={prob.seed} OUT=runs/best/{t}"
-                          for t in prob.tests},
+            "reproduce": reproduce(prob, best["params"]),
             "command": spec.get("command", "")}
+
+
+def reproduce(prob, params):
+    """Test -> the command that runs it with `params` at the search's seed: each test gets the fixed parameters it
+    has (as its jobs do) and the free ones."""
+    out = {}
+    for t in prob.tests:
+        args = " ".join(f"{k}={v!r}" for k, v in sorted(dict(prob.per_test[t], **params).items()))
+        out[t] = f"build/bin/yade -j 1 -n -x scripts/{t}.py {args} seed={prob.seed} OUT=runs/best/{t}"
+    return out
 
 
 def _fmt(name, v):

@@ -142,12 +142,15 @@ def _peak(res, strain, load):
 
 def _cracks_at_peak(c, i, cause):
     """cracks_at_peak {tensile, shear} in the row i of the peak, and not_a_strength: '' or, when no contact point
-    had broken by the peak, why that peak is no strength (a load that rises and falls without a crack is a
-    mechanism, not a fracture: `cause`); vgcm.jobs keeps such a run out of the results."""
+    had broken by the peak nor broke after it, why that peak is no strength (a load that rises and falls without
+    a crack is a mechanism, not a fracture: `cause`); vgcm.jobs keeps such a run out of the results.  With the
+    bilinear law the peak can come while the contact points soften, before the first one breaks: cracks after
+    the peak make it a fracture."""
     if i is None:
         return {}
     n = {"tensile": int(c["cracks_tensile"][i]), "shear": int(c["cracks_shear"][i])}
-    why = "" if n["tensile"] + n["shear"] else f"no crack at the peak: {cause}; the peak is not a strength"
+    after = int(c["cracks_tensile"][-1]) + int(c["cracks_shear"][-1])
+    why = "" if n["tensile"] + n["shear"] + after else f"no crack at the peak nor after it: {cause}; the peak is not a strength"
     return {"cracks_at_peak": n, "not_a_strength": why}
 
 
