@@ -49,7 +49,7 @@ class Adaptive:
         if load.control != "adaptive":
             raise ValueError(f"Adaptive needs control='adaptive', got {load.control!r}")
         self.load, self.phase, self.factor, self.span = load, "fast", 0.0, load.fast
-        self.snapshots, self._mark = [], None
+        self.snapshots = []
         self.travel, self.last_iteration = 0.0, None     # fast pass: sum of factor x steps (rate x steps = metres)
         self.rest_start = self.stopped_at = self.quiet_since = self.cracks_last = None
         self.after_start = None
@@ -92,13 +92,12 @@ class Adaptive:
         return self.factor
 
     def _end_rest(self, iteration, cracks, why):
-        steps = int(iteration - self.rest_start)
-        if self.phase == "probe":
+        if self.phase == "probe":          # its steps: the driver counts them (it runs on to the next sample)
             self.phase = "probed"
-            self.record.update(probe_steps=steps, probe_end=why)
+            self.record.update(probe_end=why)
             return
         self.phase, self.span = "slow", max(self.factor, self.load.slow)
-        self.record.update(hold_steps=steps, hold_end=why, hold_cracks=[self.record["hold_cracks"][0], int(cracks)])
+        self.record.update(hold_steps=int(iteration - self.rest_start), hold_end=why, hold_cracks=[self.record["hold_cracks"][0], int(cracks)])
 
     def _rest(self, snapshot, phase):
         self.phase, self.factor, self.span = phase, snapshot.factor, snapshot.factor
@@ -109,15 +108,13 @@ class Adaptive:
         return self.phase == "fast" and (not self.snapshots or iteration - self.snapshots[-1].iteration >= self.load.snapshot_every)
 
     def add_snapshot(self, iteration, rows, strain):
-        """Register a snapshot, saved under the name `mark()` returned last (every snapshot of the fast pass is
-        kept: the probe, the hold and the fallbacks each go back to one)."""
-        mark, self._mark = self._mark or self.mark(), None
-        self.snapshots.append(Snapshot(mark, int(iteration), int(rows), abs(float(strain)), self.factor, self.travel))
+        """Register a snapshot, saved under the name `mark()` gave (every snapshot of the fast pass is kept:
+        the probe, the hold and the fallbacks each go back to one)."""
+        self.snapshots.append(Snapshot(self.mark(), int(iteration), int(rows), abs(float(strain)), self.factor, self.travel))
 
     def mark(self):
-        """The name of the next snapshot."""
-        self._mark = f"vgcmAdaptive{len(self.snapshots)}"
-        return self._mark
+        """The name of the next snapshot (O.saveTmp)."""
+        return f"vgcmAdaptive{len(self.snapshots)}"
 
     def stop_strain(self, snapshot):
         """The strain where the face stops after a rewind to `snapshot`: its strain plus the braking
@@ -214,8 +211,8 @@ def drive(sampler, speed, restore, probe):
     Loading.probe > 0, O.loadTmp of the probe's snapshot and a rest, its settled row kept in the record
     (probe_origin: the curves' first row); O.loadTmp of the hold's snapshot, the curves cut back to it,
     the hold, the slow pass (the peak is sought from its first row on: the loads of the fast pass and of the
-    braking into the rest carry the fast pass's overstress), the fallbacks while the slow pass's peak is late, the rest at after_peak x rate to a stop
-    rule.  `restore()` re-applies after every O.loadTmp what it does not restore (the protocol's cached
+    braking into the rest carry the fast pass's overstress), the fallbacks while the slow pass's peak is
+    late, the rest at after_peak x rate to a stop rule.  `restore()` re-applies after every O.loadTmp what it does not restore (the protocol's cached
     face velocity, the pressures).  max_steps bounds the steps spent, discarded ones included."""
     load, O = sampler.load, sampler.O
     ctl = speed.control
@@ -255,7 +252,8 @@ def drive(sampler, speed, restore, probe):
             sampler.hook = lambda row: setattr(sampler, "stop", "probe settled") if ctl.phase == "probed" else None
             wall += run_sampled(sampler, load.sample_every, max(1, load.max_steps - spent))
             spent += O.iter - snap.iteration
-            ctl.record.update(probe_steps=int(O.iter - snap.iteration), probe_row=dict(sampler.rows[-1]) if sampler.rows else None, probe_origin=dict(fast_rows[0]))
+            ctl.record.update(probe_steps=int(O.iter - snap.iteration), probe_origin=dict(fast_rows[0]),
+                              probe_row=dict(sampler.rows[-1]) if sampler.rows else None)
     limit = load.rewind * abs(peak[1])
     snap = ctl.choose(limit)
     rewind_to(snap, fast_rows[:snap.rows])
@@ -266,7 +264,6 @@ def drive(sampler, speed, restore, probe):
         def hook(row):
             if ctl.phase == "hold":
                 first[0] = row[sampler.key] if first[0] is None else first[0]
-                sampler.peak = Never
                 if collapsed(row[sampler.key], first[0], load):
                     fall_back("the load fell during the hold")
                 return

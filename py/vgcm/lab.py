@@ -134,8 +134,8 @@ def _summary(res, p):
 
 
 def _peak(res, strain, load):
-    """(peak load, strain at the peak) by vgcm.macro.peak; after an adaptive rewind, sought from the hold's
-    first row on (`control.peak_from`: the fast pass's earlier rows carry its overstress)."""
+    """(peak load, strain at the peak) by vgcm.macro.peak; after an adaptive rewind, sought from the slow pass's
+    first row on (`control.peak_from`: the earlier rows carry the fast pass's overstress)."""
     k = (res.extra.get("control") or {}).get("peak_from", 0)
     return macro.peak(strain[k:], load[k:], drop=res.extra["peak_drop"], skip=0 if k else res.extra["peak_skip"])
 

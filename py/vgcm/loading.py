@@ -83,8 +83,8 @@ class Loading:
                    the hold and slow pass run again, as often as needed, in (0, 1)
     probe          adaptive, tests that measure E and nu: after the fast pass the specimen rests at a
                    load of (0.4 to 1) x probe x the fast peak, and E and nu are the secants from the
-                   start of the loading to the settled state (the fast pass's curve lags: its nu is
-                   a few % low), in [0, 1); 0: E and nu from the curve (modulus_range)
+                   start of the loading to the settled state, in [0, 1); 0: E and nu from the
+                   curve (modulus_range)
     snapshot_every adaptive: steps between two snapshots (O.saveTmp) of the fast pass, >= sample_every
     settle_steps   adaptive: a rest (probe, hold) ends once no point has broken for this many
                    steps and the unbalanced force ratio is <= settle_unbalanced, >= sample_every
