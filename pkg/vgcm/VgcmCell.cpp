@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // vgcm — VgcmCell checks, triangle reference data, and its bounding box.
 #include "VgcmCell.hpp"
+#include <core/Scene.hpp>
 #include <sstream>
 #include <stdexcept>
 
@@ -97,6 +98,13 @@ void Bo1_VgcmCell_Aabb::go(const shared_ptr<Shape>& cm, shared_ptr<Bound>& bv, c
 	Aabb* aabb = static_cast<Aabb*>(bv.get());
 	aabb->min  = se3.position - Vector3r(r, r, r);
 	aabb->max  = se3.position + Vector3r(r, r, r);
+}
+
+bool vgcmIsPlaten(const Scene& scene, Body::id_t id)
+{
+	const auto& b = (*scene.bodies)[id];
+	const auto* c = b ? dynamic_cast<const VgcmCell*>(b->shape.get()) : nullptr;
+	return c && c->platen;
 }
 
 } // namespace yade

@@ -84,6 +84,9 @@ private:
 };
 REGISTER_SERIALIZABLE(VgcmCell);
 
+//! True if body `id` of `scene` exists and is a loading platen (VgcmCell::platen).
+bool vgcmIsPlaten(const Scene& scene, Body::id_t id);
+
 //! Axis-aligned box of the generating circle (contacts are detected as circles, formulation §1).
 class Bo1_VgcmCell_Aabb : public BoundFunctor {
 public:

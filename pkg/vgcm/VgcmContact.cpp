@@ -169,13 +169,8 @@ void Ip2_VgcmMat_VgcmMat_VgcmPhys::go(const shared_ptr<Material>& m1, const shar
 	const auto  pp = a->pointParams(1.0); // per unit area
 	p->eta      = a->eta;
 	p->mu       = a->mu;
-	if (platenFriction >= 0 && !g->laguerre) { // a contact with a platen: its own friction (the bodies through the scene)
-		const auto platen = [&](Body::id_t id) {
-			const auto* c = dynamic_cast<const VgcmCell*>(Body::byId(id, scene)->shape.get());
-			return c && c->platen;
-		};
-		if (platen(I->getId1()) || platen(I->getId2())) p->mu = platenFriction;
-	}
+	if (platenFriction >= 0 && !g->laguerre && (vgcmIsPlaten(*scene, I->getId1()) || vgcmIsPlaten(*scene, I->getId2())))
+		p->mu = platenFriction; // a contact with a platen: its own friction
 	p->sigmaT   = a->sigmaT;
 	p->tau      = a->tau;
 	p->cohesive = g->laguerre;

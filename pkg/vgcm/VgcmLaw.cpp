@@ -116,15 +116,10 @@ boost::python::tuple Law2_VgcmGeom_VgcmPhys_CohesiveFrictional::circleContacts()
 {
 	const Scene* sc = Omega::instance().getScene().get(); // as elasticEnergy
 	long         n = 0, compressed = 0;
-	const auto   platen = [&](Body::id_t id) {
-		const auto& b = (*sc->bodies)[id];
-		const auto* c = b ? dynamic_cast<const VgcmCell*>(b->shape.get()) : nullptr;
-		return c && c->platen;
-	};
 	for (const auto& I : *sc->interactions) {
 		const auto* g = dynamic_cast<const VgcmGeom*>(I->geom.get());
 		const auto* p = dynamic_cast<const VgcmPhys*>(I->phys.get());
-		if (!I->isReal() || !g || !p || g->laguerre || platen(I->getId1()) || platen(I->getId2())) continue;
+		if (!I->isReal() || !g || !p || g->laguerre || vgcmIsPlaten(*sc, I->getId1()) || vgcmIsPlaten(*sc, I->getId2())) continue;
 		Real fn = 0;
 		for (size_t j = 0; j < p->nPoints(); j++)
 			fn += p->pt.at(j, VgcmPhys::FN);
