@@ -84,8 +84,8 @@ def _dev(x, ref):
     return (x - ref) / ref if x is not None and ref not in (None, 0) else None
 
 
-def _pct(x):
-    return "–" if x is None else f"{100 * x:+.2f} %"
+def _pct(x, sign="+"):
+    return "–" if x is None else f"{100 * x:{sign}.2f} %"
 
 
 def rows(a):
@@ -105,9 +105,10 @@ def rows(a):
         row["steps_ratio"] = row["steps"]["adaptive"] / row["steps"]["constant"]
         for q in ("strength", "E", "nu"):
             row[q + "_dev"] = {c: _dev(row[q][c], row[q]["reference"]) for c in ("constant", "adaptive")}
-        row["meets"] = (row["steps_ratio"] <= TARGET_STEPS and abs(row["strength_dev"]["adaptive"]) <= TARGET_STRENGTH
-                        and all(row[q + "_dev"]["adaptive"] is None or abs(row[q + "_dev"]["adaptive"]) <= TARGET_MODULI
-                                for q in ("E", "nu")))
+        row["accurate"] = (abs(row["strength_dev"]["adaptive"]) <= TARGET_STRENGTH
+                           and all(row[q + "_dev"]["adaptive"] is None or abs(row[q + "_dev"]["adaptive"]) <= TARGET_MODULI
+                                   for q in ("E", "nu")))
+        row["cheap"] = row["steps_ratio"] <= TARGET_STEPS
         out.append(row)
     return out
 
@@ -124,7 +125,8 @@ def report(a):
                      f"{_pct(r['strength_dev']['constant'])}, {_pct(r['strength_dev']['adaptive'])} | "
                      f"{_pct(r['E_dev']['adaptive'])} | {_pct(r['nu_dev']['adaptive'])} | {r['fallbacks']} |")
     lines += ["", "| test | cases | adaptive ÷ default steps: mean (range) | max abs strength vs ref: default, adaptive "
-              "| max abs E vs ref | max abs ν vs ref | cases meeting every target |", "|---|---|---|---|---|---|---|"]
+              "| max abs E vs ref | max abs ν vs ref | cases within 1 % / 0.5 % | cases within 1/3 of the steps |",
+              "|---|---|---|---|---|---|---|---|"]
     for test in ("uniaxial", "tension", "brazilian", "biaxial"):
         g = [r for r in rs if r["test"] == test]
         if not g:
@@ -132,8 +134,8 @@ def report(a):
         ratio = [r["steps_ratio"] for r in g]
         mx = lambda q, c="adaptive": max((abs(r[q + "_dev"][c]) for r in g if r[q + "_dev"][c] is not None), default=None)
         lines.append(f"| {test} | {len(g)} | {sum(ratio) / len(ratio):.2f} ({min(ratio):.2f}–{max(ratio):.2f}) | "
-                     f"{_pct(mx('strength', 'constant'))}, {_pct(mx('strength'))} | {_pct(mx('E'))} | {_pct(mx('nu'))} | "
-                     f"{sum(r['meets'] for r in g)} of {len(g)} |")
+                     f"{_pct(mx('strength', 'constant'), '')}, {_pct(mx('strength'), '')} | {_pct(mx('E'), '')} | {_pct(mx('nu'), '')} | "
+                     f"{sum(r['accurate'] for r in g)} of {len(g)} | {sum(r['cheap'] for r in g)} of {len(g)} |")
     steps = {c: sum(r["steps"][c] for r in rs) for c in CONTROLS}
     cpu = {c: sum(r["cpu"][c] for r in rs) for c in CONTROLS}
     if rs:

@@ -59,8 +59,9 @@ def test_report_ratios_and_deviations(tmp_path):
     assert u["steps_ratio"] == pytest.approx(0.3) and b["steps_ratio"] == pytest.approx(0.5)
     assert u["strength_dev"]["constant"] == pytest.approx(0.01) and u["strength_dev"]["adaptive"] == pytest.approx(0.005)
     assert u["E_dev"]["adaptive"] == pytest.approx(0.004) and u["nu_dev"]["adaptive"] == pytest.approx(0.0025)
-    assert u["fallbacks"] == 1 and u["meets"]                       # 0.3 <= 1/3, 0.5 % <= 1 %, 0.4 %, 0.25 % <= 0.5 %
-    assert b["E_dev"]["adaptive"] is None and b["strength_dev"]["adaptive"] == pytest.approx(0.02) and not b["meets"]
+    assert u["fallbacks"] == 1 and u["accurate"] and u["cheap"]     # 0.5 % <= 1 %, 0.4 %, 0.25 % <= 0.5 %; 0.3 <= 1/3
+    assert b["E_dev"]["adaptive"] is None and b["strength_dev"]["adaptive"] == pytest.approx(0.02)
+    assert not b["accurate"] and not b["cheap"]
     text = adaptive.report(a)
-    assert "| uniaxial | 1 | 0.30 (0.30–0.30) |" in text and "1 of 1 |" in text
+    assert "| uniaxial | 1 | 0.30 (0.30–0.30) |" in text and "| 1 of 1 | 1 of 1 |" in text
     assert "steps default 90000, reference 180000, adaptive 35000 (0.39 of the default's)" in text
