@@ -282,7 +282,7 @@ def test_json_carries_the_evidence(small_runs):
 
 
 def test_adaptive_warns_where_it_is_not_validated():
-    """Direct tension and the rigid Brazilian test: measured no cheaper or wrong (docs/studies/adaptive-loading.md)."""
+    """Direct tension and the rigid brittle Brazilian test: measured no cheaper or wrong (docs/studies/adaptive-loading.md)."""
     import warnings
     from vgcm import protocols
     from vgcm.loading import Loading
@@ -293,3 +293,22 @@ def test_adaptive_warns_where_it_is_not_validated():
         protocols._warn_unvalidated_adaptive(None, "direct tension")
     assert [str(w.message).split(" (")[0] for w in caught] == ["control='adaptive' is not validated for direct tension"]
     assert caught[0].category is RuntimeWarning
+
+
+@pytest.mark.parametrize("model, law, warns", [("rigid", "brittle", True), ("rigid", "bilinear", False),
+                                               ("flexible", "brittle", False)])
+def test_brazilian_warns_for_the_rigid_brittle_disc_only(model, law, warns):
+    """Measured over seeds 1-3: the rigid brittle disc +47 % / -9 % off, the rigid bilinear one within 0.02 %."""
+    import warnings
+    from vgcm import config, protocols
+    from vgcm.loading import BRAZILIAN_RATE
+    p = config.parameters("brazilian", [f"model={model}", f"law={law}", "diameter=0.02", "plots=False", "vtk=False",
+                                        "progress=0"])
+    asm = config.make_specimen(p, disc=True)
+    mat, _ = config.make_material(p)
+    scene = config.make_scene(asm, mat, p)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        protocols.brazilian(scene, Loading(rate=BRAZILIAN_RATE, control="adaptive", max_steps=50))
+    got = [str(w.message) for w in caught if w.category is RuntimeWarning and "not validated" in str(w.message)]
+    assert bool(got) == warns

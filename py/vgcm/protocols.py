@@ -166,8 +166,8 @@ def brazilian(scene, load=None):
     O.bodies[top].state.vel = (0, 0, 0)
     O.bodies[bottom].state.vel = (0, 0, 0)
     y0 = O.bodies[top].state.pos[1] - O.bodies[bottom].state.pos[1]
-    if not scene.flexible.any():
-        _warn_unvalidated_adaptive(load, "the Brazilian test of rigid cells")
+    if not scene.flexible.any() and scene.material.law == "brittle":
+        _warn_unvalidated_adaptive(load, "the Brazilian test of rigid cells with the brittle law")
     speed = speed_of(load, scene)
 
     def measure():
