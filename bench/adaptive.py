@@ -11,7 +11,8 @@ reference) and with control='adaptive' (its default settings).  The jobs run see
 vgcm.jobs (journal in work/: a stopped run resumes without repeating a finished job); then the
 report compares, per case, the steps against the default rate and the strength, E and nu against
 the reference (the targets: steps <= 1/3 of the default's, strength within 1 %, E and nu within
-0.5 %).  Compare steps and CPU seconds, not wall seconds, when other jobs share the machine."""
+0.5 %), and the uniaxial nu of the constant runs over two ranges of the load (MODULUS_RANGES).
+Compare steps and CPU seconds, not wall seconds, when other jobs share the machine."""
 import json
 import os
 import sys
@@ -33,6 +34,8 @@ STRENGTH = {"uniaxial": "peak_stress", "tension": "tensile_strength_direct",
 CONTROLS = ("constant", "reference", "adaptive")
 #: the issue's targets: steps vs the default rate, |strength|, |E| and |nu| vs the reference
 TARGET_STEPS, TARGET_STRENGTH, TARGET_MODULI = 1 / 3, 0.01, 0.005
+#: the uniaxial nu over the lab tests' modulus_range and over a range below the onset of dilatancy
+MODULUS_RANGES = ((0.05, 0.25), (0.02, 0.10))
 
 
 def _args(argv):
@@ -113,6 +116,35 @@ def rows(a):
     return out
 
 
+def _curve(job):
+    import csv
+    import numpy as np
+    with open(os.path.join(ROOT, job.out, job.test + ".csv")) as f:
+        rows = list(csv.DictReader(f))
+    return {k: np.array([float(r[k]) for r in rows]) for k in ("eps_a", "eps_l", "load")}
+
+
+def nu_ranges(a):
+    """Table lines: the uniaxial nu of the constant runs over MODULUS_RANGES, the default rate against the
+    reference (how rate-converged each range is) and the ranges against each other."""
+    from vgcm import macro
+    out = []
+    for case in cases(a):
+        js = case_jobs(case, a["work"])
+        if case[3] != "uniaxial" or any(_load(js[c]) is None for c in ("constant", "reference")):
+            continue
+        nu = {(c, r): macro.elastic_moduli(**_curve(js[c]), lo=r[0], hi=r[1])[1]
+              for c in ("constant", "reference") for r in MODULUS_RANGES}
+        (lo1, hi1), (lo2, hi2) = MODULUS_RANGES
+        out.append(f"| {case[1]} | {case[2]} | {case[0]} | " + " | ".join(
+            f"{nu['reference', r]:.4f} ({_pct(_dev(nu['constant', r], nu['reference', r]))})" for r in MODULUS_RANGES)
+            + f" | {_pct(_dev(nu['reference', MODULUS_RANGES[1]], nu['reference', MODULUS_RANGES[0]]))} |")
+    if not out:
+        return []
+    head = " | ".join(f"ν over {100 * lo:g}–{100 * hi:g} % of the peak: reference (default vs it)" for lo, hi in MODULUS_RANGES)
+    return ["", f"| model | law | seed | {head} | second range vs first (reference) |", "|---|---|---|---|---|---|"] + out
+
+
 def report(a):
     rs = rows(a)
     lines = ["| test | model | law | seed | steps: default / reference / adaptive | adaptive ÷ default | CPU ÷ default "
@@ -142,6 +174,7 @@ def report(a):
         lines += ["", f"All {len(rs)} cases: steps default {steps['constant']}, reference {steps['reference']}, adaptive "
                   f"{steps['adaptive']} ({steps['adaptive'] / steps['constant']:.2f} of the default's); CPU seconds "
                   f"{cpu['constant']:.0f} / {cpu['reference']:.0f} / {cpu['adaptive']:.0f}."]
+    lines += nu_ranges(a)
     text = "\n".join(lines) + "\n"
     if a["report"]:
         with open(a["report"], "w") as f:

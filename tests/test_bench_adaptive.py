@@ -41,6 +41,18 @@ def _write(job, **data):
         json.dump(data, f)
 
 
+def _write_curve(job, nu, n=60, peak_at=50):
+    """A linear rising branch to the peak (sample peak_at), then a 10 % drop; eps_l = -nu eps_a."""
+    d = os.path.join(adaptive.ROOT, job.out)
+    os.makedirs(d, exist_ok=True)
+    with open(os.path.join(d, job.test + ".csv"), "w") as f:
+        f.write("eps_a,eps_l,load\n")
+        for i in range(n):
+            e = 1e-4 * i
+            load = 25e9 * e if i <= peak_at else 25e9 * 1e-4 * peak_at * 0.9
+            f.write(f"{e},{-nu * e},{load}\n")
+
+
 def test_report_ratios_and_deviations(tmp_path):
     a = _args(tmp_path, seeds="1", models="flexible", laws="brittle", tests="uniaxial,brazilian")
     uni, bra = sorted(adaptive.cases(a), key=lambda c: c[3] != "uniaxial")
@@ -49,6 +61,8 @@ def test_report_ratios_and_deviations(tmp_path):
     _write(ju["reference"], steps=100000, cpu_time_s=40.0, peak_stress=100e6, E=25.0e9, nu=0.24)
     _write(ju["adaptive"], steps=15000, cpu_time_s=6.0, peak_stress=100.5e6, E=25.1e9, nu=0.2406,
            control={"fallbacks": [{"steps": 100}]})
+    _write_curve(ju["constant"], 0.202)
+    _write_curve(ju["reference"], 0.2)
     _write(jb["constant"], steps=40000, cpu_time_s=4.0, tensile_strength_indirect=6.2e6)
     _write(jb["reference"], steps=80000, cpu_time_s=8.0, tensile_strength_indirect=6.0e6)
     rows = adaptive.rows(a)
@@ -65,3 +79,4 @@ def test_report_ratios_and_deviations(tmp_path):
     text = adaptive.report(a)
     assert "| uniaxial | 1 | 0.30 (0.30–0.30) |" in text and "| 1 of 1 | 1 of 1 |" in text
     assert "steps default 90000, reference 180000, adaptive 35000 (0.39 of the default's)" in text
+    assert "| flexible | brittle | 1 | 0.2000 (+1.00 %) | 0.2000 (+1.00 %) | +0.00 % |" in text   # the nu ranges
