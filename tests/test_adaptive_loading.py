@@ -272,6 +272,23 @@ def test_late_peak_and_collapse_rules():
     assert collapsed(6.9, 10.0, L) and not collapsed(7.1, 10.0, L)      # stop_fraction 0.7
 
 
+def test_a_hold_that_does_not_settle_falls_back():
+    """A hold that ends at hold_max (cracks still growing at rest) began past the quasi-static peak."""
+    from vgcm.adaptive import unsettled
+    ctl = adaptive(hold_max=200)
+    ctl.add_snapshot(0, 0, 0.0)
+    ctl.add_snapshot(50, 5, 1e-4)
+    ctl.rewound(ctl.snapshots[1], 100, 0, 10, (1.0, 2e-4))
+    cracks = 10
+    for it in range(50, 400, 10):       # a crack every sample: never quiet
+        cracks += 1
+        ctl.update(it, cracks, 0.0)
+        if ctl.phase != "hold":
+            break
+    assert ctl.phase == "slow" and ctl.record["hold_end"] == "hold_max 200 steps" and unsettled(ctl.record["hold_end"])
+    assert not unsettled("settled") and not unsettled(None)
+
+
 def test_json_carries_the_evidence(small_runs):
     c, a = small_runs["constant"], small_runs["adaptive"]
     assert c["loading"]["control"] == "constant" and c["control"] is None

@@ -12,6 +12,7 @@
     slow pass  slow x rate until the peak is confirmed again
     fallback   the slow pass must rise to its peak after its restart: a load at rest below
                stop_fraction x its value when the rest began (the specimen fails at constant strain),
+               a hold that does not settle within hold_max steps (the cracks keep growing at rest),
                or a peak within the restart ramp (the load does not rise after the rest), means the
                hold began past the quasi-static peak; the scene then goes back to <= fallback x that
                hold's strain limit, rests, and runs the slow pass again from there, and so on (the
@@ -204,6 +205,13 @@ def collapsed(load_now, load_at_rest_start, load):
     return load_now < load.stop_fraction * load_at_rest_start
 
 
+def unsettled(hold_end):
+    """The hold ended at hold_max, not settled (`Adaptive.record['hold_end']`): the cracks kept growing at
+    constant strain, so the hold began past the quasi-static peak (full-size specimens: the slow pass then
+    found a residual strength 10-20 % low)."""
+    return bool(hold_end) and hold_end.startswith("hold_max")
+
+
 def drive(sampler, speed, restore, probe):
     """Run the adaptive loading of `sampler` (`speed` an AdaptiveSpeed); returns (wall time [s], steps spent).
 
@@ -268,6 +276,10 @@ def drive(sampler, speed, restore, probe):
                     fall_back("the load fell during the hold")
                 return
             if ctl.phase == "slow" and first[1] is None:   # the peak is sought from the end of the rest on
+                if unsettled(ctl.record["hold_end"]):
+                    fall_back("the hold did not settle within hold_max steps")
+                    if sampler.stop:
+                        return
                 first[1] = len(sampler.rows) - 1
                 ctl.record["peak_from"] = first[1]
                 sampler.peak = PeakRule(load.peak_drop, 0)
