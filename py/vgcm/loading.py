@@ -89,7 +89,7 @@ class Loading:
     settle_steps   adaptive: a rest (probe, hold) ends once no point has broken for this many
                    steps and the unbalanced force ratio is <= settle_unbalanced, >= sample_every
     settle_unbalanced  adaptive: see settle_steps, > 0
-    hold_max       adaptive: ... or after this many steps of rest, >= 1
+    hold_max       adaptive: ... or after this many steps of rest (a hold ended so falls back), >= 1
 
     Why 'adaptive' should beat a constant rate where the servo did not: the servo reads the
     unbalanced force ratio, whose inertial floor is proportional to the rate, so it only picks a
