@@ -27,10 +27,9 @@ try:                                            # under python3 (the report): th
 except ImportError:
     sys.path.insert(0, os.path.join(ROOT, "py"))
 from vgcm.loading import BRAZILIAN_RATE, RATE  # noqa: E402   the reference runs at half of them
+from vgcm.studies.tables import STRENGTH_KEY, read_curves  # noqa: E402
 CONFINEMENT = 30e6
 SPECIMEN = {"rect": {"width": 0.04, "height": 0.08}, "disc": {"diameter": 0.04}}
-STRENGTH = {"uniaxial": "peak_stress", "tension": "tensile_strength_direct",
-            "brazilian": "tensile_strength_indirect", "biaxial": "peak_stress"}
 CONTROLS = ("constant", "reference", "adaptive")
 #: the issue's targets: steps vs the default rate, |strength|, |E| and |nu| vs the reference
 TARGET_STEPS, TARGET_STRENGTH, TARGET_MODULI = 1 / 3, 0.01, 0.005
@@ -99,7 +98,7 @@ def rows(a):
         if any(v is None for v in r.values()):
             continue
         seed, model, law, test = case
-        k = STRENGTH[test]
+        k = STRENGTH_KEY[test]
         row = dict(seed=seed, model=model, law=law, test=test,
                    steps={c: r[c]["steps"] for c in CONTROLS}, cpu={c: r[c]["cpu_time_s"] for c in CONTROLS},
                    strength={c: r[c][k] for c in CONTROLS},
@@ -116,14 +115,6 @@ def rows(a):
     return out
 
 
-def _curve(job):
-    import csv
-    import numpy as np
-    with open(os.path.join(ROOT, job.out, job.test + ".csv")) as f:
-        rows = list(csv.DictReader(f))
-    return {k: np.array([float(r[k]) for r in rows]) for k in ("eps_a", "eps_l", "load")}
-
-
 def nu_ranges(a):
     """Table lines: the uniaxial nu of the constant runs over MODULUS_RANGES, the default rate against the
     reference (how rate-converged each range is) and the ranges against each other."""
@@ -133,9 +124,9 @@ def nu_ranges(a):
         js = case_jobs(case, a["work"])
         if case[3] != "uniaxial" or any(_load(js[c]) is None for c in ("constant", "reference")):
             continue
-        nu = {(c, r): macro.elastic_moduli(**_curve(js[c]), lo=r[0], hi=r[1])[1]
-              for c in ("constant", "reference") for r in MODULUS_RANGES}
-        (lo1, hi1), (lo2, hi2) = MODULUS_RANGES
+        curve = {c: read_curves(os.path.join(ROOT, js[c].out, "uniaxial.csv")) for c in ("constant", "reference")}
+        nu = {(c, r): macro.elastic_moduli(curve[c]["eps_a"], curve[c]["load"], curve[c]["eps_l"], lo=r[0], hi=r[1])[1]
+              for c in curve for r in MODULUS_RANGES}
         out.append(f"| {case[1]} | {case[2]} | {case[0]} | " + " | ".join(
             f"{nu['reference', r]:.4f} ({_pct(_dev(nu['constant', r], nu['reference', r]))})" for r in MODULUS_RANGES)
             + f" | {_pct(_dev(nu['reference', MODULUS_RANGES[1]], nu['reference', MODULUS_RANGES[0]]))} |")

@@ -149,8 +149,8 @@ def _cracks_at_peak(c, i, cause):
     if i is None:
         return {}
     n = {"tensile": int(c["cracks_tensile"][i]), "shear": int(c["cracks_shear"][i])}
-    after = int(c["cracks_tensile"][-1]) + int(c["cracks_shear"][-1])
-    why = "" if n["tensile"] + n["shear"] + after else f"no crack at the peak nor after it: {cause}; the peak is not a strength"
+    cracks_at_end = int(c["cracks_tensile"][-1]) + int(c["cracks_shear"][-1])     # broken points stay broken
+    why = "" if cracks_at_end else f"no crack at the peak nor after it: {cause}; the peak is not a strength"
     return {"cracks_at_peak": n, "not_a_strength": why}
 
 

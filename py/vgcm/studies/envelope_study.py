@@ -8,7 +8,6 @@ the cracking starts; per pair of neighbouring confinements the slope of the enve
 A run is OUT/biaxial.json with OUT/biaxial.csv (columns eps_a, load = sigma_a - p, sigma_a,
 cracks_tensile, cracks_shear, optionally circle_contacts); runs are grouped by the folder that
 holds their OUT folders (one variant per group)."""
-import csv
 import glob
 import json
 import os
@@ -16,15 +15,10 @@ from types import SimpleNamespace
 
 from ..loading import peak_skip
 from ..macro import post_peak_ratio
+from .tables import read_curves
 
 #: the cracking onset: the first sample whose crack count reaches this fraction of the count at the peak
 ONSET_FRACTION = 0.1
-
-
-def _curve(path):
-    with open(path) as f:
-        rows = list(csv.DictReader(f))
-    return {k: [float(r[k]) for r in rows] for k in rows[0]} if rows else {}
 
 
 def run_row(json_path, onset_fraction=ONSET_FRACTION):
@@ -34,7 +28,7 @@ def run_row(json_path, onset_fraction=ONSET_FRACTION):
     (onset_sigma1 / sigma1), circle_contacts at the peak (None if not recorded), steps, stop."""
     with open(json_path) as f:
         d = json.load(f)
-    c = _curve(os.path.splitext(json_path)[0] + ".csv")
+    c = read_curves(os.path.splitext(json_path)[0] + ".csv")
     lo = d["loading"]                                      # the run's Loading: its peak rule
     s3 = float(d.get("confinement", d["params"].get("confinement", 0.0)))
     q, e = d["peak_deviator"], d["peak_strain"]           # the lab test's first peak (vgcm.macro.peak)

@@ -4,6 +4,7 @@ rate-convergence table of a quasi-static check (docs/studies/quasi-static.md).  
 
     yade -n -x scripts/summarize.py runs/table1        -> runs/table1/summary.md
     yade -n -x scripts/rate_table.py runs/quasistatic-seeds [key=KEY]   -> runs/quasistatic-seeds/rates.md"""
+import csv
 import glob
 import json
 import os
@@ -21,6 +22,13 @@ SUMMARY_COLUMNS = (("test", "test", None), ("model", "model", None), ("law", "la
 #: the strength a rate-convergence table follows, per test
 STRENGTH_KEY = {"uniaxial": "peak_stress", "biaxial": "peak_stress", "tension": "tensile_strength_direct",
                 "brazilian": "tensile_strength_indirect"}
+
+
+def read_curves(path):
+    """The columns of a run's CSV curves (OUT/<test>.csv) as lists of floats ({} for a file without rows)."""
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    return {k: [float(r[k]) for r in rows] for k in rows[0]} if rows else {}
 
 
 def load_runs(folder):

@@ -8,7 +8,6 @@ Inputs, one folder per job, each with <test>.json and <test>.csv:
     RUNS/damage-readings/<set>/s<seed>/<test>/        SETS and PLASTIC, TESTS, SEEDS (biaxial at 10 MPa)
     RUNS/validation-envelopes/<model>-<law>/s1/biaxial-<MPa>/   the envelope's other confinements (ENVELOPE_MPA)
 Missing runs are left out and counted (n per cell)."""
-import csv
 import dataclasses
 import json
 import math
@@ -20,6 +19,7 @@ from types import SimpleNamespace
 from .. import macro
 from ..jobs import NO_PEAK
 from ..loading import peak_skip
+from .tables import read_curves
 
 TESTS = ("uniaxial", "biaxial", "tension", "brazilian")
 SEEDS = (1, 2, 3)
@@ -82,11 +82,11 @@ class Validation:
 
 def read_curve(path, test):
     """(strain, load) of a CSV curve: eps_a and load (tension: -eps_a), Brazilian: eps_a and P."""
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
-    key = "P" if test == "brazilian" else "load"
+    c = read_curves(path)
+    if not c:
+        return [], []
     sign = -1.0 if test == "tension" else 1.0
-    return [sign * float(r["eps_a"]) for r in rows], [float(r[key]) for r in rows]
+    return [sign * e for e in c["eps_a"]], c["P" if test == "brazilian" else "load"]
 
 
 def curve_measures(strain, load, loading, with_slopes=False):
