@@ -37,10 +37,24 @@ TARGET_STEPS, TARGET_STRENGTH, TARGET_MODULI = 1 / 3, 0.01, 0.005
 MODULUS_RANGES = ((0.05, 0.25), (0.02, 0.10))
 
 
+#: what each list argument may hold
+CHOICES = {"models": ("flexible", "rigid", "pcm-flexible", "pcm-rigid"), "laws": ("brittle", "bilinear"),
+           "tests": ("uniaxial", "tension", "brazilian", "biaxial")}
+
+
 def _args(argv):
-    return parse_args(argv, dict(seeds="1,2,3", models="flexible,rigid", laws="brittle,bilinear",
-                                 tests="uniaxial,tension,brazilian,biaxial", workers=2,
-                                 work="runs/bench-adaptive", report=""), "bench/adaptive.py")
+    a = parse_args(argv, dict(seeds="1,2,3", models="flexible,rigid", laws="brittle,bilinear",
+                              tests="uniaxial,tension,brazilian,biaxial", workers=2,
+                              work="runs/bench-adaptive", report=""), "bench/adaptive.py")
+    for k, allowed in CHOICES.items():
+        bad = [v for v in a[k].split(",") if v not in allowed]
+        if bad:
+            raise SystemExit(f"bench/adaptive.py: {k} must be a comma-separated list of {', '.join(allowed)}; got {bad}")
+    if not all(v.strip().isdigit() and int(v) >= 1 for v in a["seeds"].split(",")):
+        raise SystemExit(f"bench/adaptive.py: seeds must be a comma-separated list of integers >= 1, got {a['seeds']!r}")
+    if a["workers"] < 1:
+        raise SystemExit(f"bench/adaptive.py: workers must be >= 1, got {a['workers']}")
+    return a
 
 
 def cases(a):

@@ -80,3 +80,10 @@ def test_report_ratios_and_deviations(tmp_path):
     assert "| uniaxial | 1 | 0.30 (0.30–0.30) |" in text and "| 1 of 1 | 1 of 1 |" in text
     assert "steps default 90000, reference 180000, adaptive 35000 (0.39 of the default's)" in text
     assert "| flexible | brittle | 1 | 0.2000 (+1.00 %) | 0.2000 (+1.00 %) | +0.00 % |" in text   # the nu ranges
+
+
+@pytest.mark.parametrize("arg, name", [("tests=uniaxal", "tests"), ("laws=plastic", "laws"), ("models=rigd", "models"),
+                                       ("seeds=1,x", "seeds"), ("seeds=0", "seeds"), ("workers=0", "workers")])
+def test_bad_arguments_are_refused_by_name(arg, name):
+    with pytest.raises(SystemExit, match=f"bench/adaptive.py: {name} must be"):
+        adaptive._args([arg])
