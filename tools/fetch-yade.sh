@@ -39,10 +39,18 @@ if ! have_good_tarball; then
   have_good_tarball || { echo "fetch-yade: sha256 of $tarball does not match the pinned $sha" >&2; exit 1; }
 fi
 
-if [ ! -f "$dest/.vgcm-unpacked-$sha" ]; then
+# the project's patches to YADE (tools/patches/*.patch, each says why): a new patch set unpacks the
+# source again (tar keeps the files' times, so only the patched files are rebuilt)
+patches=$(ls "$(dirname "$0")"/patches/*.patch 2>/dev/null | sort || true)
+pset=$(cat $patches /dev/null | sha1sum | cut -c1-12)
+if [ ! -f "$dest/.vgcm-unpacked-$sha-$pset" ]; then
   rm -rf "$dest.tmp" && mkdir -p "$dest.tmp"
   tar -xjf "$tarball" -C "$dest.tmp" --strip-components=1
+  for p in $patches; do
+    echo "fetch-yade: applying $(basename "$p")" >&2
+    patch -s -p1 -d "$dest.tmp" < "$p" >&2 || { echo "fetch-yade: $p does not apply to yade ${version}" >&2; exit 1; }
+  done
   rm -rf "$dest" && mv "$dest.tmp" "$dest"
-  touch "$dest/.vgcm-unpacked-$sha"
+  touch "$dest/.vgcm-unpacked-$sha-$pset"
 fi
 echo "$dest"

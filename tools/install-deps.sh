@@ -5,7 +5,7 @@
 set -euo pipefail
 SUDO=""; [ "$(id -u)" = 0 ] || SUDO=sudo
 PKGS=(
-  build-essential cmake ninja-build ccache pkg-config git bzip2 dpkg-dev
+  build-essential cmake ninja-build ccache pkg-config git bzip2 dpkg-dev patch
   libboost-all-dev libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev
   libbz2-dev zlib1g-dev libloki-dev libsqlite3-dev
   python3-dev python3-numpy python3-ipython python3-matplotlib

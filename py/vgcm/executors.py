@@ -4,7 +4,7 @@ YADE's yade-batch (docs/campaigns.md).
 
     make("local", workers=2)                       # distributed.LocalCluster (the default)
     make("slurm", config="slurm.cfg", jobs=4)      # dask_jobqueue.SLURMCluster, one worker per Slurm job
-    make("batch", workers=2)                       # yade-batch -j 2 (its status page on http://localhost:9080)
+    make("batch", workers=2)                       # yade-batch -j 2 --no-http
 
 Each executor has `workers` and `run(items, settings, done)`: it runs the (job, out) pairs and
 calls done(record) in the driver, one record per job, as each finishes.  A Dask executor keeps
@@ -34,6 +34,8 @@ SLURM = {
     "python": (str, None, "python on the nodes with distributed (default: the venv's, else this one)"),
     "log_directory": (str, "slurm-logs", "folder of the Slurm jobs' output"),
     "local_directory": (str, None, "scratch folder of the workers on the nodes (default: the job's cwd)"),
+    "shared_temp_directory": (str, None, "folder on the shared file system for the workers' temporary TLS "
+                                         "credentials, owner-only files (default: log_directory)"),
 }
 
 
@@ -104,14 +106,34 @@ class Dask:
                 f.cancel()
 
 
+#: where Dask's HTTP servers listen before `_close_http` closes them (distributed starts one per scheduler and
+#: worker, dashboard or not): the loopback interface, never the network
+LOOPBACK_HTTP = "127.0.0.1:0"
+
+
+def _close_http(*nodes):
+    """Close the HTTP servers (status routes, metrics, dashboard) of Dask scheduler/worker objects of this
+    process: no listening socket is left but the ones the jobs need to reach the scheduler."""
+    for node in nodes:
+        server = getattr(node, "http_server", None)
+        if server is not None:
+            server.stop()
+
+
 def local(workers=2, dashboard=None, processes=False):
-    """distributed.LocalCluster with `workers` single-threaded workers (threads of this process
-    unless processes; dashboard: an address like ':8787', None: none)."""
+    """distributed.LocalCluster with `workers` single-threaded workers, threads of this process
+    talking in memory (inproc): no socket listens.  dashboard: an address such as '127.0.0.1:8787' to
+    keep the scheduler's dashboard (None: none); processes=True: worker processes on the loopback
+    interface."""
     def factory():
         distributed = _need("distributed", "the local executor")
         # memory_limit=0: the jobs' memory is their subprocesses'; a limit would pause the workers on the driver's
-        return distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=processes,
-                                        dashboard_address=dashboard, memory_limit=0)
+        cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=processes,
+                                           host="127.0.0.1", dashboard_address=dashboard or LOOPBACK_HTTP,
+                                           worker_dashboard_address=LOOPBACK_HTTP, memory_limit=0)
+        if not processes:
+            _close_http(*([] if dashboard else [cluster.scheduler]), *cluster.workers.values())
+        return cluster
     return Dask(factory, workers)
 
 
@@ -151,13 +173,24 @@ def slurm_cluster(cfg, pythonpath=None):
     here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     venv_python = os.path.join(os.environ.get("VGCM_VENV", os.path.expanduser("~/.cache/vgcm/venv")), "bin", "python")
     python = cfg["python"] or (venv_python if os.path.exists(venv_python) else sys.executable)
+    # The scheduler must listen for the workers on the nodes: TLS with temporary credentials (security=True)
+    # lets only this campaign's workers in (a bare Dask scheduler runs any pickled task anyone sends it);
+    # the HTTP servers (status pages, dashboard) listen on the loopback interface only, and the
+    # scheduler's is closed once it runs.
+    temp = os.path.abspath(cfg["shared_temp_directory"] or cfg["log_directory"])
+    _jobs.private_dir(temp)
     kw = dict(cores=cfg["cores"], processes=1, memory=cfg["memory"], walltime=cfg["walltime"], queue=cfg["queue"],
               account=cfg["account"], python=python, log_directory=cfg["log_directory"],
+              security=True, shared_temp_directory=temp,
+              scheduler_options={"dashboard_address": LOOPBACK_HTTP},
+              worker_extra_args=["--no-dashboard", "--dashboard-address", LOOPBACK_HTTP],
               job_script_prologue=[f"export PYTHONPATH={pythonpath or here}${{PYTHONPATH:+:$PYTHONPATH}}",
-                                   "export OMP_WAIT_POLICY=passive"])
+                                   "export OMP_WAIT_POLICY=passive", "umask 077"])
     if cfg["local_directory"]:
         kw["local_directory"] = cfg["local_directory"]
-    return jq.SLURMCluster(**kw)
+    cluster = jq.SLURMCluster(**kw)
+    _close_http(cluster.scheduler)
+    return cluster
 
 
 def slurm(config=None, **flags):
@@ -206,18 +239,18 @@ class Batch(_NoResources):
         if not items:
             return
         folder = os.path.join(getattr(self, "work", None) or os.path.dirname(items[0][1]), "batch")
-        os.makedirs(folder, exist_ok=True)
+        _jobs.private_dir(folder)
         self.n += 1
         stem = os.path.join(folder, f"batch-{os.getpid()}-{self.n}")
-        with open(stem + ".txt", "w") as f:
+        with _jobs.private_open(stem + ".txt") as f:
             f.write(self.table(items, settings))
         for _, out in items:
-            os.makedirs(out, exist_ok=True)
-            if os.path.exists(out):
-                for old in glob.glob(os.path.join(out, "*.json")):
-                    os.remove(old)
+            _jobs.private_dir(out)
+            for old in glob.glob(os.path.join(out, "*.json")):
+                os.remove(old)
         batch = self.batch or os.path.join(settings.root, "build", "bin", "yade-batch")
-        cmd = [batch, "-j", str(self.workers), f"--job-threads={settings.threads}", "--nice=0",
+        # --no-http: no status page (it would serve every job's log to whoever reaches 127.0.0.1)
+        cmd = [batch, "-j", str(self.workers), f"--job-threads={settings.threads}", "--nice=0", "--no-http",
                f"--log={stem}.%.log", stem + ".txt"]
         if settings.timeout:
             cmd.insert(1, f"--executable=timeout -k 10 {settings.timeout:g} {settings.yade}")
@@ -227,9 +260,9 @@ class Batch(_NoResources):
         env.pop("YADE_BATCH", None)
         t0 = time.time()
         pending = {i + 2: it for i, it in enumerate(items)}     # table line -> (job, out)
-        with open(stem + ".out", "w") as log:
+        with _jobs.private_open(stem + ".out") as log:
             proc = subprocess.Popen(cmd, cwd=settings.root, env=env, stdout=log, stderr=subprocess.STDOUT,
-                                    stdin=subprocess.DEVNULL, start_new_session=True)
+                                    stdin=subprocess.DEVNULL, start_new_session=True, umask=_jobs.UMASK)
             try:
                 while pending:
                     ended = proc.poll() is not None

@@ -31,6 +31,25 @@ import subprocess
 import sys
 import time
 
+#: the umask of a job's process: its folder, log and files are its owner's only (inputs and results a
+#: user may not want to share on a cluster node)
+UMASK = 0o077
+
+
+def private_dir(path):
+    """makedirs(path) with mode 0700 (an existing folder is set to 0700 too); returns path."""
+    os.makedirs(path, mode=0o700, exist_ok=True)
+    os.chmod(path, 0o700)
+    return path
+
+
+def private_open(path, mode="w"):
+    """open(path, mode) for writing, the file created (or reset) to mode 0600."""
+    fd = os.open(path, os.O_WRONLY | os.O_CREAT | (os.O_APPEND if "a" in mode else os.O_TRUNC), 0o600)
+    os.fchmod(fd, 0o600)
+    return os.fdopen(fd, mode)
+
+
 #: stop reasons (vgcm.loading, vgcm.protocols) of a run that ended without a confirmed peak
 NO_PEAK = ("step budget", "strain limit", "non-finite load")
 JOURNAL = "journal.jsonl"
@@ -114,16 +133,16 @@ def run_job(job, out, settings):
     """Run one job as a subprocess in the repository root, its output in `out` (log: out/job.log);
     returns its record (never raises for a failed run)."""
     t0 = time.time()
-    os.makedirs(out, exist_ok=True)
+    private_dir(out)
     json_path = os.path.join(out, job.test + ".json")
     if os.path.exists(json_path):          # an interrupted earlier run's: not this run's result
         os.remove(json_path)
     env = dict(os.environ)
     env.pop("YADE_BATCH", None)            # a driver run from yade-batch: its table is not this job's
     log_path = os.path.join(out, "job.log")
-    with open(log_path, "w") as log:
+    with private_open(log_path) as log:
         proc = subprocess.Popen(settings.command(job, out), cwd=settings.root, env=env, stdout=log,
-                                stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True)
+                                stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True, umask=UMASK)
         try:
             code = proc.wait(timeout=settings.timeout)
         except subprocess.TimeoutExpired:
@@ -204,7 +223,7 @@ class Journal:
     """work/journal.jsonl: one JSON line per finished job (appended, flushed to disk)."""
 
     def __init__(self, work):
-        os.makedirs(work, exist_ok=True)
+        private_dir(work)
         self.path = os.path.join(work, JOURNAL)
 
     def records(self):
@@ -221,7 +240,7 @@ class Journal:
         return out
 
     def append(self, rec):
-        with open(self.path, "a") as f:
+        with private_open(self.path, "a") as f:
             f.write(json.dumps(rec) + "\n")
             f.flush()
             os.fsync(f.fileno())
