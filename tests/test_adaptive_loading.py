@@ -20,11 +20,11 @@ def adaptive(**kw):
 def test_default_is_the_constant_rate():
     load = Loading()
     assert load.control == "constant" and load.servo == 0
-    assert loading.CONTROLS == ("constant", "adaptive")
+    assert loading.CONTROLS == ("constant", "adaptive", "bracket")
 
 
 @pytest.mark.parametrize("field, value, message", [
-    ("control", "fastest", "control must be one of 'constant', 'adaptive'"),
+    ("control", "fastest", "control must be one of 'constant', 'adaptive', 'bracket'"),
     ("fast", 0.5, "fast must be >= 1"),
     ("slow", 0.0, r"slow must be in \(0, 1\]"),
     ("slow", 2.0, r"slow must be in \(0, 1\]"),

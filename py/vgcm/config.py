@@ -62,6 +62,7 @@ PARAMETERS = dict(
     snapshot_every=Loading.snapshot_every,
     settle_steps=Loading.settle_steps, settle_unbalanced=Loading.settle_unbalanced, hold_max=Loading.hold_max,
     after_peak=Loading.after_peak,
+    levels=Loading.levels, bracket_width=Loading.bracket_width, max_holds=Loading.max_holds,   # control='bracket'
     progress=Loading.progress,  # seconds between progress lines; 0: silent
     modulus_range=(0.05, 0.25),  # E, nu: regression over this range of the peak load (vgcm.macro)
     dmin=0.002, dmax=0.004,    # grain diameters [m]
@@ -210,7 +211,9 @@ def make_loading(p):
     """The `vgcm.loading.Loading` of p (ValueError naming a bad field)."""
     kw = {k: p[k] for k in ("rate", "ramp_steps", "peak_drop", "stop_fraction", "post_peak_strain", "max_strain", "max_steps",
                             "sample_every", "servo", "progress", "control", "fast", "slow", "rewind", "fallback", "probe", "snapshot_every",
-                            "settle_steps", "settle_unbalanced", "hold_max", "after_peak")}
+                            "settle_steps", "settle_unbalanced", "hold_max", "after_peak", "bracket_width", "max_holds")}
+    if p.get("control") == "bracket":            # the holds test's own `levels` are its protocol's
+        kw["levels"] = p["levels"] if isinstance(p["levels"], (tuple, list)) else (p["levels"],)
     if "iso_steps" in p:
         kw["iso_steps"] = p["iso_steps"]
     return Loading(**kw)

@@ -33,7 +33,7 @@ BRAZILIAN_RATE = SOURCE_RATE / 256
 
 
 #: the values of Loading.control
-CONTROLS = ("constant", "adaptive")
+CONTROLS = ("constant", "adaptive", "bracket")
 
 
 @dataclass
@@ -89,7 +89,13 @@ class Loading:
     settle_steps   adaptive: a rest (probe, hold) ends once no point has broken for this many
                    steps and the unbalanced force ratio is <= settle_unbalanced, >= sample_every
     settle_unbalanced  adaptive: see settle_steps, > 0
-    hold_max       adaptive: ... or after this many steps of rest (a hold ended so falls back), >= 1
+    hold_max       adaptive: ... or after this many steps of rest (a hold ended so falls back), >= 1;
+                   bracket: a hold neither stable nor failed after hold_max steps of rest gets hold_max
+                   more, then is unclassified
+    levels         bracket: the strains to hold at (increasing, > 0; Brazilian: platen approach / D), or ()
+                   to choose them by bisection (`vgcm.brackets`)
+    bracket_width  bracket: the bisection ends once the bracket is this wide relative to its middle, in (0, 1)
+    max_holds      bracket: ... or after this many holds, >= 1
 
     Why 'adaptive' should beat a constant rate where the servo did not: the servo reads the
     unbalanced force ratio, whose inertial floor is proportional to the rate, so it only picks a
@@ -127,6 +133,9 @@ class Loading:
     settle_unbalanced: float = 1e-4
     hold_max: int = 20000
     after_peak: float = 4.0
+    levels: tuple = ()
+    bracket_width: float = 0.005
+    max_holds: int = 10
 
     def __post_init__(self):
         if self.control not in CONTROLS:
@@ -152,13 +161,22 @@ class Loading:
                   ("settle_steps", self.settle_steps >= self.sample_every, ">= sample_every [steps]"),
                   ("settle_unbalanced", self.settle_unbalanced > 0, "> 0"),
                   ("hold_max", self.hold_max >= 1, ">= 1 [steps]"),
-                  ("after_peak", self.after_peak > 0, "> 0 (a multiple of rate)"))
+                  ("after_peak", self.after_peak > 0, "> 0 (a multiple of rate)"),
+                  ("bracket_width", 0 < self.bracket_width < 1, "in (0, 1) (relative to the bracket's middle)"),
+                  ("max_holds", self.max_holds >= 1, ">= 1"))
         for name, ok, allowed in checks:
             v = getattr(self, name)
             if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v) or not ok:
                 raise ValueError(f"{name} must be {allowed}, got {v!r}")
-        if self.control == "adaptive" and self.servo > 0:
-            raise ValueError(f"servo must be 0 with control='adaptive' (the adaptive control sets the speed), "
+        try:
+            levels = tuple(float(e) for e in self.levels)
+        except (TypeError, ValueError):
+            levels = None
+        if levels is None or any(not (math.isfinite(e) and e > 0) for e in levels) or list(levels) != sorted(levels):
+            raise ValueError(f"levels must be () or increasing strains > 0 (e.g. levels=(5.3e-3, 5.4e-3)), got {self.levels!r}")
+        self.levels = levels
+        if self.control != "constant" and self.servo > 0:
+            raise ValueError(f"servo must be 0 with control={self.control!r} (the control sets the speed), "
                              f"got servo={self.servo!r}")
 
     def as_dict(self):
@@ -289,6 +307,9 @@ def speed_of(load, scene):
     if load.control == "adaptive":
         from .adaptive import AdaptiveSpeed
         return AdaptiveSpeed(load, scene)
+    if load.control == "bracket":
+        from .brackets import BracketSpeed
+        return BracketSpeed(load, scene)
     return Speed(load, scene)
 
 
@@ -300,5 +321,8 @@ def drive(sampler, speed, restore=lambda: None, probe=False):
     if load.control == "adaptive":
         from .adaptive import drive as adaptive_drive
         return adaptive_drive(sampler, speed, restore, probe)
+    if load.control == "bracket":
+        from .brackets import drive as bracket_drive
+        return bracket_drive(sampler, speed, restore)
     start = O.iter
     return run_sampled(sampler, load.sample_every, load.max_steps), O.iter - start

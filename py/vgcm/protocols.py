@@ -190,7 +190,7 @@ def _control(load, speed, default_rate):
     """Result.extra's record of the loading control: the Loading's fields, the test's default rate and
     (adaptive) what the control did (`vgcm.adaptive.Adaptive.record`)."""
     return {"loading": load.as_dict(), "default_rate": default_rate,
-            "control": dict(speed.control.record) if load.control == "adaptive" else None}
+            "control": dict(speed.control.record) if load.control != "constant" else None}
 
 
 def check_holds(levels, hold):

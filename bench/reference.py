@@ -1,0 +1,171 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""The converged reference (docs/studies/reference.md): hold brackets of the quasi-static strength per case,
+collected from a campaign's runs into bench/reference/<case>.json, and the table of them.
+
+    python3 bench/reference.py collect runs/reference [version=DESCRIBE]   # -> bench/reference/*.json
+    python3 bench/reference.py table                                      # the markdown table
+
+A case is (test, model, law, seed[, confinement]).  Its file holds the bracket (lower, upper, width, why the
+search ended, every hold), the base run (rate, steps, peak, E, nu and its curves down-sampled to <= 20 kB),
+the constant default's run of the same case (strength, steps) and its error against the bracket, any
+other constant-rate run of the case (e.g. 1/256), and the code version the runs came from."""
+import csv
+import json
+import os
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+REFERENCE = os.path.join(ROOT, "bench", "reference")
+#: the strength of each test in its JSON, and the load column of its CSV
+STRENGTH = {"uniaxial": ("peak_stress", "load"), "biaxial": ("peak_stress", "load"),
+            "tension": ("tensile_strength_direct", "load"), "brazilian": ("tensile_strength_indirect", "sigma_t")}
+CURVE_COLUMNS = ("step", "eps_a", "eps_l", "load", "sigma_t", "P", "cracks_tensile", "cracks_shear")
+MAX_ROWS = 300
+SOURCE_RATE = 6.25e-7
+
+
+def case_name(test, model, law, seed, confinement=0.0):
+    return f"{test}-{model}-{law}-s{seed}" + (f"-p{confinement / 1e6:g}MPa" if confinement else "")
+
+
+def error_vs(value, lower, upper):
+    """The relative distance of value from the bracket [lower, upper]: 0 inside, > 0 above, < 0 below."""
+    if lower is None or value is None:
+        return None
+    if value > upper:
+        return (value - upper) / upper
+    if value < lower:
+        return (value - lower) / lower
+    return 0.0
+
+
+def downsample(path):
+    """The CSV's CURVE_COLUMNS (those present) at <= MAX_ROWS rows, the peak row kept."""
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        return {}
+    cols = [c for c in CURVE_COLUMNS if c in rows[0]]
+    every = max(1, -(-len(rows) // MAX_ROWS))
+    key = "sigma_t" if "sigma_t" in rows[0] else "load"
+    peak = max(range(len(rows)), key=lambda i: float(rows[i][key]))
+    keep = sorted(set(range(0, len(rows), every)) | {peak, len(rows) - 1})
+    return {c: [float(rows[i][c]) for i in keep] for c in cols}
+
+
+def _rate_label(rate, test):
+    return f"1/{SOURCE_RATE / rate:g}"
+
+
+def collect(work, version=""):
+    """bench/reference/<case>.json from the jobs of campaign folder `work` (its journal)."""
+    records = {}
+    with open(os.path.join(work, "journal.jsonl")) as f:
+        for line in f:
+            try:
+                r = json.loads(line)
+            except ValueError:
+                continue
+            records[r["key"]] = r
+    cases = {}
+    for r in records.values():
+        p = {k: _literal(v) for k, v in r["params"].items()}
+        test = r["test"]
+        conf = float(p.get("confinement", 0.0)) if test == "biaxial" else 0.0
+        name = case_name(test, p.get("model", "flexible"), p.get("law", "brittle"), r["seed"], conf)
+        c = cases.setdefault(name, {"case": name, "test": test, "model": p.get("model", "flexible"),
+                                    "law": p.get("law", "brittle"), "seed": r["seed"], "confinement": conf,
+                                    "runs": []})
+        if r["status"] != "ok":
+            c["runs"].append({"control": p.get("control", "constant"), "rate": p.get("rate"), "status": "failed",
+                              "message": r["message"]})
+            continue
+        data = json.load(open(os.path.join(r["out"], f"{test}.json")))
+        key, col = STRENGTH[test]
+        run = {"control": p.get("control", "constant"), "rate": data["params"]["rate"],
+               "rate_label": _rate_label(data["params"]["rate"], test), "status": "ok", "steps": data["steps"],
+               "strength": data.get(key), "peak_strain": data.get("peak_strain"), "E": data.get("E"), "nu": data.get("nu"),
+               "cracks": data.get("cracks"), "cpu_time_s": data.get("cpu_time_s"), "wall_time_s": data.get("wall_time_s")}
+        if run["control"] == "bracket":
+            ctl = data["control"]
+            shift = data["peak_stress"] - data["peak_deviator"] if "peak_deviator" in data else 0.0   # biaxial: sigma_1
+            b = ctl["bracket"]
+            c["bracket"] = {"lower": b["lower"] + shift if b["lower"] is not None else None, "upper": b["upper"] + shift,
+                            "width": b["width"], "why": b["why"], "end": ctl["end"], "base_steps": ctl["base_steps"],
+                            "hold_steps": ctl["hold_steps"], "holds": ctl["holds"], "load_shift": shift}
+            c["base"] = dict(run, modulus_method=data.get("modulus_method"),
+                             curves=downsample(os.path.join(r["out"], f"{test}.csv")))
+        else:
+            c["runs"].append(run)
+    os.makedirs(REFERENCE, exist_ok=True)
+    for name, c in sorted(cases.items()):
+        b = c.get("bracket")
+        for run in c["runs"]:
+            if b and run["status"] == "ok":
+                run["error_vs_bracket"] = error_vs(run["strength"], b["lower"], b["upper"])
+        c["version"] = version
+        with open(os.path.join(REFERENCE, name + ".json"), "w") as f:
+            json.dump(c, f, indent=1, sort_keys=True)
+            f.write("\n")
+    return cases
+
+
+def _literal(text):
+    import ast
+    try:
+        return ast.literal_eval(text)
+    except (ValueError, SyntaxError):
+        return text
+
+
+def load_cases(folder=REFERENCE):
+    out = []
+    for n in sorted(os.listdir(folder)) if os.path.isdir(folder) else []:
+        if n.endswith(".json"):
+            with open(os.path.join(folder, n)) as f:
+                out.append(json.load(f))
+    return out
+
+
+def table(cases):
+    """The markdown table: per case the bracket, its width, the base run, the constant default's error."""
+    mpa = lambda v: f"{v / 1e6:.2f}" if v is not None else "–"
+    pct = lambda v: f"{100 * v:+.2f} %" if v is not None else "–"
+    lines = ["| case | bracket [MPa] | width | holds (stable/failed/uncl.) | base run: rate, steps, peak [MPa] | "
+             "default: rate, steps, strength [MPa], error vs bracket | other runs |",
+             "|---|---|---|---|---|---|---|"]
+    for c in cases:
+        b, base = c.get("bracket"), c.get("base")
+        if not b:
+            lines.append(f"| {c['case']} | not run | | | | | |")
+            continue
+        n = lambda o: sum(h["outcome"] == o for h in b["holds"])
+        runs = [r for r in c["runs"] if r["status"] == "ok"]
+        default = [r for r in runs if r["rate_label"] in ("1/64",) and c["test"] != "brazilian"
+                   or r["rate_label"] == "1/256" and c["test"] == "brazilian"]
+        other = [r for r in runs if r not in default]
+        d = default[0] if default else None
+        width = f"{100 * b['width']:.2f} %" if b["width"] is not None else f"– ({b['why']})"
+        lines.append(f"| {c['case']} | {mpa(b['lower'])}–{mpa(b['upper'])} | {width} | "
+                     f"{n('stable')}/{n('failed')}/{n('unclassified')} | "
+                     f"{base['rate_label']}, {base['steps']}, {mpa(base['strength'])} | "
+                     + (f"{d['rate_label']}, {d['steps']}, {mpa(d['strength'])}, {pct(d.get('error_vs_bracket'))}" if d else "–")
+                     + " | " + "; ".join(f"{r['rate_label']}: {mpa(r['strength'])} ({pct(r.get('error_vs_bracket'))})"
+                                         for r in other) + " |")
+    return "\n".join(lines)
+
+
+def main(argv):
+    if not argv or argv[0] not in ("collect", "table"):
+        raise SystemExit("usage: python3 bench/reference.py collect WORK [version=V] | table")
+    if argv[0] == "collect":
+        if len(argv) < 2:
+            raise SystemExit("usage: python3 bench/reference.py collect WORK [version=V]")
+        kv = dict(a.split("=", 1) for a in argv[2:])
+        cases = collect(argv[1], kv.get("version", ""))
+        print(f"wrote {len(cases)} cases to {REFERENCE}")
+    print(table(load_cases()))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
