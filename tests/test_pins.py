@@ -6,7 +6,8 @@ Results are the same to the last bit on any host and thread count, so any differ
 behaviour: a commit that makes one comes with new pins (rewritten by
 `VGCM_UPDATE_PINS=1 tools/run-tests.sh tests/test_pins.py`) and says why in CHANGELOG.md.
 
-Pinned per case: the figures of its JSON (`FIGURES`, where present, compared with ==) and a digest of
+Pinned per case: the figures of its JSON (`FIGURES`, where present, and those of each of its `runs`,
+compared with ==) and a digest of
 each column of every CSV it writes (sha256 of the column's text as written, 12 hex digits; a column
 added later is not compared until the pins are rewritten)."""
 import csv
@@ -55,8 +56,15 @@ def _digest(path):
 def pinned(out, test):
     """The pinned view of a finished run in `out`: FIGURES of OUT/<test>.json and the digests of its CSVs."""
     data = json.loads((out / f"{test}.json").read_text())
-    return {"figures": {k: data[k] for k in FIGURES if k in data},
-            "csv": {p.name: _digest(p) for p in sorted(out.glob("*.csv"))}}
+    return {"figures": _figures(data), "csv": {p.name: _digest(p) for p in sorted(out.glob("*.csv"))}}
+
+
+def _figures(data):
+    """FIGURES of a JSON dict, those of each of its `runs` (the envelope's) likewise."""
+    out = {k: data[k] for k in FIGURES if k in data}
+    if isinstance(out.get("runs"), list):
+        out["runs"] = [_figures(r) for r in out["runs"]]
+    return out
 
 
 def check(case, got):
@@ -95,5 +103,5 @@ def test_small_run_pinned(tmp_path, case):
 def test_main_job_pinned(tmp_path):
     """tools/run-main.sh as the README gives it (2 threads where the machine has them), into a scratch folder."""
     out = _run([str(ROOT / "tools" / "run-main.sh"), f"OUT={tmp_path}/o", "vtk=False", "plots=False"], ROOT)
-    assert "sigma_c" in out or "σ_c" in out
+    assert "peak_stress = " in out
     check("main", pinned(tmp_path / "o", "uniaxial"))

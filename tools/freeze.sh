@@ -21,9 +21,11 @@ rm -rf "$dest" && mkdir -p "$dest/src"
 git -C "$root" archive HEAD | tar -x -C "$dest/src"
 cp -a "$build/prefix" "$dest/prefix"
 launcher=$(ls "$dest"/prefix/bin/yade* | grep -E '/yade(-[0-9.]+)?$' | head -n1)
-sed -i "s#$build/prefix#$dest/prefix#g" "$launcher"
-if grep -q "$build/prefix" "$launcher"; then echo "freeze: $launcher still names $build/prefix" >&2; exit 1; fi
-lib=$(ls -d "$dest"/prefix/lib/yade*)
+# every text file that names the build's prefix (the launcher, yade-batch, yade/config.py) names the copy
+find "$dest/prefix" -name __pycache__ -type d -prune -exec rm -rf {} +
+grep -rlI "$build/prefix" "$dest/prefix" | xargs -r sed -i "s#$build/prefix#$dest/prefix#g"
+if grep -rqI "$build/prefix" "$dest/prefix"; then echo "freeze: $dest/prefix still names $build/prefix" >&2; exit 1; fi
+lib=$(ls -d "$dest"/prefix/lib/*/yade* "$dest"/prefix/lib/yade* 2>/dev/null | head -n1)
 if ! diff -r -x __pycache__ "$dest/src/py/vgcm" "$lib/py/vgcm" >/dev/null; then
   echo "freeze: the installed vgcm package differs from HEAD's py/vgcm" >&2
   exit 1
