@@ -51,6 +51,11 @@ def test_bisection_steps_down_then_halves():
     assert next_level(h, e, 3) == (None, "max_holds 3 holds run")
     close = [hold(5.0, STABLE, 1.0), hold(5.0 + 1e-4, FAILED, 1.0)]
     assert next_level(close, e, 10)[0] is None
+    apart = [hold(5.0, STABLE, 1.0), hold(5.1, FAILED, 1.0)]
+    assert next_level(apart, e, 10)[0] == pytest.approx(5.05) and next_level(apart, e, 10, resolution=0.2)[0] is None
+    # the strains where the holds came to rest decide, not the levels asked
+    moved = [dict(hold(5.0, STABLE, 1.0), strain=5.02), dict(hold(5.1, FAILED, 1.0), strain=5.12)]
+    assert next_level(moved, e, 10)[0] == pytest.approx(5.07)
 
 
 def control(**kw):
@@ -126,9 +131,11 @@ def test_small_brackets(small_brackets, test):
     for h in r["holds"]:
         assert h["outcome"] in (STABLE, FAILED, UNCLASSIFIED)
         assert h["snapshot_strain"] <= h["strain"]
-        assert abs(h["strain"] - h["level"]) <= 0.02 * h["level"]           # braked to rest at the level
+        # braked to rest at the level, to a sample's travel at the base rate
+        travel = SMALL["sample_every"] * b["params"]["rate"] / (0.03 if test == "brazilian" else 0.04)
+        assert abs(h["strain"] - h["level"]) <= max(0.005 * h["level"], 1.5 * travel), (h, travel)
         assert h["start_load"] <= 1.01 * base_peak
     lo, hi = r["bracket"]["lower"], r["bracket"]["upper"]
     if lo is not None:
-        assert lo <= hi <= base_peak
+        assert hi <= base_peak and (lo <= hi or r["bracket"]["why"])
         assert r["bracket"]["width"] == pytest.approx((hi - lo) / (0.5 * (hi + lo)), rel=1e-12)

@@ -140,7 +140,7 @@ def test_slurm_cluster_tls_and_no_http_listening(tmp_path):
     finally:
         cluster.close()
     assert address.startswith("tls://")                   # only workers with this campaign's credentials get in
-    assert len(during) == 1 and during.pop()[1] == int(address.rsplit(":", 1)[1])   # the scheduler's port, no HTTP
+    assert during and {p for _, p in during} == {int(address.rsplit(":", 1)[1])}   # the scheduler's port (IPv4, IPv6), no HTTP
     assert "--tls-key" in script and "--no-dashboard" in script and "umask 077" in script
     assert keys and set(keys) == {0o600}                  # the workers' temporary credentials: owner-only files
 

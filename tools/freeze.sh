@@ -3,8 +3,8 @@
 # vgcm — a frozen copy of the code for a long campaign, so that editing or rebuilding the tree
 # does not change the jobs of a campaign under way (docs/campaigns.md, "Frozen copies").
 #   tools/freeze.sh NAME        ->  ~/.cache/vgcm/frozen/NAME/{src,prefix,yade,VERSION}
-# src: the committed tree (HEAD; refused when py/, pkg/ or scripts/ differ from it, since the build
-# installed the working tree); prefix: a copy of build/prefix with its launcher pointed at it;
+# src: the committed tree (HEAD); prefix: a copy of build/prefix with HEAD's py/vgcm in it and every path
+# pointed at the copy (refused when pkg/ differs from HEAD: the plugin was built from the working tree);
 # yade: the launcher to run the campaign with (and VGCM_YADE for its jobs):
 #   cd ~/.cache/vgcm/frozen/NAME/src && VGCM_YADE=../yade ../yade -n -x scripts/campaign.py TABLE ...
 set -euo pipefail
@@ -12,11 +12,11 @@ name=${1:?usage: tools/freeze.sh NAME}
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${VGCM_BUILD_DIR:-$root/build}
 dest=${VGCM_CACHE_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/vgcm}/frozen/$name
-if [ -n "$(git -C "$root" status --porcelain -- py pkg scripts)" ]; then
-  echo "freeze: py/, pkg/ or scripts/ have uncommitted changes; commit them and rebuild first" >&2
+if [ -n "$(git -C "$root" status --porcelain -- pkg cmake)" ]; then
+  echo "freeze: pkg/ or cmake/ have uncommitted changes; commit them and rebuild first" >&2
   exit 1
 fi
-"$root/tools/setup.sh" >/dev/null             # the prefix installs the committed tree
+"$root/tools/setup.sh" >/dev/null             # the plugin built from the committed pkg/
 rm -rf "$dest" && mkdir -p "$dest/src"
 git -C "$root" archive HEAD | tar -x -C "$dest/src"
 cp -a "$build/prefix" "$dest/prefix"
@@ -26,10 +26,7 @@ find "$dest/prefix" -name __pycache__ -type d -prune -exec rm -rf {} +
 grep -rlI "$build/prefix" "$dest/prefix" | xargs -r sed -i "s#$build/prefix#$dest/prefix#g"
 if grep -rqI "$build/prefix" "$dest/prefix"; then echo "freeze: $dest/prefix still names $build/prefix" >&2; exit 1; fi
 lib=$(ls -d "$dest"/prefix/lib/*/yade* "$dest"/prefix/lib/yade* 2>/dev/null | head -n1)
-if ! diff -r -x __pycache__ "$dest/src/py/vgcm" "$lib/py/vgcm" >/dev/null; then
-  echo "freeze: the installed vgcm package differs from HEAD's py/vgcm" >&2
-  exit 1
-fi
+rm -rf "$lib/py/vgcm" && cp -r "$dest/src/py/vgcm" "$lib/py/vgcm"      # HEAD's package, whatever the tree holds
 printf '#!/bin/sh\n# vgcm frozen copy %s\n: "${OMP_WAIT_POLICY:=passive}"\nexport OMP_WAIT_POLICY\nexport YADE_PREFIX="%s"\nexport LD_LIBRARY_PATH="%s${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"\nexec "%s" "$@"\n' \
   "$name" "$dest/prefix" "$lib" "$launcher" > "$dest/yade"
 chmod +x "$dest/yade"

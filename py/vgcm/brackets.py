@@ -19,7 +19,8 @@ hold tests; docs/studies/reference.md):
                base run's peak (with the bilinear law a held level may never fail: the base peak then
                bounds it).  Levels are `Loading.levels` as given, or chosen by bisection in strain
                (`next_level`) until the bracket is <= bracket_width wide (relative to its middle),
-               max_holds holds have run, or two levels are closer than LEVEL_RESOLUTION x the peak strain.
+               max_holds holds have run, or two levels are closer than LEVEL_RESOLUTION x the peak strain
+               or two samples' travel at `rate`.
 
 The scene ends in the base run's final state (the crack pattern and the files are the base run's).
 `Bracket` is the logic one sample at a time, without YADE; `BracketSpeed` feeds it from the scene; `drive`
@@ -55,25 +56,27 @@ def bracket(holds, base_peak):
     return lower, upper, (upper - lower) / (0.5 * (upper + lower)), ""
 
 
-def next_level(holds, peak_strain, max_holds):
+def next_level(holds, peak_strain, max_holds, resolution=0.0):
     """The next strain to hold at, or (None, why the search ends), from the holds so far (dicts with level,
-    outcome), the base peak strain and the hold budget: FIRST_LEVEL x the peak strain first; while no
-    level is stable, down from the lowest one by STEP_DOWN x the peak strain x 1, 2, 4, ...; then the
-    middle of the highest stable level and the lowest level above it that was not stable (or the peak
-    strain)."""
+    strain at rest, outcome), the base peak strain, the hold budget and the finest spacing of two levels
+    (at least LEVEL_RESOLUTION x the peak strain): FIRST_LEVEL x the peak strain first; while no level is
+    stable, down from the lowest one by STEP_DOWN x the peak strain x 1, 2, 4, ...; then the middle of the
+    highest stable strain and the lowest strain above it that was not stable (or the peak strain)."""
     if len(holds) >= max_holds:
         return None, f"max_holds {max_holds} holds run"
     if not holds:
         return FIRST_LEVEL * peak_strain, ""
-    stable = [h["level"] for h in holds if h["outcome"] == STABLE]
-    other = [h["level"] for h in holds if h["outcome"] != STABLE]
+    at = lambda h: h["strain"] if h.get("strain") is not None else h["level"]
+    stable = [at(h) for h in holds if h["outcome"] == STABLE]
+    other = [at(h) for h in holds if h["outcome"] != STABLE]
     lo = max(stable) if stable else None
     hi = min([peak_strain] + [e for e in other if lo is None or e > lo])
     if lo is None:
         e = hi - STEP_DOWN * 2 ** (len(other) - 1) * peak_strain
         return (e, "") if e > 0 else (None, "no stable level above zero strain")
-    if hi - lo < LEVEL_RESOLUTION * peak_strain:
-        return None, f"levels {lo:.6g} and {hi:.6g} closer than {LEVEL_RESOLUTION:g} x the peak strain"
+    resolution = max(resolution, LEVEL_RESOLUTION * peak_strain)
+    if hi - lo < resolution:
+        return None, f"levels {lo:.6g} and {hi:.6g} closer than the resolution {resolution:.3g}"
     return 0.5 * (lo + hi), ""
 
 
@@ -111,7 +114,10 @@ class Bracket:
             self.start = iteration
         target = {"base": min(1.0, (iteration - self.start) / L.ramp_steps), "approach": 1.0, "brake": 0.0,
                   "rest": 0.0, "done": 0.0}[self.phase]
-        if self.phase == "approach" and row is not None and self.brake_strain(abs(row["strain"])) >= self.hold["level"]:
+        # the row is a sample old: brake once the strain where the face would come to rest from the next
+        # sample on reaches the level
+        ahead = self.factor * L.sample_every * (self.strain_per_step or 0.0)
+        if self.phase == "approach" and row is not None and self.brake_strain(abs(row["strain"]) + ahead) >= self.hold["level"]:
             self.phase, target = "brake", 0.0
         step = L.sample_every / L.ramp_steps
         self.factor = target if abs(target - self.factor) <= step else self.factor + math.copysign(step, target - self.factor)
@@ -130,11 +136,17 @@ class Bracket:
 
     def add_snapshot(self, iteration, strain):
         s = Snapshot(f"vgcmBracket{len(self.snapshots)}", int(iteration), abs(float(strain)), self.factor)
-        if len(self.snapshots) >= 2 and s.factor == self.snapshots[-1].factor == 1.0:
-            a = self.snapshots[-1]
-            self.strain_per_step = (s.strain - a.strain) / max(1, s.iteration - a.iteration)
         self.snapshots.append(s)
         return s
+
+    def base_sample(self, iteration, strain):
+        """A sample of the base run: the strain per step at full speed, from the last two full-speed samples."""
+        strain = abs(float(strain))
+        last = getattr(self, "_last_full", None)
+        if self.factor == 1.0:
+            if last is not None and iteration > last[0]:
+                self.strain_per_step = (strain - last[1]) / (iteration - last[0])
+            self._last_full = (iteration, strain)
 
     def choose(self, level):
         """The last snapshot from which the face comes to rest at <= level (the first, at the start, if none)."""
@@ -192,10 +204,13 @@ class Bracket:
             return
         while True:
             width = self.result(None)["width"] if self.holds else None
-            if width is not None and width <= L.bracket_width:
+            if width is not None and 0 <= width <= L.bracket_width:    # < 0: inconsistent holds, bisect on
                 self.end = f"bracket <= {L.bracket_width:g} wide"
                 return
-            e, why = next_level(self.holds, peak_strain, L.max_holds)
+            # two levels closer than two samples' travel come to rest at the same sample
+            e, why = next_level(self.holds, peak_strain, L.max_holds, 2 * L.sample_every * (self.strain_per_step or 0.0))
+            if e is not None and any(h["level"] == e for h in self.holds):
+                e, why = None, f"level {e:.6g} asked again (the face comes to rest where it did)"
             if e is None:
                 self.end = why
                 return
@@ -231,6 +246,7 @@ def drive(sampler, speed, restore):
 
     def base_hook(row):
         speed.row = row_of(row)
+        ctl.base_sample(O.iter, row[sampler.strain_key])
         if ctl.wants_snapshot(O.iter, row[sampler.key], sampler.peak.max):
             O.saveTmp(ctl.add_snapshot(O.iter, row[sampler.strain_key]).mark)
     O.saveTmp(ctl.add_snapshot(O.iter, 0.0).mark)                 # the start: always a snapshot
