@@ -127,9 +127,11 @@ def local(workers=2, dashboard=None, processes=False):
     interface."""
     def factory():
         distributed = _need("distributed", "the local executor")
-        # memory_limit=0: the jobs' memory is their subprocesses'; a limit would pause the workers on the driver's
+        # memory_limit=0: the jobs' memory is their subprocesses'; a limit would pause the workers on the driver's.
+        # host only with processes: in memory (inproc) it is no address, and distributed 2022.12 fails on it
+        where = {"host": "127.0.0.1"} if processes else {}
         cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=processes,
-                                           host="127.0.0.1", dashboard_address=dashboard or LOOPBACK_HTTP,
+                                           dashboard_address=dashboard or LOOPBACK_HTTP, **where,
                                            worker_dashboard_address=LOOPBACK_HTTP, memory_limit=0)
         if not processes:
             _close_http(*([] if dashboard else [cluster.scheduler]), *cluster.workers.values())
