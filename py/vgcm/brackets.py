@@ -3,7 +3,8 @@
 hold tests; docs/studies/reference.md):
 
     base run   the test at a constant `rate` (the usual start-up ramp) to its stop rules, with a
-               snapshot (O.saveTmp) every snapshot_every steps from 3/4 of the running peak load on;
+               snapshot (O.saveTmp) every snapshot_every steps from 3/4 of the running peak load on
+               until the peak is confirmed;
                its curves are the run's curves (E, nu, the base peak)
     holds      for each level (an axial strain, Brazilian: platen approach / D): back to the last
                snapshot from which the face, braked over ramp_steps, comes to rest at <= the level; on
@@ -247,7 +248,7 @@ def drive(sampler, speed, restore):
     def base_hook(row):
         speed.row = row_of(row)
         ctl.base_sample(O.iter, row[sampler.strain_key])
-        if ctl.wants_snapshot(O.iter, row[sampler.key], sampler.peak.max):
+        if sampler.peak.found is None and ctl.wants_snapshot(O.iter, row[sampler.key], sampler.peak.max):   # levels lie before the peak
             O.saveTmp(ctl.add_snapshot(O.iter, row[sampler.strain_key]).mark)
     O.saveTmp(ctl.add_snapshot(O.iter, 0.0).mark)                 # the start: always a snapshot
     sampler.hook = base_hook
