@@ -25,7 +25,7 @@ launcher=$(ls "$dest"/prefix/bin/yade* | grep -E '/yade(-[0-9.]+)?$' | head -n1)
 find "$dest/prefix" -name __pycache__ -type d -prune -exec rm -rf {} +
 grep -rlI "$build/prefix" "$dest/prefix" | xargs -r sed -i "s#$build/prefix#$dest/prefix#g"
 if grep -rqI "$build/prefix" "$dest/prefix"; then echo "freeze: $dest/prefix still names $build/prefix" >&2; exit 1; fi
-lib=$(ls -d "$dest"/prefix/lib/*/yade* "$dest"/prefix/lib/yade* 2>/dev/null | head -n1)
+lib=$(find "$dest/prefix/lib" -maxdepth 2 -type d -name "yade*" | head -n1)
 rm -rf "$lib/py/vgcm" && cp -r "$dest/src/py/vgcm" "$lib/py/vgcm"      # HEAD's package, whatever the tree holds
 printf '#!/bin/sh\n# vgcm frozen copy %s\n: "${OMP_WAIT_POLICY:=passive}"\nexport OMP_WAIT_POLICY\nexport YADE_PREFIX="%s"\nexport LD_LIBRARY_PATH="%s${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"\nexec "%s" "$@"\n' \
   "$name" "$dest/prefix" "$lib" "$launcher" > "$dest/yade"
