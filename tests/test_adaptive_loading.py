@@ -301,13 +301,15 @@ def test_json_carries_the_evidence(small_runs):
 def test_adaptive_warns_where_it_is_not_validated():
     """Direct tension and the rigid brittle Brazilian test: measured no cheaper or wrong (docs/studies/adaptive-loading.md)."""
     import warnings
-    from vgcm import protocols
+    from types import SimpleNamespace
+    from vgcm import controls
     from vgcm.loading import Loading
+    scene = SimpleNamespace()          # the checks of 'tension' and 'uniaxial' read nothing of the scene
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        protocols._warn_unvalidated_adaptive(Loading(control="adaptive"), "direct tension")
-        protocols._warn_unvalidated_adaptive(Loading(), "direct tension")
-        protocols._warn_unvalidated_adaptive(None, "direct tension")
+        for control in ("adaptive", "constant", "bracket"):
+            for test in ("tension", "uniaxial"):
+                controls.REGISTRY[control].starting(SimpleNamespace(), test, scene)
     assert [str(w.message).split(" (")[0] for w in caught] == ["control='adaptive' is not validated for direct tension"]
     assert caught[0].category is RuntimeWarning
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import vgcm
-from vgcm import loading, macro, protocols
+from vgcm import loading, macro, protocols, stops
 from vgcm.boundary import Faces, BOTTOM, RIGHT, TOP, LEFT
 
 UNBREAKABLE = dict(sigma_t=1e12, tau=1e12)
@@ -329,7 +329,7 @@ def test_rate_100x_faster(block):
     r = protocols.compression(scene, load=loading.Loading(progress=0, rate=100 * loading.RATE, ramp_steps=100,
                                                           sample_every=1))
     c = r.curves
-    assert r.stop.replace(loading.AFTER_PEAK, "").startswith("strain limit") and np.all(np.isfinite(c["sigma_a"]))
+    assert r.stop.why is stops.Why.STRAIN_LIMIT and np.all(np.isfinite(c["sigma_a"]))
     assert 0 < stored_energy(scene) <= energy_in(r, mat.thickness)
     assert c["sigma_a"].max() > slow.curves["sigma_a"].max() > 0
 

@@ -121,20 +121,28 @@ def test_default_rates_follow_the_quasi_static_check():
 
 
 def test_hold_tests_stable_below_and_failed_near_the_peak(tmp_path):
-    """scripts/holds.py on the small specimen (seed 1; at this rate it peaks at ~162.5 MPa near
-    6.7e-3): held at 3e-3 it keeps its load (measured 76.10 -> 76.22 MPa, 2 more cracks); held at
-    6.6e-3, just below the rate peak, it fails without further loading (162.7 -> 70.7 MPa)."""
+    """scripts/holds.py (the uniaxial test with control='bracket', vgcm.brackets) on the small specimen (seed 1;
+    at this rate it peaks at ~162.5 MPa near 6.7e-3): held at 3e-3 it settles and keeps its load; held at
+    6.6e-3, just below the rate peak, it fails without further loading.  The bracket then lies between the
+    relaxed load at 3e-3 and the start load at 6.6e-3; the older `hold` sets hold_max."""
     out = yade("holds.py", SMALL + ["levels=3e-3,6.6e-3", "hold=3000", f"OUT={tmp_path}/h"], tmp_path)
     d = json.loads((tmp_path / "h" / "holds.json").read_text())
-    low, high = d["holds"]
-    assert low["stable"] and abs(low["after"] / low["before"] - 1) < 0.01 and low["cracks_after"] - low["cracks_before"] < 20
-    assert not high["stable"] and high["after"] < 0.7 * high["before"] and high["before"] > 1.9 * low["before"]
-    assert low["strain"] >= 3e-3 and high["strain"] >= 6.6e-3 and "FAILED" in out
+    low, high = d["control"]["holds"]
+    assert d["loading"]["hold_max"] == 3000 and d["control"]["end"] == "the given levels"
+    assert low["outcome"] == "stable" and abs(low["end_load"] / low["start_load"] - 1) < 0.01
+    assert low["cracks"][1] - low["cracks"][0] < 20
+    assert high["outcome"] == "failed" and high["end_load"] < 0.95 * high["start_load"]
+    assert high["start_load"] > 1.9 * low["start_load"]
+    assert abs(low["strain"] / 3e-3 - 1) < 0.02 and abs(high["strain"] / 6.6e-3 - 1) < 0.02
+    b = d["control"]["bracket"]
+    assert (b["lower"], b["upper"]) == (low["end_load"], min(high["start_load"], d["control"]["base_peak"][0]))
+    assert "quasi-static bracket" in out and ": failed" in out
 
 
 def test_hold_tests_refuse_bad_levels(tmp_path):
-    for args, msg in ((["levels=()"], "levels must be increasing"), (["levels=4e-3,3e-3"], "levels must be increasing"),
-                      (["levels=3e-3", "hold=0"], "hold must be")):
+    for args, msg in ((["levels=(-1e-3,)"], "levels must be () or increasing"),
+                      (["levels=4e-3,3e-3"], "levels must be () or increasing"),
+                      (["levels=3e-3", "hold=0"], "hold_max must be >= 1")):
         r = subprocess.run([str(YADE), "-n", "-x", str(ROOT / "scripts" / "holds.py")] + SMALL + args + [f"OUT={tmp_path}/x"],
                            cwd=tmp_path, capture_output=True, text=True, timeout=300)
         assert r.returncode != 0 and msg in r.stdout + r.stderr

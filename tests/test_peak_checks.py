@@ -48,17 +48,31 @@ def test_failure_names_the_confinement_of_an_envelope_run():
 
 
 def test_a_strain_limit_after_the_peak_keeps_the_peak():
-    """Sampler: the strain limit (or the step budget) reached after a confirmed peak is prefixed AFTER_PEAK, and a
-    campaign takes the run; before any peak it stays a 'no peak' failure."""
+    """Sampler: the strain limit (or the step budget) reached after a confirmed peak says after_peak, and a
+    campaign takes the run; before any peak it stays a 'no peak' failure.  Decided on the values
+    (vgcm.stops), not on the words: a reworded message changes nothing; results written before
+    stop_reason existed are read by their words."""
     from types import SimpleNamespace
-    from vgcm.loading import AFTER_PEAK, budget_stop
+    from vgcm import stops
+    from vgcm.loading import Sampler
     from vgcm.macro import FirstPeak
-    assert jobs.failure({"stop": AFTER_PEAK + "strain limit 0.04"}) == ""
+    assert jobs.failure(stops.as_json(stops.strain_limit(0.04, True))) == ""
+    assert jobs.failure(stops.as_json(stops.strain_limit(0.04, False))).startswith("no peak")
+    assert jobs.failure({"stop": "reworded", "stop_reason": "strain_limit", "stop_after_peak": True}) == ""
+    assert jobs.failure({"stop": "reworded", "stop_reason": "step_budget", "stop_after_peak": False}).startswith("no peak")
+    assert jobs.failure({"stop": "reworded", "stop_reason": "load_drop", "stop_after_peak": True}) == ""
+    assert jobs.failure({"stop": stops.AFTER_PEAK + "strain limit 0.04"}) == ""          # older results
     assert jobs.failure({"stop": "strain limit 0.04"}).startswith("no peak")
     fp = FirstPeak(0.05, 0)
     for v in (1.0, 2.0, 3.0):
         fp.add(v, v)
-    s = SimpleNamespace(peak=fp)
-    assert budget_stop(s, 10) == "step budget 10"
+    s = SimpleNamespace(peak=fp, stop="")
+    stop = Sampler.finish(s, 10)
+    assert (stop, stop.why, stop.after_peak, stop.no_peak) == ("step budget 10", stops.Why.STEP_BUDGET, False, True)
     fp.add(2.5, 4.0)                                  # a drop of more than 5 %: the peak is confirmed
-    assert budget_stop(s, 10) == AFTER_PEAK + "step budget 10"
+    s.stop = ""
+    stop = Sampler.finish(s, 10)
+    assert (stop, stop.after_peak, stop.no_peak) == (stops.AFTER_PEAK + "step budget 10", True, False)
+    import json
+    import pickle
+    assert json.loads(json.dumps({"stop": stop})) == {"stop": str(stop)} and pickle.loads(pickle.dumps(stop)).why is stop.why

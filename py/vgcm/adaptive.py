@@ -19,12 +19,14 @@
                first snapshot, at the start, is the last resort)
     after      after_peak x rate to the stop rules
 
-`Adaptive` is the logic one sample at a time, without YADE; `AdaptiveSpeed` feeds it from the scene;
-`drive` runs the phases on a `vgcm.loading.Sampler`."""
+`Adaptive` is the logic one sample at a time, without YADE; `AdaptiveControl` feeds it from the scene
+(the vgcm.loading.Control of this control); `drive` runs the phases on a `vgcm.loading.Sampler`."""
 from dataclasses import dataclass
 import math
+import warnings
 
-from .loading import peak_skip, run_sampled
+from . import stops
+from .loading import Control, peak_skip, run_sampled
 
 
 class Adaptive:
@@ -181,15 +183,47 @@ class Snapshot:
     travel: float = 0.0
 
 
-class AdaptiveSpeed:
-    """`Adaptive` fed from the scene: the speed factor at each sample (as vgcm.loading.Speed)."""
+class AdaptiveControl(Control):
+    """Loading.control = 'adaptive' (vgcm.loading.Control): `Adaptive` fed from the scene, run by `drive`."""
 
     def __init__(self, load, scene):
         from yade.wrapper import Omega
-        self.O, self.scene, self.control = Omega(), scene, Adaptive(load)
+        super().__init__(load, scene)
+        self.O, self.logic = Omega(), Adaptive(load)
 
-    def __call__(self):
-        return self.control.update(self.O.iter, sum(self.scene.law.crackCounts()), self.scene.integrator.unbalanced)
+    def speed(self):
+        return self.logic.update(self.O.iter, sum(self.scene.law.crackCounts()), self.scene.integrator.unbalanced)
+
+    def drive(self, sampler, restore, moduli):
+        return drive(sampler, self, restore, moduli)
+
+    def starting(self, test, scene):
+        """Warn where the control was measured wrong or no cheaper (docs/studies/adaptive-loading.md)."""
+        case = None
+        if test == "tension":
+            case = "direct tension"
+        elif test == "brazilian" and not scene.flexible.any() and scene.material.law == "brittle":
+            case = "the Brazilian test of rigid cells with the brittle law"
+        if case:
+            warnings.warn(f"control='adaptive' is not validated for {case} (docs/studies/adaptive-loading.md): "
+                          "use control='constant' for this test", RuntimeWarning, stacklevel=3)
+
+    @property
+    def record(self):
+        return dict(self.logic.record)
+
+    @property
+    def peak_from(self):
+        return self.logic.record.get("peak_from", 0)
+
+    @property
+    def secants(self):
+        r = self.logic.record
+        probe = r.get("probe_row")
+        if not probe:
+            return None
+        return (r["probe_origin"], probe, f"secants from the start of the loading to the adaptive probe's state at rest "
+                                          f"({100 * probe['load'] / r['fast_peak'][0]:.0f} % of the fast peak load)")
 
 
 def late_peak(peak_rule, load):
@@ -212,8 +246,8 @@ def unsettled(hold_end):
     return bool(hold_end) and hold_end.startswith("hold_max")
 
 
-def drive(sampler, speed, restore, probe):
-    """Run the adaptive loading of `sampler` (`speed` an AdaptiveSpeed); returns (wall time [s], steps spent).
+def drive(sampler, control, restore, probe):
+    """Run the adaptive loading of `sampler` (`control` an AdaptiveControl); returns (wall time [s], steps spent).
 
     The fast pass with snapshots to the confirmed peak; if `probe` (the test measures E and nu) and
     Loading.probe > 0, O.loadTmp of the probe's snapshot and a rest, its settled row kept in the record
@@ -223,20 +257,22 @@ def drive(sampler, speed, restore, probe):
     late, the rest at after_peak x rate to a stop rule.  `restore()` re-applies after every O.loadTmp what it does not restore (the protocol's cached
     face velocity, the pressures).  max_steps bounds the steps spent, discarded ones included."""
     load, O = sampler.load, sampler.O
-    ctl = speed.control
+    ctl = control.logic
     start = O.iter
 
     def snapshot_hook(row):
         if ctl.wants_snapshot(O.iter):
             O.saveTmp(ctl.mark())
             ctl.add_snapshot(O.iter, len(sampler.rows), row[sampler.strain_key])
+        if sampler.peak.found is not None:                         # the fast pass ends at its confirmed peak
+            sampler.stop = stops.FAST_PEAK
     O.saveTmp(ctl.mark())                                        # the start: always a snapshot
     ctl.add_snapshot(O.iter, 0, 0.0)
-    sampler.hook, sampler.stop_at_peak = snapshot_hook, True
+    sampler.hook = snapshot_hook
     wall = run_sampled(sampler, load.sample_every, load.max_steps)
-    sampler.hook, sampler.stop_at_peak = None, False
+    sampler.hook = None
     spent = O.iter - start
-    if sampler.stop != "peak of the fast pass":
+    if getattr(sampler.stop, "why", None) is not stops.Why.FAST_PEAK:
         ctl.record.update(fast_steps=int(spent), steps_spent=int(spent))
         return wall, spent
     peak, fast_rows, fast_end = sampler.peak.found, sampler.rows, O.iter
@@ -257,7 +293,7 @@ def drive(sampler, speed, restore, probe):
         else:
             rewind_to(snap, [])
             ctl.probing(snap)
-            sampler.hook = lambda row: setattr(sampler, "stop", "probe settled") if ctl.phase == "probed" else None
+            sampler.hook = lambda row: setattr(sampler, "stop", stops.PROBE_SETTLED) if ctl.phase == "probed" else None
             wall += run_sampled(sampler, load.sample_every, max(1, load.max_steps - spent))
             spent += O.iter - snap.iteration
             ctl.record.update(probe_steps=int(O.iter - snap.iteration), probe_origin=dict(fast_rows[0]),
@@ -294,17 +330,17 @@ def drive(sampler, speed, restore, probe):
 
         def fall_back(why):
             if snap is not ctl.snapshots[0]:
-                sampler.stop = "late peak: " + why
+                sampler.stop = stops.late_peak(why)
             elif ctl.record["late_peak"] is None:
                 ctl.record["late_peak"] = why                # no snapshot left to fall back to: flagged
         sampler.hook = hook
         wall += run_sampled(sampler, load.sample_every, max(1, load.max_steps - spent))
-        if not sampler.stop.startswith("late peak: "):
+        if getattr(sampler.stop, "why", None) is not stops.Why.LATE_PEAK:
             break
         used = O.iter - snap.iteration
         spent += used
         limit = load.fallback * min(limit, ctl.stop_strain(snap))
-        why, snap = sampler.stop[len("late peak: "):], ctl.choose(limit)
+        why, snap = sampler.stop.detail, ctl.choose(limit)
         rewind_to(snap, fast_rows[:snap.rows])
         ctl.fell_back(snap, used, why, sum(sampler.scene.law.crackCounts()))
     sampler.hook = None

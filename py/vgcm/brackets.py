@@ -24,12 +24,13 @@ hold tests; docs/studies/reference.md):
                or two samples' travel at `rate`.
 
 The scene ends in the base run's final state (the crack pattern and the files are the base run's).
-`Bracket` is the logic one sample at a time, without YADE; `BracketSpeed` feeds it from the scene; `drive`
+`Bracket` is the logic one sample at a time, without YADE; `BracketControl` feeds it from the scene; `drive`
 runs the phases on a `vgcm.loading.Sampler`; `bracket` and `next_level` are pure functions of the holds."""
 from dataclasses import dataclass
 import math
 
-from .loading import run_sampled
+from . import stops
+from .loading import Control, run_sampled
 
 #: levels closer than this fraction of the base peak strain are not split further
 LEVEL_RESOLUTION = 1e-3
@@ -222,31 +223,40 @@ class Bracket:
         return {"lower": lo, "upper": hi, "width": width, "why": why}
 
 
-class BracketSpeed:
-    """`Bracket` fed from the scene and the sampler's last row (as vgcm.loading.Speed)."""
+class BracketControl(Control):
+    """Loading.control = 'bracket' (vgcm.loading.Control): `Bracket` fed from the scene and the sampler's last
+    row, run by `drive`."""
 
     def __init__(self, load, scene):
         from yade.wrapper import Omega
-        self.O, self.scene, self.control, self.row = Omega(), scene, Bracket(load), None
-        self.control.start = self.O.iter           # the ramp counts from here, as vgcm.loading.Speed's
+        super().__init__(load, scene)
+        self.O, self.logic, self.row = Omega(), Bracket(load), None
+        self.logic.start = self.O.iter             # the ramp counts from here, as vgcm.loading.Speed's
 
-    def __call__(self):
-        return self.control.update(self.O.iter, self.row)
+    def speed(self):
+        return self.logic.update(self.O.iter, self.row)
+
+    def drive(self, sampler, restore, moduli):
+        return drive(sampler, self, restore)
+
+    @property
+    def record(self):
+        return dict(getattr(self.logic, "record", {}) or {}) or None
 
 
-def drive(sampler, speed, restore):
-    """Run the base run and the holds on `sampler` (`speed` a BracketSpeed); returns (wall time [s], steps
+def drive(sampler, control, restore):
+    """Run the base run and the holds on `sampler` (`control` a BracketControl); returns (wall time [s], steps
     spent).  The curves, stop reason and peak rule left on the sampler are the base run's; the record is
-    `speed.control.record`."""
+    `control.record`."""
     load, O = sampler.load, sampler.O
-    ctl = speed.control
+    ctl = control.logic
     start = O.iter
 
     def row_of(row):
         return {"strain": row[sampler.strain_key], "load": row[sampler.key]}
 
     def base_hook(row):
-        speed.row = row_of(row)
+        control.row = row_of(row)
         ctl.base_sample(O.iter, row[sampler.strain_key])
         if sampler.peak.found is None and ctl.wants_snapshot(O.iter, row[sampler.key], sampler.peak.max):   # levels lie before the peak
             O.saveTmp(ctl.add_snapshot(O.iter, row[sampler.strain_key]).mark)
@@ -271,13 +281,13 @@ def drive(sampler, speed, restore):
         restore()
         sampler.rows, sampler.stop, sampler.peak = [], "", never
         ctl.begin_hold(snap, level, O.iter)
-        speed.row = None
+        control.row = None
 
         def hold_hook(row):
-            speed.row = row_of(row)
-            outcome = ctl.watch(O.iter, speed.row, sum(sampler.scene.law.crackCounts()), sampler.scene.integrator.unbalanced)
+            control.row = row_of(row)
+            outcome = ctl.watch(O.iter, control.row, sum(sampler.scene.law.crackCounts()), sampler.scene.integrator.unbalanced)
             if outcome:
-                sampler.stop = f"hold {outcome}"
+                sampler.stop = stops.hold_ended(outcome)
         sampler.hook = hold_hook
         budget = max(1, int(abs(level - snap.strain) / (ctl.strain_per_step or 1e-12)) + 2 * load.ramp_steps + 2 * load.hold_max + load.settle_steps)
         wall += run_sampled(sampler, load.sample_every, budget)

@@ -212,8 +212,10 @@ def make_loading(p):
     kw = {k: p[k] for k in ("rate", "ramp_steps", "peak_drop", "stop_fraction", "post_peak_strain", "max_strain", "max_steps",
                             "sample_every", "servo", "progress", "control", "fast", "slow", "rewind", "fallback", "probe", "snapshot_every",
                             "settle_steps", "settle_unbalanced", "hold_max", "after_peak", "bracket_width", "max_holds")}
-    if p.get("control") == "bracket":            # the holds test's own `levels` are its protocol's
-        kw["levels"] = p["levels"] if isinstance(p["levels"], (tuple, list)) else (p["levels"],)
+    levels = p.get("levels", ())
+    kw["levels"] = levels if isinstance(levels, (tuple, list)) else (levels,)   # a single number is one level
+    if p.get("hold") is not None:               # the holds test's older name of hold_max
+        kw["hold_max"] = p["hold"]
     if "iso_steps" in p:
         kw["iso_steps"] = p["iso_steps"]
     return Loading(**kw)

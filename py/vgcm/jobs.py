@@ -15,10 +15,10 @@ and a rerun of a finished one runs nothing.
 A record is a dict: key, test, seed, params, out, status ('ok' | 'failed'), message (why it
 failed), wall_time_s, results (the scalar entries of OUT/<test>.json and its cracks).  A job
 fails on a non-zero exit (its message: the last error line of its log), a timeout, a missing
-or unreadable JSON, a run without a confirmed peak (its stop rule: `NO_PEAK`) or a non-finite
+or unreadable JSON, a run without a confirmed peak (vgcm.stops.no_peak_in) or a non-finite
 result; a failed record carries no results, so no failure enters a result as a number.
 
-This module imports only the standard library: Dask workers (vgcm.executors) import it
+This module imports only the standard library and vgcm.stops: Dask workers (vgcm.executors) import it
 without YADE."""
 from dataclasses import dataclass, field
 import hashlib
@@ -30,6 +30,8 @@ import signal
 import subprocess
 import sys
 import time
+
+from . import stops
 
 #: the umask of a job's process: its folder, log and files are its owner's only (inputs and results a
 #: user may not want to share on a cluster node)
@@ -50,8 +52,6 @@ def private_open(path, mode="w"):
     return os.fdopen(fd, mode)
 
 
-#: stop reasons (vgcm.loading, vgcm.protocols) of a run that ended without a confirmed peak
-NO_PEAK = ("step budget", "strain limit", "non-finite load")
 JOURNAL = "journal.jsonl"
 
 
@@ -188,7 +188,7 @@ def failure(data):
             where = f" at confinement {run['confinement'] / 1e6:g} MPa" if "confinement" in run else ""
             return f"{run['not_a_strength']}{where}"
         stop = str(run.get("stop", ""))
-        if stop.startswith(NO_PEAK):
+        if stops.no_peak_in(run):
             where = f" at confinement {run['confinement'] / 1e6:g} MPa" if "confinement" in run else ""
             return f"no peak{where}: the run ended on '{stop}'"
     for k, v in results(data).items():

@@ -12,21 +12,20 @@
 Tests: uniaxial, biaxial, tension, brazilian, envelope (uniaxial + biaxial at each
 of `confinements`, with the Mohr-Coulomb fits of `vgcm.macro.mohr_coulomb_fits`,
 free and anchored at sigma_c, over every confinement and over `fit_range`, and
-the Hoek-Brown fit), holds (hold tests of a uniaxial compression,
-`vgcm.protocols.hold_tests`).
+the Hoek-Brown fit), holds (the uniaxial test with control='bracket': hold tests at `levels`,
+or by bisection, `vgcm.brackets`).
 
 Files (vgcm.outputs, vgcm.plots): OUT/<test>.json, OUT/<test>.csv, PNG plots
 (<test>_curve, _cracks, _pattern) and VTK files (<test>_cells, _triangles,
 _points).  The envelope's unconfined run is the uniaxial test: it writes
 OUT/uniaxial.* (JSON with `part_of: envelope`; the confined runs
 OUT/envelope_p<p>MPa.csv and _curve.png), so a campaign need not run it twice.
-The hold tests write OUT/holds.json only."""
 from dataclasses import dataclass
 import os
 import time
 from typing import Callable, Optional
 
-from . import boundary, config, macro, outputs, plots, protocols
+from . import boundary, config, macro, outputs, plots, protocols, stops
 from .loading import BRAZILIAN_RATE, Loading
 
 
@@ -37,7 +36,7 @@ class LabTest:
     parameters  its own parameters and their defaults (beside vgcm.config.PARAMETERS)
     specimen    'rectangle' or 'disc'
     procedure   (scene, p, load) -> vgcm.protocols.Result, for a test that is one loading run
-    runner      the whole run (_one, _envelope, _holds): (LabRun) -> the JSON dict"""
+    runner      the whole run (_one, _envelope): (LabRun) -> the JSON dict"""
     parameters: dict
     specimen: str
     runner: Callable
@@ -91,8 +90,8 @@ class LabRun:
 def _summary(res, p):
     """The macro-properties of one loading run (vgcm.macro) and how it ended."""
     c = res.curves
-    summary = {"steps": res.steps, "stop": res.stop,
-         "cracks": {"tensile": int(c["cracks_tensile"][-1]), "shear": int(c["cracks_shear"][-1])}}
+    summary = {"steps": res.steps, **stops.as_json(res.stop),
+               "cracks": {"tensile": int(c["cracks_tensile"][-1]), "shear": int(c["cracks_shear"][-1])}}
     if res.name == "brazilian":
         s, e = _peak(res, c["eps_a"], c["sigma_t"])
         i = _peak_row(c["eps_a"], c["sigma_t"], s, e)
@@ -114,13 +113,11 @@ def _summary(res, p):
                                                            skip=res.extra["peak_skip"], drop=res.extra["peak_drop"])
     except ValueError as err:          # keep the strengths of a long run; say why E is missing
         summary["E"], summary["nu"], summary["modulus_error"] = None, None, str(err)
-    probe = (res.extra.get("control") or {}).get("probe_row")
-    if probe:                          # the adaptive control's probe: secants at rest (vgcm.adaptive)
-        origin = res.extra["control"]["probe_origin"]
-        E, nu = macro.secant_moduli(origin, probe, -1.0 if tension else 1.0)
-        summary.update(E_curve=summary["E"], nu_curve=summary["nu"], E=E, nu=nu,
-                       modulus_method=f"secants from the start of the loading to the adaptive probe's state at rest "
-                                      f"({100 * probe['load'] / res.extra['control']['fast_peak'][0]:.0f} % of the fast peak load)")
+    secants = res.extra.get("secants")
+    if secants:                        # a control's state at rest: E and nu as secants (vgcm.loading.Control)
+        origin, at_rest, method = secants
+        E, nu = macro.secant_moduli(origin, at_rest, -1.0 if tension else 1.0)
+        summary.update(E_curve=summary["E"], nu_curve=summary["nu"], E=E, nu=nu, modulus_method=method)
     if tension:
         summary.update(peak_stress=s, tensile_strength_direct=s)
     else:
@@ -134,9 +131,9 @@ def _summary(res, p):
 
 
 def _peak(res, strain, load):
-    """(peak load, strain at the peak) by vgcm.macro.peak; after an adaptive rewind, sought from the slow pass's
-    first row on (`control.peak_from`: the earlier rows carry the fast pass's overstress)."""
-    k = (res.extra.get("control") or {}).get("peak_from", 0)
+    """(peak load, strain at the peak) by vgcm.macro.peak, sought from the control's `peak_from` row on (after an
+    adaptive rewind the earlier rows carry the fast pass's overstress)."""
+    k = res.extra.get("peak_from", 0)
     return macro.peak(strain[k:], load[k:], drop=res.extra["peak_drop"], skip=0 if k else res.extra["peak_skip"])
 
 
@@ -238,20 +235,6 @@ def _envelope(run):
     return run.stamp(data, "envelope")
 
 
-def _hold_levels(p):
-    """p['levels'] as a list (a single number is one level), checked with p['hold']."""
-    levels = p["levels"] if isinstance(p["levels"], (tuple, list)) else (p["levels"],)
-    return protocols.check_holds(levels, p["hold"])
-
-
-def _holds(run):
-    """Hold tests of a uniaxial compression: OUT/holds.json (the holds and every input)."""
-    rows = protocols.hold_tests(run.scene(), _hold_levels(run.p), run.p["hold"], config.make_loading(run.p))
-    data = {"test": "holds", "holds": rows, "cells": len(run.asm.cells), "material": run.material_keywords, "params": run.p}
-    outputs.write_json(os.path.join(run.out, "holds.json"), data)
-    return data
-
-
 def _platens(scene, p):
     """The Brazilian platens on the disc of `scene`, with p's platen_width and platen_friction."""
     boundary.add_platens(scene, width=p["platen_width"], friction=p["platen_friction"])
@@ -276,7 +259,10 @@ TESTS = {
     # (vgcm.macro.mohr_coulomb_fits; checked by vgcm.config.check_fit_range)
     "envelope": LabTest(dict(CONFINED, confinements=(0.0, 5e6, 10e6, 20e6, 30e6), iso_steps=Loading.iso_steps, fit_range=None),
                         "rectangle", _envelope),
-    "holds": LabTest({"levels": (), "hold": 20000}, "rectangle", _holds),
+    # the uniaxial test with control='bracket' (vgcm.brackets): hold tests at `levels`, or by bisection if ();
+    # hold: the older name of hold_max (kept for existing tables)
+    "holds": LabTest({"control": "bracket", "levels": (), "hold": None}, "rectangle", _one,
+                     lambda scene, p, load: protocols.compression(scene, load=load)),
 }
 
 
@@ -287,8 +273,6 @@ def run(test, p):
     if test not in TESTS:
         raise ValueError(f"test must be one of {sorted(TESTS)}, got {test!r}")
     config.check(p)
-    if test == "holds":
-        _hold_levels(p)
     mat, matkw = config.make_material(p)
     out = p["OUT"]
     os.makedirs(out, exist_ok=True)
@@ -301,10 +285,6 @@ def run(test, p):
 
 def describe(data):
     """A few lines of the macro-properties (hold tests: one line per hold) for stdout."""
-    if data["test"] == "holds":
-        return "\n".join(f"holds: strain {r['strain']:.4e}: {r['before'] / 1e6:.3f} -> {r['after'] / 1e6:.3f} MPa after "
-                         f"{data['params']['hold']} steps, cracks {r['cracks_before']} -> {r['cracks_after']}: "
-                         f"{'stable' if r['stable'] else 'FAILED'}" for r in data["holds"])
     m = lambda k: f"{data[k] / 1e6:.2f} MPa" if data.get(k) is not None else "-"
     lines = [f"{data['test']}: {data['params']['model']}, {data['params']['law']}, {data['cells']} cells, "
              f"{data['steps']} steps, {data['wall_time_s']:.1f} s"]
@@ -330,10 +310,27 @@ def describe(data):
         lines.append(f"    {where}: " + (f["error"] if "error" in f else
                                           f"{f['c'] / 1e6:.2f} MPa, {f['phi_deg']:.2f} deg, {f['k']:.3f}, {f['rms'] / 1e6:.2f} MPa"))
     lines.append(f"  cracks: {data['cracks']['tensile']} tensile, {data['cracks']['shear']} shear")
+    lines += _hold_lines(data.get("control"))
     if data.get("circle_contacts_at_peak") is not None:
         lines.append(f"  circle contacts at the peak: {data['circle_contacts_at_peak']} "
                      f"({data['circle_contacts_compressed_at_peak']} in compression)")
     return "\n".join(lines)
+
+
+def _hold_lines(record):
+    """The holds and the bracket of a control record that has them (vgcm.brackets), as lines."""
+    if not isinstance(record, dict) or "holds" not in record or "bracket" not in record:
+        return []
+    lines = [f"  hold at strain {h['strain']:.4e} (asked {h['level']:.4e}): {h['start_load'] / 1e6:.3f} -> "
+             f"{h['end_load'] / 1e6:.3f} MPa in {h['rest_steps']} steps at rest, cracks {h['cracks'][0]} -> "
+             f"{h['cracks'][1]}: {h['outcome']}" for h in record["holds"] if h.get("strain") is not None]
+    b = record["bracket"] or {}
+    if b.get("lower") is not None:
+        lines.append(f"  quasi-static bracket: {b['lower'] / 1e6:.3f}-{b['upper'] / 1e6:.3f} MPa "
+                     f"(width {100 * b['width']:.2f} %; {record['end']})")
+    elif b:
+        lines.append(f"  quasi-static bracket: none ({b['why']}; {record['end']})")
+    return lines
 
 
 def write_specimen(params):

@@ -10,20 +10,26 @@ Loading is by prescribed velocity: `Loading.rate` metres per step (the velocity
 is rate / O.dt).  The source's rate is not quasi-static in this model; the
 defaults are where the strengths have converged with the rate
 (docs/studies/quasi-static.md).  `Loading.control = 'adaptive'` spends the
-steps where the strength is decided instead (`vgcm.adaptive`).
+steps where the strength is decided instead (`vgcm.adaptive`); 'bracket' brackets the quasi-static
+strength by hold tests (`vgcm.brackets`).
 
 The curves are sampled inside YADE's engine loop (a PyRunner every
 `Loading.sample_every` steps, `run_sampled`), which also stops the run: after
 the peak, once the load has fallen below `Loading.stop_fraction` of it, or past
 `Loading.post_peak_strain` x the strain at the peak, or at `Loading.max_strain`,
-or after `Loading.max_steps` steps (those two prefixed AFTER_PEAK when the peak was
-confirmed before: the peak is then a result, vgcm.jobs).
+or after `Loading.max_steps` steps (vgcm.stops: the reasons as values; those two with
+`after_peak` when the peak was confirmed before: the peak is then a result, vgcm.jobs).
 
-Only the standard library is imported at the top (the rates and `Loading` are
+The controls (`Loading.control`) share one interface, `Control`; `Constant` is the constant rate,
+vgcm.adaptive and vgcm.brackets hold the others and vgcm.controls.make picks one.
+
+Only the standard library and vgcm.stops are imported at the top (the rates and `Loading` are
 read by code that runs without numpy or YADE)."""
 from dataclasses import dataclass, asdict
 import math
 import time
+
+from . import stops
 
 SOURCE_RATE = 6.25e-7
 #: default loading rate of the compression and tension tests [m per step]
@@ -189,6 +195,39 @@ def peak_skip(load):
     return max(5, int(math.ceil(load.ramp_steps / load.sample_every)))
 
 
+class Control:
+    """The interface of a loading control, all that vgcm.protocols and vgcm.lab know of one
+    (`vgcm.controls.make(load, scene)` gives the one of `load.control`):
+
+    speed()         the speed factor for the next sample_every steps, a multiple of load.rate; the
+                    protocol's measure() calls it at every sample and moves the face accordingly
+    drive(sampler, restore, moduli)
+                    run the loading of `sampler` (a Sampler) to its end; returns (wall time [s], steps
+                    spent).  restore(): what the protocol re-applies after O.loadTmp (its cached face
+                    velocity, the pressures); moduli: the test measures E and nu
+    starting(test, scene)
+                    called before the loading: a control that is not validated for that case warns
+    record          what the control did (the JSON's `control`), None when nothing to say
+    peak_from       the first row of the curves where the peak is sought (earlier rows carry a faster
+                    pass's overstress)
+    secants         None, or (first row, row at rest, description): E and nu as secants between them"""
+    record = None
+    peak_from = 0
+    secants = None
+
+    def __init__(self, load, scene):
+        self.load, self.scene = load, scene
+
+    def speed(self):
+        raise NotImplementedError
+
+    def drive(self, sampler, restore, moduli):
+        raise NotImplementedError
+
+    def starting(self, test, scene):
+        pass
+
+
 class Speed:
     """The loading speed factor in [0, 1] at each sample: the start-up ramp, then (Loading.servo)
     the unbalanced-force servo on `scene.integrator.unbalanced`; it changes by at most
@@ -210,13 +249,18 @@ class Speed:
         return self.factor
 
 
-#: the prefix of a strain-limit or step-budget stop that came after a confirmed peak (the peak is a result)
-AFTER_PEAK = "after the peak: "
+class Constant(Control):
+    """Loading.control = 'constant': the start-up ramp to `rate` (and the servo, Loading.servo), one pass
+    to a stop rule or max_steps."""
 
+    def __init__(self, load, scene):
+        super().__init__(load, scene)
+        self.speed = Speed(load, scene)
 
-def budget_stop(sampler, max_steps):
-    """The stop reason of a run that used its step budget (AFTER_PEAK when the peak was confirmed by then)."""
-    return AFTER_PEAK * (sampler.peak.found is not None) + f"step budget {max_steps}"
+    def drive(self, sampler, restore, moduli):
+        O = sampler.O
+        start = O.iter
+        return run_sampled(sampler, self.load.sample_every, self.load.max_steps), O.iter - start
 
 
 class Sampler:
@@ -224,11 +268,13 @@ class Sampler:
     contacts now, Law2_VgcmGeom_VgcmPhys_CohesiveFrictional.circleContacts: `circle_contacts`, the
     contacts between cells that were not Laguerre neighbours, platens left out, and
     `circle_contacts_compressed`, those in compression), the peak watch and the stop rules of
-    `load`, progress lines; pauses O when a stop rule fires.
+    `load`, progress lines; pauses O when `stop` is set (a vgcm.stops.Stop).
 
     name        the test (progress lines)
     measure     callable -> dict of the row's quantities
-    key         the row's load (peak and stop rules), strain_key its strain"""
+    key         the row's load (peak and stop rules), strain_key its strain
+    hook        None, or a callable of each row, called after the peak rule and before the stop rules;
+                a control's (it may set `stop`, and then no stop rule is looked at)"""
 
     def __init__(self, name, load, measure, key, strain_key, scene):
         from yade.wrapper import Omega
@@ -237,7 +283,7 @@ class Sampler:
         self.scene = scene
         self.rows, self.stop, self.start = [], "", self.O.iter
         self.peak = FirstPeak(load.peak_drop, peak_skip(load))
-        self.hook, self.stop_at_peak = None, False     # the adaptive control's (drive)
+        self.hook = None
         self.t0 = self.tlast = time.time()
 
     def __call__(self):
@@ -249,22 +295,20 @@ class Sampler:
         self.rows.append(row)
         v, eps = row[self.key], row[self.strain_key]
         if not np.isfinite(v):
-            self.stop = "non-finite load"
+            self.stop = stops.NON_FINITE
             self.O.pause()
             return
         first = self.peak.add(v, abs(eps))        # (load, |strain|) at the peak, once confirmed
         if self.hook is not None:
             self.hook(row)
-        if self.stop:                             # set by the hook (the adaptive control)
-            pass
-        elif first is not None and self.stop_at_peak:
-            self.stop = "peak of the fast pass"
-        elif first is not None and v < self.load.stop_fraction * first[0]:
-            self.stop = f"load below {self.load.stop_fraction:g} x peak"
-        elif first is not None and abs(eps) >= self.load.post_peak_strain * first[1]:
-            self.stop = f"strain {self.load.post_peak_strain:g} x the strain at the peak"
-        elif abs(eps) >= self.load.max_strain:
-            self.stop = AFTER_PEAK * (first is not None) + f"strain limit {self.load.max_strain:g}"
+        if not self.stop:
+            L = self.load
+            if first is not None and v < L.stop_fraction * first[0]:
+                self.stop = stops.load_drop(L.stop_fraction)
+            elif first is not None and abs(eps) >= L.post_peak_strain * first[1]:
+                self.stop = stops.post_peak_strain(L.post_peak_strain)
+            elif abs(eps) >= L.max_strain:
+                self.stop = stops.strain_limit(L.max_strain, first is not None)
         if self.load.progress and (time.time() - self.tlast >= self.load.progress or self.stop):
             self.tlast = time.time()
             rate = abs(eps) / max(time.time() - self.t0, 1e-9)
@@ -274,6 +318,12 @@ class Sampler:
                   f"ETA <= {eta:.0f} s", flush=True)
         if self.stop:
             self.O.pause()
+
+    def finish(self, max_steps):
+        """The stop reason once the loading has ended: the rule that fired, else the step budget."""
+        if not self.stop:
+            self.stop = stops.step_budget(max_steps, self.peak.found is not None)
+        return self.stop
 
     def curves(self):
         import numpy as np
@@ -300,29 +350,3 @@ def run_sampled(sampler, every, max_steps):
         _ACTIVE = None
         O.engines = [e for e in O.engines if e.label != "vgcmSampler"]
     return time.time() - t0
-
-
-def speed_of(load, scene):
-    """The speed of `load.control`: `Speed` ('constant') or vgcm.adaptive.AdaptiveSpeed."""
-    if load.control == "adaptive":
-        from .adaptive import AdaptiveSpeed
-        return AdaptiveSpeed(load, scene)
-    if load.control == "bracket":
-        from .brackets import BracketSpeed
-        return BracketSpeed(load, scene)
-    return Speed(load, scene)
-
-
-def drive(sampler, speed, restore=lambda: None, probe=False):
-    """Run the loading of `sampler` under its Loading's control; returns (wall time [s], steps spent).
-    'constant': `run_sampled` to a stop rule or max_steps; 'adaptive': `vgcm.adaptive.drive` (restore:
-    what the protocol re-applies after O.loadTmp; probe: the test measures E and nu)."""
-    load, O = sampler.load, sampler.O
-    if load.control == "adaptive":
-        from .adaptive import drive as adaptive_drive
-        return adaptive_drive(sampler, speed, restore, probe)
-    if load.control == "bracket":
-        from .brackets import drive as bracket_drive
-        return bracket_drive(sampler, speed, restore)
-    start = O.iter
-    return run_sampled(sampler, load.sample_every, load.max_steps), O.iter - start

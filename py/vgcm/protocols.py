@@ -6,11 +6,11 @@
     r = vgcm.protocols.compression(scene, confinement=10e6)      # biaxial
     r = vgcm.protocols.compression(scene, tension=True)          # direct tension
     r = vgcm.protocols.brazilian(disc_scene)                     # Brazilian (adds the platens)
-    rows = vgcm.protocols.hold_tests(scene, levels=[5.3e-3, 5.4e-3], hold=20000)
+    r = vgcm.protocols.compression(scene, load=Loading(control='bracket'))   # hold tests (vgcm.brackets)
 
 Each takes a `vgcm.loading.Loading` (`load=`: rate, ramp, servo, control, stop rules;
 default `Loading()`, Brazilian `Loading(rate=BRAZILIAN_RATE)`) and returns a
-`Result` (hold tests: a list of dicts).  The boundary conditions are those of
+`Result`.  The boundary conditions are those of
 `vgcm.boundary`; the macro-properties of a Result are `vgcm.macro`'s; a whole
 test with its files is `vgcm.lab`.
 
@@ -19,10 +19,10 @@ mechanics); lateral strain is negative when the specimen widens; the
 "volumetric" strain of a 2D specimen is its areal strain eps_a + eps_l."""
 from dataclasses import dataclass
 import math
-import warnings
 
 from .boundary import BOTTOM, RIGHT, TOP, LEFT, specimen_faces, add_platens
-from .loading import BRAZILIAN_RATE, RATE, Loading, Sampler, budget_stop, drive, peak_skip, run_sampled, speed_of
+from . import controls
+from .loading import BRAZILIAN_RATE, RATE, Loading, Sampler, peak_skip, run_sampled
 from .scene import run
 
 
@@ -45,13 +45,6 @@ def _axial_state(faces, thickness):
     ft, fb = faces.reaction(TOP), faces.reaction(BOTTOM)
     return height, width, ft, fb, 0.5 * (ft[1] - fb[1]) / (width * thickness)
 
-
-
-def _warn_unvalidated_adaptive(load, case):
-    """The adaptive control was measured wrong or no cheaper for some tests (docs/studies/adaptive-loading.md)."""
-    if load is not None and load.control == "adaptive":
-        warnings.warn(f"control='adaptive' is not validated for {case} (docs/studies/adaptive-loading.md): "
-                      "use control='constant' for this test", RuntimeWarning, stacklevel=3)
 
 
 def compression(scene, confinement=0.0, tension=False, load=None):
@@ -94,13 +87,12 @@ def compression(scene, confinement=0.0, tension=False, load=None):
     height0 = faces.mean(TOP, "y") - faces.mean(BOTTOM, "y")
     width0 = faces.mean(RIGHT, "x") - faces.mean(LEFT, "x")
 
-    if tension:
-        _warn_unvalidated_adaptive(load, "direct tension")
-    speed = speed_of(load, scene)
+    control = controls.make(load, scene)
+    control.starting(name, scene)
     speed_set = [0.0]
 
     def measure():
-        s = speed()
+        s = control.speed()
         if s != speed_set[0]:
             faces.prescribe(TOP, "y", s * velocity)
             speed_set[0] = s
@@ -120,13 +112,13 @@ def compression(scene, confinement=0.0, tension=False, load=None):
         if pressure > 0:
             faces.set_pressure({RIGHT: pressure, LEFT: pressure})
     sampler = Sampler(name, load, measure, "load", "eps_a", scene)
-    wall, steps = drive(sampler, speed, restore, probe=True)
-    sampler.stop = sampler.stop or budget_stop(sampler, load.max_steps)
+    wall, steps = control.drive(sampler, restore, True)
+    sampler.finish(load.max_steps)
     c = sampler.curves()
     return Result(name, c, int(steps), wall + wall_iso, sampler.stop,
                   {"confinement": pressure, "iso_steps": iso_steps, "height0": height0, "width0": width0,
                    "velocity": velocity, "peak_drop": load.peak_drop, "peak_skip": peak_skip(load),
-                   **_control(load, speed, RATE)})
+                   **_control(load, control, RATE)})
 
 
 class _Isotropic:
@@ -166,12 +158,11 @@ def brazilian(scene, load=None):
     O.bodies[top].state.vel = (0, 0, 0)
     O.bodies[bottom].state.vel = (0, 0, 0)
     y0 = O.bodies[top].state.pos[1] - O.bodies[bottom].state.pos[1]
-    if not scene.flexible.any() and scene.material.law == "brittle":
-        _warn_unvalidated_adaptive(load, "the Brazilian test of rigid cells with the brittle law")
-    speed = speed_of(load, scene)
+    control = controls.make(load, scene)
+    control.starting("brazilian", scene)
 
     def measure():
-        s = speed()
+        s = control.speed()
         O.bodies[top].state.vel = (0, -velocity * s, 0)
         ft, fb = O.forces.f(top), O.forces.f(bottom)
         P = 0.5 * (ft[1] - fb[1])
@@ -179,70 +170,16 @@ def brazilian(scene, load=None):
         return {"delta": delta, "eps_a": delta / dia, "P": P, "sigma_t": 2 * P / (math.pi * dia * t),
                 "P_top": ft[1], "P_bottom": -fb[1], "speed": s, "unbalanced": scene.integrator.unbalanced}
     sampler = Sampler("brazilian", load, measure, "sigma_t", "eps_a", scene)
-    wall, steps = drive(sampler, speed)       # measure() sets the platen's velocity at every sample
-    sampler.stop = sampler.stop or budget_stop(sampler, load.max_steps)
+    wall, steps = control.drive(sampler, lambda: None, False)    # measure() sets the platen's velocity at every sample
+    sampler.finish(load.max_steps)
     return Result("brazilian", sampler.curves(), int(steps), wall, sampler.stop,
                   {"diameter": dia, "velocity": velocity, "peak_drop": load.peak_drop, "peak_skip": peak_skip(load),
-                   **_control(load, speed, BRAZILIAN_RATE)})
+                   **_control(load, control, BRAZILIAN_RATE)})
 
 
-def _control(load, speed, default_rate):
-    """Result.extra's record of the loading control: the Loading's fields, the test's default rate and
-    (adaptive) what the control did (`vgcm.adaptive.Adaptive.record`)."""
-    return {"loading": load.as_dict(), "default_rate": default_rate,
-            "control": dict(speed.control.record) if load.control != "constant" else None}
-
-
-def check_holds(levels, hold):
-    """The strain levels as a list of floats; ValueError unless they increase from > 0 and hold >= 1."""
-    try:
-        levels = [float(e) for e in levels]
-    except (TypeError, ValueError):
-        levels = None
-    if not levels or any(not (math.isfinite(e) and e > 0) for e in levels) or levels != sorted(levels):
-        raise ValueError(f"levels must be increasing axial strains > 0 (e.g. levels=5.3e-3,5.4e-3), got {levels!r}")
-    if not (isinstance(hold, int) and not isinstance(hold, bool) and hold >= 1):
-        raise ValueError(f"hold must be a number of steps >= 1, got {hold!r}")
-    return levels
-
-
-def hold_tests(scene, levels, hold, load=None):
-    """Hold tests of a uniaxial compression: load at `load.rate` (after the usual velocity ramp)
-    to each axial strain in `levels` (increasing), stop the top face and run `hold` steps, record
-    the load before and after, then put the scene back at that strain and load on to the next.
-    A hold is stable when the load keeps (1 - load.peak_drop) of its value; the quasi-static
-    strength lies between the relaxed load of the highest stable level and the load of the
-    lowest failed one (docs/studies/quasi-static.md, section 3).  Returns a list of dicts:
-    strain, step, before, after, cracks_before, cracks_after, stable (loads in Pa)."""
-    from yade.wrapper import Omega
-    load = load or Loading()
-    if load.control != "constant":
-        raise ValueError(f"hold tests load at a constant rate: control must be 'constant', got {load.control!r}")
-    levels = check_holds(levels, hold)
-    O = Omega()
-    t = scene.material.thickness
-    faces = specimen_faces(scene)
-    faces.prescribe(TOP, "y", 0.0)
-    height0 = _axial_state(faces, t)[0]
-    velocity, start, out = -load.rate / O.dt, O.iter, []
-
-    def state():
-        height, _, _, _, sa = _axial_state(faces, t)
-        return (height0 - height) / height0, sa, sum(scene.law.crackCounts())   # the law of now: new after O.loadTmp
-    for level in levels:
-        while True:
-            faces.prescribe(TOP, "y", min(1.0, (O.iter - start) / load.ramp_steps) * velocity)
-            run(int(load.sample_every))
-            eps, before, c0 = state()
-            if eps >= level or O.iter - start >= load.max_steps:
-                break
-        if eps < level:
-            raise RuntimeError(f"hold_tests: strain {level:g} not reached within max_steps = {load.max_steps}")
-        O.saveTmp("vgcmHold")
-        faces.prescribe(TOP, "y", 0.0)
-        run(int(hold))
-        _, after, c1 = state()
-        out.append({"strain": eps, "step": O.iter - hold - start, "before": before, "after": after, "cracks_before": c0,
-                    "cracks_after": c1, "stable": bool(after >= (1 - load.peak_drop) * before)})
-        O.loadTmp("vgcmHold")          # YADE does not save O.forces: the reactions of rigid cells are back after a step
-    return out
+def _control(load, control, default_rate):
+    """Result.extra's record of the loading control (vgcm.loading.Control): the Loading's fields, the test's
+    default rate, what the control did (`control.record`), the first row where the peak is sought
+    (`peak_from`) and the secant rows of E and nu, if the control gives them (`secants`)."""
+    return {"loading": load.as_dict(), "default_rate": default_rate, "control": control.record,
+            "peak_from": control.peak_from, "secants": control.secants}

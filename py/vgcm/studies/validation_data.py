@@ -17,7 +17,7 @@ import statistics
 from types import SimpleNamespace
 
 from .. import macro
-from ..jobs import NO_PEAK
+from ..stops import no_peak_in
 from ..loading import peak_skip
 from .tables import read_curves
 
@@ -185,9 +185,9 @@ def envelope_runs(v, model, law, folder):
 
 def confirmed(run):
     """Did the run find its peak (a drop after it), or stop on the strain limit or step budget with its largest load
-    only (vgcm.jobs.NO_PEAK: a lower bound of the strength)?  A strain-limit stop whose curve shows the drop has its
-    peak, whether or not its stop reason carries vgcm.loading.AFTER_PEAK."""
-    return not str(run.result.get("stop", "")).startswith(NO_PEAK) or run.peak_in_curve
+    only (vgcm.stops.no_peak_in: a lower bound of the strength)?  A strain-limit stop whose curve shows the drop has its
+    peak, whether or not its stop reason says after_peak."""
+    return not no_peak_in(run.result) or run.peak_in_curve
 
 
 def envelope_points(v, model, law, folder):
