@@ -15,8 +15,11 @@ Where things are:
     scene        build() -> Scene, run(), MODELS
     lobatto      the Gauss-Lobatto points and weights of the contact edges
     boundary     specimen faces and Brazilian platens
-    loading      Loading (rates, ramp, servo, stop rules) and the sampled stepping loop
-    protocols    the lab procedures: compression (uniaxial, biaxial, tension), brazilian, hold tests
+    loading      Loading (rates, ramp, servo, stop rules), the Control interface, the sampled stepping loop
+    stops        why a run stopped: values (Why) with their messages (Stop)
+    controls     the loading controls by name: constant (loading), adaptive, bracket (hold tests)
+    adaptive, brackets   the adaptive control; the hold-test bracket of the quasi-static strength
+    protocols    the lab procedures: compression (uniaxial, biaxial, tension), brazilian
     macro        macro-properties from the curves: E, nu, peak, Mohr-Coulomb, Hoek-Brown
     outputs      every file written (JSON, CSV, VTK);  plots: every PNG
     config       the scripts' parameters: defaults, parsing, checks
@@ -36,8 +39,9 @@ from .material import material, TABLE1
 
 _HOME = {"Assembly": "assembly", "from_circles": "assembly", "generate": "assembly",
          "build": "scene", "run": "scene", "Scene": "scene", "MODELS": "scene"}
-_MODULES = ("assembly", "boundary", "calibrate", "config", "executors", "generation", "geometry", "jobs", "lab", "loading", "lobatto", "macro", "mesh",
-            "outputs", "packing", "plots", "protocols", "scene", "studies")
+_MODULES = ("adaptive", "assembly", "boundary", "brackets", "calibrate", "config", "controls", "executors", "generation",
+            "geometry", "jobs", "lab", "loading", "lobatto", "macro", "mesh", "outputs", "packing", "plots", "protocols",
+            "scene", "stops", "studies")
 
 __all__ = ["Assembly", "from_circles", "GenerationParams", "MODELS", "Scene", "build", "generate", "lab", "lobatto",
            "macro", "material", "protocols", "run", "TABLE1"]
