@@ -25,9 +25,12 @@ def test_protocols_sampler_and_lab_name_no_control(module):
     imported = {a.name for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) for a in n.names} | {
         n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module}
     assert not imported & {"adaptive", "brackets", "Adaptive", "Bracket", "AdaptiveControl", "BracketControl"}
-    names = {c.value for n in ast.walk(tree) if isinstance(n, ast.Compare)
+    def is_control(node):           # load.control, p["control"], control
+        return (isinstance(node, ast.Attribute) and node.attr == "control" or isinstance(node, ast.Name) and node.id == "control"
+                or isinstance(node, ast.Subscript) and isinstance(node.slice, ast.Constant) and node.slice.value == "control")
+    names = {c.value for n in ast.walk(tree) if isinstance(n, ast.Compare) and any(map(is_control, [n.left, *n.comparators]))
              for c in [n.left, *n.comparators] if isinstance(c, ast.Constant)}
-    assert not names & {"adaptive", "bracket"}, names
+    assert not names - {"constant"}, names
 
 
 class HalfSpeed(loading.Control):

@@ -19,7 +19,7 @@ Files (vgcm.outputs, vgcm.plots): OUT/<test>.json, OUT/<test>.csv, PNG plots
 (<test>_curve, _cracks, _pattern) and VTK files (<test>_cells, _triangles,
 _points).  The envelope's unconfined run is the uniaxial test: it writes
 OUT/uniaxial.* (JSON with `part_of: envelope`; the confined runs
-OUT/envelope_p<p>MPa.csv and _curve.png), so a campaign need not run it twice.
+OUT/envelope_p<p>MPa.csv and _curve.png), so a campaign need not run it twice."""
 from dataclasses import dataclass
 import os
 import time
