@@ -20,7 +20,7 @@ REFERENCE = os.path.join(ROOT, "bench", "reference")
 STRENGTH = {"uniaxial": ("peak_stress", "load"), "biaxial": ("peak_stress", "load"),
             "tension": ("tensile_strength_direct", "load"), "brazilian": ("tensile_strength_indirect", "sigma_t")}
 CURVE_COLUMNS = ("step", "eps_a", "eps_l", "load", "sigma_t", "P", "cracks_tensile", "cracks_shear")
-MAX_ROWS = 300
+MAX_ROWS = 250
 SOURCE_RATE = 6.25e-7
 
 
@@ -50,7 +50,8 @@ def downsample(path):
     key = "sigma_t" if "sigma_t" in rows[0] else "load"
     peak = max(range(len(rows)), key=lambda i: float(rows[i][key]))
     keep = sorted(set(range(0, len(rows), every)) | {peak, len(rows) - 1})
-    return {c: [float(rows[i][c]) for i in keep] for c in cols}
+    whole = {"step", "cracks_tensile", "cracks_shear"}
+    return {c: [int(float(rows[i][c])) if c in whole else float(rows[i][c]) for i in keep] for c in cols}
 
 
 def _rate_label(rate, test):
@@ -90,15 +91,23 @@ def collect(work, version=""):
             ctl = data["control"]
             shift = data["peak_stress"] - data["peak_deviator"] if "peak_deviator" in data else 0.0   # biaxial: sigma_1
             b = ctl["bracket"]
-            c["bracket"] = {"lower": b["lower"] + shift if b["lower"] is not None else None, "upper": b["upper"] + shift,
-                            "width": b["width"], "why": b["why"], "end": ctl["end"], "base_steps": ctl["base_steps"],
-                            "hold_steps": ctl["hold_steps"], "holds": ctl["holds"], "load_shift": shift}
-            c["base"] = dict(run, modulus_method=data.get("modulus_method"),
-                             curves=downsample(os.path.join(r["out"], f"{test}.csv")))
+            c.setdefault("_brackets", []).append((
+                {"lower": b["lower"] + shift if b["lower"] is not None else None, "upper": b["upper"] + shift,
+                 "width": b["width"], "why": b["why"], "end": ctl["end"], "base_steps": ctl["base_steps"],
+                 "hold_steps": ctl["hold_steps"], "holds": ctl["holds"], "load_shift": shift,
+                 "base_peak": ctl["base_peak"][0] + shift if ctl.get("base_peak") else None},
+                dict(run, modulus_method=data.get("modulus_method"), curves=downsample(os.path.join(r["out"], f"{test}.csv")))))
         else:
             c["runs"].append(run)
     os.makedirs(REFERENCE, exist_ok=True)
     for name, c in sorted(cases.items()):
+        found = c.pop("_brackets", [])
+        if found:      # the narrowest consistent bracket (several: from base runs at different rates)
+            best = min(found, key=lambda bb: (bb[0]["width"] is None or bb[0]["width"] < 0, bb[0]["width"] or 0.0))
+            c["bracket"], c["base"] = best
+            c["other_brackets"] = [dict({k: bb[0][k] for k in ("lower", "upper", "width", "why", "end")},
+                                        rate=bb[1]["rate"], rate_label=bb[1]["rate_label"], steps=bb[1]["steps"])
+                                   for bb in found if bb is not best]
         b = c.get("bracket")
         for run in c["runs"]:
             if b and run["status"] == "ok":
@@ -145,13 +154,15 @@ def table(cases):
                    or r["rate_label"] == "1/256" and c["test"] == "brazilian"]
         other = [r for r in runs if r not in default]
         d = default[0] if default else None
+        other_b = "; ".join(f"bracket from {o['rate_label']}: {mpa(o['lower'])}–{mpa(o['upper'])}"
+                            for o in c.get("other_brackets", []))
         width = f"{100 * b['width']:.2f} %" if b["width"] is not None else f"– ({b['why']})"
         lines.append(f"| {c['case']} | {mpa(b['lower'])}–{mpa(b['upper'])} | {width} | "
                      f"{n('stable')}/{n('failed')}/{n('unclassified')} | "
                      f"{base['rate_label']}, {base['steps']}, {mpa(base['strength'])} | "
                      + (f"{d['rate_label']}, {d['steps']}, {mpa(d['strength'])}, {pct(d.get('error_vs_bracket'))}" if d else "–")
-                     + " | " + "; ".join(f"{r['rate_label']}: {mpa(r['strength'])} ({pct(r.get('error_vs_bracket'))})"
-                                         for r in other) + " |")
+                     + " | " + "; ".join([f"{r['rate_label']}: {mpa(r['strength'])} ({pct(r.get('error_vs_bracket'))})"
+                                          for r in other] + ([other_b] if other_b else [])) + " |")
     return "\n".join(lines)
 
 

@@ -1,0 +1,79 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""bench/reference.py: the error against a bracket, the curves kept small, the narrowest bracket chosen, and
+the committed reference itself (bench/reference/): every bracket consistent with its holds."""
+import json
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "bench"))
+import reference  # noqa: E402
+
+from vgcm.brackets import bracket  # noqa: E402
+
+
+def test_error_against_the_bracket():
+    assert reference.error_vs(133.1, 126.9, 127.6) == pytest.approx(5.5 / 127.6)
+    assert reference.error_vs(127.0, 126.9, 127.6) == 0.0
+    assert reference.error_vs(120.0, 126.9, 127.6) == pytest.approx(-6.9 / 126.9)
+    assert reference.error_vs(1.0, None, 2.0) is None
+
+
+def test_downsampled_curves_stay_small(tmp_path):
+    rows = ["step,eps_a,eps_l,load,unbalanced"] + [f"{20 * i},{i * 1e-7:.10g},{-i * 2e-8:.10g},{(1000 - abs(i - 700)) * 1e5:.10g},0.1"
+                                                    for i in range(12000)]
+    (tmp_path / "u.csv").write_text("\n".join(rows) + "\n")
+    c = reference.downsample(tmp_path / "u.csv")
+    assert set(c) == {"step", "eps_a", "eps_l", "load"}
+    assert len(c["load"]) <= reference.MAX_ROWS + 2 and max(c["load"]) == 1000 * 1e5      # the peak row kept
+    assert c["step"][-1] == 20 * 11999 and len(json.dumps(c)) < 20_000
+
+
+def _job(work, name, test, params, data, seed=1):
+    out = work / name
+    out.mkdir(parents=True)
+    (out / f"{test}.json").write_text(json.dumps(data))
+    (out / f"{test}.csv").write_text("step,eps_a,eps_l,load\n0,0,0,0\n20,1e-4,-2e-5,1e6\n")
+    return {"key": name, "test": test, "seed": seed, "params": {k: repr(v) for k, v in params.items()}, "out": str(out),
+            "status": "ok", "message": ""}
+
+
+def test_collect_takes_the_narrowest_consistent_bracket(tmp_path, monkeypatch):
+    monkeypatch.setattr(reference, "REFERENCE", str(tmp_path / "ref"))
+    work = tmp_path / "w"
+    common = {"steps": 100, "peak_strain": 3e-4, "E": 2e10, "nu": 0.2, "cracks": {"tensile": 1, "shear": 0}}
+
+    def bracket_run(rate, lo, hi):
+        return dict(common, params={"rate": rate}, tensile_strength_direct=hi,
+                    control={"bracket": {"lower": lo, "upper": hi, "width": (hi - lo) / (0.5 * (hi + lo)), "why": ""},
+                             "end": "x", "base_steps": 90, "hold_steps": 10, "holds": [], "base_peak": [hi, 3e-4]})
+    recs = [_job(work, "b128", "tension", {"control": "bracket", "rate": 4.8828125e-9}, bracket_run(4.8828125e-9, 8.5e6, 8.77e6)),
+            _job(work, "b512", "tension", {"control": "bracket", "rate": 1.220703125e-9}, bracket_run(1.220703125e-9, 8.5e6, 8.6e6)),
+            _job(work, "d", "tension", {"control": "constant", "rate": 9.765625e-9},
+                 dict(common, params={"rate": 9.765625e-9}, tensile_strength_direct=8.9e6))]
+    (work / "journal.jsonl").write_text("\n".join(json.dumps(r) for r in recs) + "\n")
+    cases = reference.collect(str(work), "v1")
+    c = cases["tension-flexible-brittle-s1"]
+    assert c["bracket"]["upper"] == 8.6e6 and c["base"]["rate_label"] == "1/512"
+    assert [o["rate_label"] for o in c["other_brackets"]] == ["1/128"]
+    d = [r for r in c["runs"] if r["rate_label"] == "1/64"][0]
+    assert d["error_vs_bracket"] == pytest.approx(0.3e6 / 8.6e6)
+    assert "| tension-flexible-brittle-s1 | 8.50–8.60 |" in reference.table(reference.load_cases(tmp_path / "ref"))
+
+
+def test_the_committed_reference_is_consistent():
+    """Each committed bracket is the one its holds give (vgcm.brackets.bracket), within its base run's peak."""
+    cases = reference.load_cases()
+    if not cases:
+        pytest.skip("no committed reference in bench/reference/")
+    for c in cases:
+        b = c.get("bracket")
+        if not b:
+            continue
+        lo, hi, width, why = bracket(b["holds"], b["base_peak"] - b["load_shift"])
+        assert (lo, hi, why) == ((b["lower"] - b["load_shift"]) if b["lower"] is not None else None,
+                                 b["upper"] - b["load_shift"], b["why"]), c["case"]
+        assert hi <= b["base_peak"] - b["load_shift"] and abs(b["base_peak"] / c["base"]["strength"] - 1) < 1e-3
+        assert len(json.dumps(c["base"]["curves"])) < 20_000, c["case"]
