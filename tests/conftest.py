@@ -43,3 +43,4 @@ def small():
 
 def pytest_configure(config):
     config.addinivalue_line("markers", "slow: a long run (minutes); deselect with -m 'not slow'")
+    config.addinivalue_line("markers", "slurm: needs a local Slurm (tools/local-slurm.sh); deselect with -m 'not slurm'")

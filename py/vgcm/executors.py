@@ -195,10 +195,49 @@ def slurm_cluster(cfg, pythonpath=None):
     return cluster
 
 
+#: words of sbatch's refusals -> the Slurm settings they are about (slurm_check)
+SLURM_REFUSALS = (("partition", ("queue",)), ("account", ("account",)), ("qos", ("account", "queue")),
+                  ("time limit", ("walltime",)), ("memory", ("memory",)), ("node configuration", ("cores", "memory")),
+                  ("cpu", ("cores",)), ("processor", ("cores",)))
+
+
+def slurm_check(script, cfg, sbatch="sbatch", timeout=120):
+    """Ask Slurm whether it would run the workers' job `script` (sbatch --test-only: nothing is submitted).
+    ValueError naming the settings of `cfg` Slurm refuses (an unknown partition or account, a walltime, memory
+    or cores over the limits), with sbatch's own words; RuntimeError where Slurm cannot be asked."""
+    try:
+        p = subprocess.run([sbatch, "--test-only"], input=script, capture_output=True, text=True, timeout=timeout)
+    except FileNotFoundError:
+        raise RuntimeError(f"executor=slurm needs Slurm's {sbatch} on PATH (is this a Slurm login node?)") from None
+    except subprocess.TimeoutExpired:
+        raise RuntimeError(f"{sbatch} --test-only did not answer in {timeout} s (is slurmctld reachable?)") from None
+    if p.returncode == 0:
+        return
+    why = " ".join(l.strip() for l in (p.stderr + p.stdout).splitlines() if l.strip()) or f"exit status {p.returncode}"
+    low = why.lower()
+    if any(w in low for w in ("contact slurm controller", "connection refused", "configuration source", "slurm.conf")):
+        raise RuntimeError(f"executor=slurm: Slurm cannot be asked (sbatch --test-only): {why}")
+    names = [k for word, keys in SLURM_REFUSALS if word in low for k in keys]
+    names = list(dict.fromkeys(names)) or ["queue", "account", "cores", "memory", "walltime"]
+    settings = ", ".join(f"{k}={cfg.get(k)!r}" for k in names)
+    raise ValueError(f"Slurm refuses the workers' job of these Slurm settings: {settings} "
+                     f"(sbatch --test-only: {why}); no job was submitted")
+
+
 def slurm(config=None, **flags):
-    """Jobs on a Slurm cluster through dask-jobqueue (settings: `SLURM`, slurm_config)."""
+    """Jobs on a Slurm cluster through dask-jobqueue (settings: `SLURM`, slurm_config).  Before any worker
+    is submitted, slurm_check asks Slurm whether it takes the job script (a bad setting: ValueError)."""
     cfg = slurm_config(config, **flags)
-    ex = Dask(lambda: slurm_cluster(cfg), cfg["jobs"] * cfg["cores"], scale=cfg["jobs"])
+
+    def factory():
+        cluster = slurm_cluster(cfg)
+        try:
+            slurm_check(cluster.job_script(), cfg)
+        except BaseException:
+            cluster.close()
+            raise
+        return cluster
+    ex = Dask(factory, cfg["jobs"] * cfg["cores"], scale=cfg["jobs"])
     ex.config = cfg
     return ex
 
