@@ -9,7 +9,8 @@
 set -euo pipefail
 venv=${VGCM_VENV:-$HOME/.cache/vgcm/venv}
 # pinned; they work with Debian 12's numpy 1.24 / scipy 1.10 under /usr/bin/python3 (3.11)
-PYPI=(dask-jobqueue==0.9.0 scikit-learn==1.6.1 grainlearning==2.0.5)
+# cloudpickle: the version of Debian's python3-cloudpickle, which the driver uses, so that the Slurm workers unpickle alike
+PYPI=(dask-jobqueue==0.9.0 scikit-learn==1.6.1 grainlearning==2.0.5 cloudpickle==2.2.0)
 stamp="$venv/.vgcm-pins"
 want=$(printf '%s\n' "${PYPI[@]}")
 if [ -x "$venv/bin/python" ] && [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ]; then
