@@ -32,7 +32,17 @@ def test_elastic_energy_at_peak():
 
 @pytest.mark.parametrize("preset", sorted(vgcm.TABLE1))
 def test_table1_sets_validate(preset):
-    vgcm.material(**vgcm.TABLE1[preset]).validate()
+    """Each Table-1 set reaches VgcmMat as given (keyword -> C++ attribute), validates, and fails once one of
+    its values leaves its range; a bilinear set's fracture energies exceed the elastic energies at the peak."""
+    s = vgcm.TABLE1[preset]
+    m = vgcm.material(**s)
+    m.validate()
+    assert (m.kn, m.eta, m.mu, m.sigmaT, m.tau, m.law) == (s["kn"], s["eta"], s["mu"], s["sigma_t"], s["tau"], s["law"])
+    if s["law"] == "bilinear":
+        assert (m.gfn, m.gfs) == (s["gfn"], s["gfs"])
+        assert m.gfn > m.elasticEnergyTension and m.gfs > m.elasticEnergyShear
+    with pytest.raises(ValueError, match="sigma_t"):
+        vgcm.material(**dict(s, sigma_t=-s["sigma_t"]))
 
 
 @pytest.mark.parametrize("kwargs, name", [
