@@ -66,7 +66,7 @@ def test_a_strain_limit_after_the_peak_keeps_the_peak():
     fp = FirstPeak(0.05, 0)
     for v in (1.0, 2.0, 3.0):
         fp.add(v, v)
-    s = SimpleNamespace(peak=fp, stop="")
+    s = SimpleNamespace(peak=fp, stop="", observers=())
     stop = Sampler.finish(s, 10)
     assert (stop, stop.why, stop.after_peak, stop.no_peak) == ("step budget 10", stops.Why.STEP_BUDGET, False, True)
     fp.add(2.5, 4.0)                                  # a drop of more than 5 %: the peak is confirmed

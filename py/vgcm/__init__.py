@@ -22,6 +22,7 @@ Where things are:
     protocols    the lab procedures: compression (uniaxial, biaxial, tension), brazilian
     macro        macro-properties from the curves: E, nu, peak, Mohr-Coulomb, Hoek-Brown
     outputs      every file written (JSON, CSV, VTK);  plots: every PNG
+    series       the VTK time series of a run (frames for ParaView);  render: its pictures, by VTK off screen
     config       the scripts' parameters: defaults, parsing, checks
     lab          the registry of lab tests and the whole runs the scripts make
     studies      analyses of batches of runs (trade-offs, tables, sweeps)
@@ -41,7 +42,7 @@ _HOME = {"Assembly": "assembly", "from_circles": "assembly", "generate": "assemb
          "build": "scene", "run": "scene", "Scene": "scene", "MODELS": "scene"}
 _MODULES = ("adaptive", "assembly", "boundary", "brackets", "calibrate", "config", "controls", "executors", "generation",
             "geometry", "jobs", "lab", "loading", "lobatto", "macro", "mesh", "outputs", "packing", "plots", "protocols",
-            "scene", "stops", "studies")
+            "render", "scene", "series", "stops", "studies")
 
 __all__ = ["Assembly", "from_circles", "GenerationParams", "MODELS", "Scene", "build", "generate", "lab", "lobatto",
            "macro", "material", "protocols", "run", "TABLE1"]

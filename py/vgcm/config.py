@@ -71,6 +71,9 @@ PARAMETERS = dict(
     porosity=0.10,             # generation porosity
     plots=True,                # PNG files
     vtk=True,                  # VTK files of the final state
+    # VTK time series (vgcm.series, OUT/<test>.pvd for ParaView): a frame every vtk_every samples of the curves
+    # (integer >= 0; 0: none); the main job has ~5000 samples: vtk_every=200 gives 26 frames
+    vtk_every=0,
     assembly_cache="~/.cache/vgcm/assemblies",   # '' : always generate
     **{k: None for k in MATERIAL_KEYS},
 )
@@ -139,7 +142,23 @@ def check(p):
     check_fit_range(p)
     check_band(p)
     check_contacts(p)
+    check_series(p)
     make_loading(p)
+
+
+def check_series(p):
+    """ValueError unless p['vtk_every'] (samples between two frames of the VTK time series) is an integer >= 0;
+    with one > 0, ImportError unless VTK's Python package (python3-vtk9, tools/install-deps.sh) imports."""
+    n = p.get("vtk_every", 0)
+    if isinstance(n, bool) or not isinstance(n, int) or n < 0:
+        raise ValueError(f"vtk_every must be an integer >= 0 (samples of the curves between two frames of the VTK "
+                         f"time series; 0: none), got {n!r}")
+    if n:
+        try:
+            import vtkmodules.vtkIOXML  # noqa: F401
+        except ImportError as e:
+            raise ImportError(f"vtk_every={n} needs VTK's Python package (Debian: python3-vtk9, installed by "
+                              f"tools/install-deps.sh): {e}") from e
 
 
 def check_contacts(p):

@@ -17,9 +17,10 @@ or by bisection, `vgcm.brackets`).
 
 Files (vgcm.outputs, vgcm.plots): OUT/<test>.json, OUT/<test>.csv, PNG plots
 (<test>_curve, _cracks, _pattern) and VTK files (<test>_cells, _triangles,
-_points).  The envelope's unconfined run is the uniaxial test: it writes
-OUT/uniaxial.* (JSON with `part_of: envelope`; the confined runs
-OUT/envelope_p<p>MPa.csv and _curve.png), so a campaign need not run it twice."""
+_points); with vtk_every > 0 the VTK time series OUT/<test>.pvd (vgcm.series).
+The envelope's unconfined run is the uniaxial test: it writes OUT/uniaxial.*
+(JSON with `part_of: envelope`; the confined runs OUT/envelope_p<p>MPa.csv
+and _curve.png), so a campaign need not run it twice."""
 from dataclasses import dataclass
 import os
 import time
@@ -35,7 +36,8 @@ class LabTest:
 
     parameters  its own parameters and their defaults (beside vgcm.config.PARAMETERS)
     specimen    'rectangle' or 'disc'
-    procedure   (scene, p, load) -> vgcm.protocols.Result, for a test that is one loading run
+    procedure   (scene, p, load, observers) -> vgcm.protocols.Result, for a test that is one loading run
+                (observers: vgcm.loading.Observer's of the loading, `LabRun.observers`)
     runner      the whole run (_one, _envelope): (LabRun) -> the JSON dict"""
     parameters: dict
     specimen: str
@@ -56,10 +58,20 @@ class LabRun:
     clock: tuple           # (wall, cpu) at the start
     specimen_time: tuple   # (wall, cpu) seconds to generate or read the specimen
 
-    def results(self, name, res, scene, title):
-        """The JSON dict of one loading run and its CSV, plots and VTK files (of the scene just run)."""
+    def observers(self, name):
+        """The observers of loading run `name` from the parameters: [vgcm.series.Series] writing OUT/<name>.pvd
+        every vtk_every samples, or [] (vtk_every = 0)."""
+        if not self.p.get("vtk_every"):
+            return []
+        from .series import Series
+        return [Series(self.out, name, self.p["vtk_every"])]
+
+    def results(self, name, res, scene, title, observers=()):
+        """The JSON dict of one loading run and its CSV, plots and VTK files (of the scene just run); `series`
+        describes its VTK time series, if `observers` (LabRun.observers) wrote one."""
         summary = _summary(res, self.p)
         summary.update(flexible_cells=scene.flexible_cells, loading_time_s=res.wall_time_s)
+        summary.update(_series(observers, self.out))
         outputs.write_csv(os.path.join(self.out, name + ".csv"), res.curves)
         if self.p["plots"]:
             plots.plot_curves(os.path.join(self.out, name + "_curve.png"), res, title)
@@ -85,6 +97,17 @@ class LabRun:
     def scene(self):
         """A new scene of the specimen with the run's parameters (vgcm.config.make_scene)."""
         return config.make_scene(self.asm, self.material, self.p)
+
+
+def _series(observers, out):
+    """{'series': the VTK time series' .pvd (relative to OUT), frames, bytes, write_time_s}, or {} without one."""
+    from .series import Series
+    s = next((o for o in observers if isinstance(o, Series)), None)
+    if s is None:
+        return {}
+    size = sum(os.path.getsize(p) for _, paths in s.frames for p in paths.values()) + os.path.getsize(s.pvd)
+    return {"series": {"pvd": os.path.relpath(s.pvd, out), "every": s.every, "frames": len(s.frames), "bytes": size,
+                       "write_time_s": s.write_time_s}}
 
 
 def _summary(res, p):
@@ -191,8 +214,9 @@ def _evidence(res, strain, load, peak, peak_strain):
 def _one(run):
     """A test that is one loading run: its procedure on a new scene."""
     scene = run.scene()
-    res = TESTS[run.test].procedure(scene, run.p, config.make_loading(run.p))
-    return run.stamp(run.results(run.test, res, scene, run.title), run.test)
+    observers = run.observers(run.test)
+    res = TESTS[run.test].procedure(scene, run.p, config.make_loading(run.p), observers)
+    return run.stamp(run.results(run.test, res, scene, run.title, observers), run.test)
 
 
 def _envelope(run):
@@ -204,17 +228,19 @@ def _envelope(run):
     runs, steps, t_load = [], 0, 0.0
     for s3 in confs:
         scene = run.scene()
-        res = protocols.compression(scene, confinement=s3, load=config.make_loading(p))
+        name = "uniaxial" if s3 == 0 else f"envelope_p{s3 / 1e6:g}MPa"
+        observers = run.observers(name)
+        res = protocols.compression(scene, confinement=s3, load=config.make_loading(p), observers=observers)
         r = _summary(res, p)
         r["confinement"] = s3
         runs.append(r)
         steps += res.steps
         t_load += res.wall_time_s
         if s3 == 0:     # the uniaxial test itself: OUT/uniaxial.* (its CSV and curve too) as scripts/uniaxial.py writes them
-            run.stamp(dict(run.results("uniaxial", res, scene, title.replace("envelope", "uniaxial", 1)), part_of="envelope"),
-                      "uniaxial")
+            run.stamp(dict(run.results("uniaxial", res, scene, title.replace("envelope", "uniaxial", 1), observers),
+                           part_of="envelope"), "uniaxial")
             continue
-        name = f"envelope_p{s3 / 1e6:g}MPa"
+        r.update(_series(observers, out))
         outputs.write_csv(os.path.join(out, name + ".csv"), res.curves)
         if p["plots"]:
             plots.plot_curves(os.path.join(out, name + "_curve.png"), res, f"{title}, p = {s3 / 1e6:g} MPa")
@@ -245,16 +271,19 @@ def _platens(scene, p):
 CONFINED = {"max_strain": 0.04, "max_steps": 1_000_000}
 
 TESTS = {
-    "uniaxial": LabTest({}, "rectangle", _one, lambda scene, p, load: protocols.compression(scene, load=load)),
+    "uniaxial": LabTest({}, "rectangle", _one,
+                        lambda scene, p, load, obs: protocols.compression(scene, load=load, observers=obs)),
     # confined tests reach their peak later (1.6-2.1 % strain at 30 MPa): a wider strain limit and step budget
     "biaxial": LabTest(dict(CONFINED, confinement=10e6, iso_steps=Loading.iso_steps), "rectangle", _one,
-                       lambda scene, p, load: protocols.compression(scene, confinement=p["confinement"], load=load)),
-    "tension": LabTest({}, "rectangle", _one, lambda scene, p, load: protocols.compression(scene, tension=True, load=load)),
+                       lambda scene, p, load, obs: protocols.compression(scene, confinement=p["confinement"], load=load,
+                                                                         observers=obs)),
+    "tension": LabTest({}, "rectangle", _one,
+                       lambda scene, p, load, obs: protocols.compression(scene, tension=True, load=load, observers=obs)),
     # sigma_t,ind needs a slower rate than sigma_c (vgcm.loading)
     # platen_width: the platen contacts' width / the disc cell's radius (> 0); platen_friction: their friction
     # coefficient (None: the material's mu_c, else >= 0); vgcm.boundary.add_platens, checked by vgcm.config.check_contacts
     "brazilian": LabTest({"rate": BRAZILIAN_RATE, "platen_width": 2.0, "platen_friction": None}, "disc", _one,
-                         lambda scene, p, load: protocols.brazilian(_platens(scene, p), load)),
+                         lambda scene, p, load, obs: protocols.brazilian(_platens(scene, p), load, obs)),
     # fit_range: None, or (lo, hi) [Pa]: the Mohr-Coulomb fits again over the peaks with lo <= sigma_3 <= hi
     # (vgcm.macro.mohr_coulomb_fits; checked by vgcm.config.check_fit_range)
     "envelope": LabTest(dict(CONFINED, confinements=(0.0, 5e6, 10e6, 20e6, 30e6), iso_steps=Loading.iso_steps, fit_range=None),
@@ -262,7 +291,7 @@ TESTS = {
     # the uniaxial test with control='bracket' (vgcm.brackets): hold tests at `levels`, or by bisection if ();
     # hold: the older name of hold_max (kept for existing tables)
     "holds": LabTest({"control": "bracket", "levels": (), "hold": None}, "rectangle", _one,
-                     lambda scene, p, load: protocols.compression(scene, load=load)),
+                     lambda scene, p, load, obs: protocols.compression(scene, load=load, observers=obs)),
 }
 
 

@@ -274,9 +274,11 @@ class Sampler:
     measure     callable -> dict of the row's quantities
     key         the row's load (peak and stop rules), strain_key its strain
     hook        None, or a callable of each row, called after the peak rule and before the stop rules;
-                a control's (it may set `stop`, and then no stop rule is looked at)"""
+                a control's (it may set `stop`, and then no stop rule is looked at)
+    observers   what watches the run without changing it (`Observer`s: a VTK time series,
+                vgcm.series.Series): each sees every row after the hook, and the end (`finish`)"""
 
-    def __init__(self, name, load, measure, key, strain_key, scene):
+    def __init__(self, name, load, measure, key, strain_key, scene, observers=()):
         from yade.wrapper import Omega
         from .macro import FirstPeak
         self.O, self.name, self.load, self.measure, self.key, self.strain_key = Omega(), name, load, measure, key, strain_key
@@ -284,6 +286,7 @@ class Sampler:
         self.rows, self.stop, self.start = [], "", self.O.iter
         self.peak = FirstPeak(load.peak_drop, peak_skip(load))
         self.hook = None
+        self.observers = tuple(observers)
         self.t0 = self.tlast = time.time()
 
     def __call__(self):
@@ -301,6 +304,8 @@ class Sampler:
         first = self.peak.add(v, abs(eps))        # (load, |strain|) at the peak, once confirmed
         if self.hook is not None:
             self.hook(row)
+        for o in self.observers:
+            o.sample(self, row)
         if not self.stop:
             L = self.load
             if first is not None and v < L.stop_fraction * first[0]:
@@ -320,14 +325,33 @@ class Sampler:
             self.O.pause()
 
     def finish(self, max_steps):
-        """The stop reason once the loading has ended: the rule that fired, else the step budget."""
+        """The stop reason once the loading has ended: the rule that fired, else the step budget; the observers'
+        `finish` (the rows are then the curves kept, the scene in its final state)."""
         if not self.stop:
             self.stop = stops.step_budget(max_steps, self.peak.found is not None)
+        for o in self.observers:
+            o.finish(self)
         return self.stop
 
     def curves(self):
         import numpy as np
         return {k: np.array([r[k] for r in self.rows]) for k in self.rows[0]} if self.rows else {}
+
+
+class Observer:
+    """What watches a loading run without changing it (`Sampler.observers`; vgcm.series.Series writes a VTK
+    time series).  A control's `Sampler.hook` steers the run; an observer only reads the scene and the rows.
+
+    sample(sampler, row)  each new row of the curves, after the control's hook (sampler.rows[-1] is row)
+    finish(sampler)       once, when the loading has ended: sampler.rows are the curves kept (a control that
+                          rewinds the scene, O.loadTmp, drops rows it had shown to `sample`), the scene is in its
+                          final state"""
+
+    def sample(self, sampler, row):
+        pass
+
+    def finish(self, sampler):
+        pass
 
 
 _ACTIVE = None   # the sampler the PyRunner calls

@@ -47,7 +47,7 @@ def _axial_state(faces, thickness):
 
 
 
-def compression(scene, confinement=0.0, tension=False, load=None):
+def compression(scene, confinement=0.0, tension=False, load=None, observers=()):
     """Uniaxial (confinement 0), biaxial (confinement p > 0 [Pa]) or direct tension
     (tension=True) test of the rectangular specimen of `scene`.
 
@@ -57,7 +57,8 @@ def compression(scene, confinement=0.0, tension=False, load=None):
     face moves and the lateral faces keep p (re-applied on the current geometry at every
     sample).  Curves: step, eps_a, eps_l, eps_v, sigma_a (axial stress, compression > 0,
     from the mean of the top and bottom reactions over the current width), sigma_l (lateral
-    pressure applied), q = sigma_a - p, cracks_tensile, cracks_shear."""
+    pressure applied), q = sigma_a - p, cracks_tensile, cracks_shear.  observers: vgcm.loading.Observer's
+    of the axial loading (vgcm.series.Series: a VTK time series)."""
     from yade.wrapper import Omega
     load = load or Loading()
     asm = scene.assembly
@@ -111,7 +112,7 @@ def compression(scene, confinement=0.0, tension=False, load=None):
         speed_set[0] = None
         if pressure > 0:
             faces.set_pressure({RIGHT: pressure, LEFT: pressure})
-    sampler = Sampler(name, load, measure, "load", "eps_a", scene)
+    sampler = Sampler(name, load, measure, "load", "eps_a", scene, observers)
     wall, steps = control.drive(sampler, restore, True)
     sampler.finish(load.max_steps)
     c = sampler.curves()
@@ -141,11 +142,11 @@ class _Isotropic:
             self.O.pause()
 
 
-def brazilian(scene, load=None):
+def brazilian(scene, load=None, observers=()):
     """Brazilian test of the disc of `scene`: the top platen moves down at `load.rate` per step, the
     bottom one is fixed (the platens of `vgcm.boundary.add_platens`, added here unless `scene.platens`
     holds them).  P = mean of the two platen reactions; curves: step, delta (platen approach [m]),
-    eps_a = delta / D, P [N], sigma_t = 2P/(pi D t) [Pa], cracks_tensile, cracks_shear."""
+    eps_a = delta / D, P [N], sigma_t = 2P/(pi D t) [Pa], cracks_tensile, cracks_shear; observers as compression's."""
     from yade.wrapper import Omega
     if scene.platens is None:
         add_platens(scene)
@@ -169,7 +170,7 @@ def brazilian(scene, load=None):
         delta = y0 - (O.bodies[top].state.pos[1] - O.bodies[bottom].state.pos[1])
         return {"delta": delta, "eps_a": delta / dia, "P": P, "sigma_t": 2 * P / (math.pi * dia * t),
                 "P_top": ft[1], "P_bottom": -fb[1], "speed": s, "unbalanced": scene.integrator.unbalanced}
-    sampler = Sampler("brazilian", load, measure, "sigma_t", "eps_a", scene)
+    sampler = Sampler("brazilian", load, measure, "sigma_t", "eps_a", scene, observers)
     wall, steps = control.drive(sampler, lambda: None, False)    # measure() sets the platen's velocity at every sample
     sampler.finish(load.max_steps)
     return Result("brazilian", sampler.curves(), int(steps), wall, sampler.stop,

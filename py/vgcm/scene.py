@@ -151,27 +151,77 @@ class Scene:
                 out[f + k] = (b.state.pos[0], b.state.pos[1])
         return out
 
+    def node_velocities(self, positions=None):
+        """(Nn, 2) current velocities of the assembly's nodes [m/s] (flexible cells: VgcmCell.nodeVel, the last
+        half step's; rigid cells: the body's v + omega x r at each vertex, and v at the inner node).
+        positions: node_positions() if the caller has them (rigid cells need them)."""
+        from yade.wrapper import Omega
+        O, asm = Omega(), self.assembly
+        out = np.zeros_like(asm.nodes)
+        xy = None if self.flexible.all() else (positions if positions is not None else self.node_positions())
+        for c in range(len(asm.cells)):
+            f, k = asm.cells["first_node"][c], asm.cells["n_vertices"][c]
+            b = O.bodies[c]
+            if b.shape.flexible:
+                out[f:f + k + 1] = [(v[0], v[1]) for v in b.shape.nodeVel]
+            else:
+                v, w = b.state.vel, b.state.angVel[2]
+                r = xy[f:f + k + 1] - (b.state.pos[0], b.state.pos[1])
+                out[f:f + k + 1] = np.column_stack([v[0] - w * r[:, 1], v[1] + w * r[:, 0]])
+        return out
+
+    def triangle_stress(self):
+        """(Nt, 3) stress (sxx, syy, sxy) of each triangle of the assembly now, in the global frame, tension > 0
+        [Pa] (VgcmCell.stress rotated back from the co-rotated frames, vgcm.macro.rotate_stress); rigid cells: 0."""
+        from yade.wrapper import Omega
+        from .macro import rotate_stress
+        O, cells = Omega(), self.assembly.cells
+        stress = np.zeros((len(self.assembly.triangles), 3))
+        for c in range(len(cells)):
+            sh = O.bodies[c].shape
+            if sh.flexible and len(sh.stress):
+                f0 = cells["first_triangle"][c]
+                for i, (s, a) in enumerate(zip(sh.stress, sh.triangleAngle)):
+                    stress[f0 + i] = rotate_stress(tuple(s), a)
+        return stress
+
     def contact_points(self):
         """The contact points now: dict of arrays pos (n, 2), damage (D_c in [0, 1]; 1 once broken),
-        crack_type (CRACK_TYPES code, 0 none) and cohesive (1 for a point of a cohesive contact)."""
+        crack_type (CRACK_TYPES code, 0 none), cohesive (1 for a point of a cohesive contact), broken
+        (1 once the point is a crack), fn (normal force F^N, compression > 0 [N]) and fs (shear force F^S
+        along the contact's tangent [N]) of the last step."""
         from yade.wrapper import Omega
         code = {name: c for c, name in CRACK_TYPES.items()}
         types = {}
         for c in self.law.cracks:
             types[(c["id1"], c["id2"], c["point"])] = code["tensile"] if c["type"] == "tensile" else code["shear"]
-        pos, dmg, typ, coh = [], [], [], []
+        pos, dmg, typ, coh, brk, fn, fs = [], [], [], [], [], [], []
         for I in Omega().interactions:
             g, ph = I.geom, I.phys
             if not hasattr(ph, "broken"):
                 continue
             bil = len(ph.dn) > 0
+            broken, pfn, pfs = ph.broken, ph.fn, ph.fs
             for j, x in enumerate(g.points):
                 pos.append((x[0], x[1]))
-                dmg.append(min(1.0, ph.dn[j] + ph.ds[j]) if bil and not ph.broken[j] else float(ph.broken[j]))
+                dmg.append(min(1.0, ph.dn[j] + ph.ds[j]) if bil and not broken[j] else float(broken[j]))
                 typ.append(types.get((I.id1, I.id2, j), 0))
                 coh.append(int(ph.cohesive))
+                brk.append(int(broken[j]))
+                fn.append(pfn[j])
+                fs.append(pfs[j])
         return {"pos": np.array(pos).reshape(-1, 2), "damage": np.array(dmg), "crack_type": np.array(typ, int),
-                "cohesive": np.array(coh, int)}
+                "cohesive": np.array(coh, int), "broken": np.array(brk, int), "fn": np.array(fn, float),
+                "fs": np.array(fs, float)}
+
+    def cracks(self):
+        """The cracks so far (Law2_VgcmGeom_VgcmPhys_CohesiveFrictional.cracks): dict of arrays pos (n, 2) where the
+        point broke, iteration (O.iter then) and crack_type (CRACK_TYPES code)."""
+        code = {name: c for c, name in CRACK_TYPES.items()}
+        recs = self.law.cracks
+        return {"pos": np.array([(c["pos"][0], c["pos"][1]) for c in recs], float).reshape(-1, 2),
+                "iteration": np.array([c["iter"] for c in recs], np.int64),
+                "crack_type": np.array([code["tensile"] if c["type"] == "tensile" else code["shear"] for c in recs], int)}
 
 
 def build(asm, material=None, model="flexible", points=3, threads=1, damping=0.7, mass_scaling=True,
