@@ -8,7 +8,8 @@ collected from a campaign's runs into bench/reference/<case>.json, and the table
 A case is (test, model, law, seed[, confinement]).  Its file holds the bracket (lower, upper, width, why the
 search ended, every hold), the base run (rate, steps, peak, E, nu and its curves down-sampled to <= 20 kB),
 the constant default's run of the same case (strength, steps) and its error against the bracket, any
-other constant-rate run of the case (e.g. 1/256), and the code version the runs came from."""
+other constant-rate run of the case (e.g. 1/256), and the code version the runs came from.  A case bracketed
+from several base runs keeps the consistent bracket of the slowest one and lists the others."""
 import csv
 import json
 import os
@@ -102,8 +103,8 @@ def collect(work, version=""):
     os.makedirs(REFERENCE, exist_ok=True)
     for name, c in sorted(cases.items()):
         found = c.pop("_brackets", [])
-        if found:      # the narrowest consistent bracket (several: from base runs at different rates)
-            best = min(found, key=lambda bb: (bb[0]["width"] is None or bb[0]["width"] < 0, bb[0]["width"] or 0.0))
+        if found:      # several: from base runs at different rates; the consistent one of the slowest base
+            best = min(found, key=lambda bb: (bb[0]["width"] is None or bb[0]["width"] < 0, bb[1]["rate"]))
             c["bracket"], c["base"] = best
             c["other_brackets"] = [dict({k: bb[0][k] for k in ("lower", "upper", "width", "why", "end")},
                                         rate=bb[1]["rate"], rate_label=bb[1]["rate_label"], steps=bb[1]["steps"])

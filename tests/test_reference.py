@@ -40,7 +40,7 @@ def _job(work, name, test, params, data, seed=1):
             "status": "ok", "message": ""}
 
 
-def test_collect_takes_the_narrowest_consistent_bracket(tmp_path, monkeypatch):
+def test_collect_takes_the_bracket_of_the_slowest_base(tmp_path, monkeypatch):
     monkeypatch.setattr(reference, "REFERENCE", str(tmp_path / "ref"))
     work = tmp_path / "w"
     common = {"steps": 100, "peak_strain": 3e-4, "E": 2e10, "nu": 0.2, "cracks": {"tensile": 1, "shear": 0}}
