@@ -7,9 +7,9 @@ servo, stop rules), and the stepping loop that samples the curves.
     BRAZILIAN_RATE   SOURCE_RATE / 256: the default of the Brazilian test
 
 Loading is by prescribed velocity: `Loading.rate` metres per step (the velocity
-is rate / O.dt).  The source's rate is not quasi-static in this model; the
-defaults are where the strengths have converged with the rate
-(docs/studies/quasi-static.md).  `Loading.control = 'adaptive'` spends the
+is rate / O.dt).  The source's rate is not quasi-static in this model, and neither are the
+defaults: against the hold-test brackets of the quasi-static strength (docs/studies/reference.md)
+the default σ_c of the main job reads 4.3 % high, and the other tests -4.6 to +2.8 %.  `Loading.control = 'adaptive'` spends the
 steps where the strength is decided instead (`vgcm.adaptive`); 'bracket' brackets the quasi-static
 strength by hold tests (`vgcm.brackets`).
 
