@@ -11,6 +11,6 @@ its OUT as the table says; the table keeps working with yade-batch as it is."""
 import os
 import sys
 
-from vgcm import jobs
+from vgcm import executors
 
-sys.exit(jobs.campaign(sys.argv[1:], os.path.dirname(os.path.dirname(os.path.abspath(sys.argv[0])))))
+sys.exit(executors.campaign(sys.argv[1:], os.path.dirname(os.path.dirname(os.path.abspath(sys.argv[0])))))

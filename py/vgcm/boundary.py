@@ -26,6 +26,8 @@ the Brazilian test to a disc (with their contact width and friction).
 Body id = cell index (as `vgcm.build` makes them)."""
 import numpy as np
 
+from .scene import check_circle_width, vertices_xy
+
 BOTTOM, RIGHT, TOP, LEFT = 0, 1, 2, 3
 AXES = {"x": 0, "y": 1}
 
@@ -166,23 +168,6 @@ class Faces:
         return f
 
 
-def vertices_xy(body, ks):
-    """Current positions [(2,), ...] of the vertices ks of a cell body: its nodes (flexible), or the
-    body-frame vertices moved with the body (rigid)."""
-    sh = body.shape
-    if sh.flexible:
-        nodes = sh.nodes                  # one conversion of the node list
-        return [np.array((nodes[k][0], nodes[k][1])) for k in ks]
-    from yade import Vector3
-    vs, st = sh.vertices, body.state
-    pos, ori = st.pos, st.ori
-    out = []
-    for k in ks:
-        x = pos + ori * Vector3(vs[k][0], vs[k][1], 0)
-        out.append(np.array((x[0], x[1])))
-    return out
-
-
 def _grouped(pairs):
     """[(c, k), ...] sorted by c -> [(c, [k, ...]), ...]"""
     out = []
@@ -227,7 +212,6 @@ def add_platens(scene, radius_factor=1e4, width=2.0, friction=None):
     friction  the friction coefficient of the platen contacts, >= 0; None (default): the material's
               mu_c (Ip2_VgcmMat_VgcmMat_VgcmPhys.platenFriction = -1)"""
     from yade.wrapper import Omega, Body, State, VgcmCell
-    from .scene import check_circle_width
     if not radius_factor >= 100:
         raise ValueError(f"radius_factor must be >= 100 (a flat platen), got {radius_factor!r}")
     width = check_circle_width(width, "width", "the disc cell's radius")

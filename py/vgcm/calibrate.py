@@ -597,8 +597,8 @@ def main(argv, root):
         with open(argv[0]) as f:
             spec = json.load(f)
     fixed = [a for a in argv[1:] if a.startswith("fixed.")]
-    spec["fixed"] = dict(spec.get("fixed") or {}, **_jobs.settings_from([a[6:] for a in fixed], None, root))
-    spec.update(_jobs.settings_from([a for a in argv[1:] if a not in fixed], SPEC_KEYS, root))
+    spec["fixed"] = dict(spec.get("fixed") or {}, **_jobs.settings_from([a[6:] for a in fixed], None))
+    spec.update(_jobs.settings_from([a for a in argv[1:] if a not in fixed], SPEC_KEYS))
     spec["command"] = "build/bin/yade -n -x scripts/calibrate.py " + " ".join(argv)
     res = calibrate(spec, root)
     for n, t in res["targets"].items():

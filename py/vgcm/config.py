@@ -7,7 +7,7 @@ objects they describe (material, loading, specimen, scene).
     YADE_BATCH=table.txt:2 yade -n -x scripts/uniaxial.py
 
 `parameters(test)` reads `PARAMETERS` (the defaults of every test) and the
-test's own ones (`vgcm.lab.TESTS[test].parameters`), then the yade-batch table
+test's own ones (`TEST_PARAMETERS[test]`), then the yade-batch table
 line (`yade.utils.readParamsFromTable`), then `key=value` arguments (Python
 literals; bare words are strings).  `check` refuses bad values before any work.
 
@@ -21,7 +21,7 @@ central horizontal band, rigid cells elsewhere (docs/studies/tradeoffs-reduced.m
 import ast
 import sys
 
-from .loading import Loading, RATE
+from .loading import BRAZILIAN_RATE, Loading, RATE
 from .material import TABLE1, FE_DEFAULTS
 
 MATERIAL_KEYS = ("kn", "eta", "mu", "sigma_t", "tau", "gfn", "gfs", "damage", "fe_young", "fe_poisson", "density",
@@ -86,12 +86,32 @@ def _literal(text):
         return text
 
 
+#: the strain limit and step budget of the biaxial test and the envelope (docs/lab-tests.md, stop rules): confined
+#: tests reach their peak later (1.6-2.1 % strain at 30 MPa)
+CONFINED = {"max_strain": 0.04, "max_steps": 1_000_000}
+
+#: each lab test's own parameters and their defaults, beside PARAMETERS (vgcm.lab.TESTS: how each runs)
+TEST_PARAMETERS = {
+    "uniaxial": {},
+    "biaxial": dict(CONFINED, confinement=10e6, iso_steps=Loading.iso_steps),
+    "tension": {},
+    # sigma_t,ind needs a slower rate than sigma_c (vgcm.loading); platen_width: the platen contacts' width / the
+    # disc cell's radius (> 0); platen_friction: their friction coefficient (None: the material's mu_c, else
+    # >= 0); vgcm.boundary.add_platens, checked by check_contacts
+    "brazilian": {"rate": BRAZILIAN_RATE, "platen_width": 2.0, "platen_friction": None},
+    # fit_range: None, or (lo, hi) [Pa]: the Mohr-Coulomb fits again over the peaks with lo <= sigma_3 <= hi
+    # (vgcm.macro.mohr_coulomb_fits; checked by check_fit_range)
+    "envelope": dict(CONFINED, confinements=(0.0, 5e6, 10e6, 20e6, 30e6), iso_steps=Loading.iso_steps, fit_range=None),
+    # the uniaxial test with control='bracket'; hold: the older name of hold_max (kept for existing tables)
+    "holds": {"control": "bracket", "levels": (), "hold": None},
+}
+
+
 def defaults(test):
-    """Every parameter of lab test `test` with its default (PARAMETERS and the test's own)."""
-    from .lab import TESTS
-    if test not in TESTS:
-        raise ValueError(f"test must be one of {sorted(TESTS)}, got {test!r}")
-    return dict(PARAMETERS, **TESTS[test].parameters)
+    """Every parameter of lab test `test` with its default (PARAMETERS and the test's own, TEST_PARAMETERS)."""
+    if test not in TEST_PARAMETERS:
+        raise ValueError(f"test must be one of {sorted(TEST_PARAMETERS)}, got {test!r}")
+    return dict(PARAMETERS, **TEST_PARAMETERS[test])
 
 
 def parameters(test, argv=None):

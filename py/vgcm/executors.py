@@ -6,6 +6,9 @@ YADE's yade-batch (docs/campaigns.md).
     make("slurm", config="slurm.cfg", jobs=4)      # dask_jobqueue.SLURMCluster, one worker per Slurm job
     make("batch", workers=2)                       # yade-batch -j 2 --no-http
 
+`campaign(argv, root)` is scripts/campaign.py: a yade-batch table's lines as jobs on the executor its
+settings name.
+
 Each executor has `workers` and `run(items, settings, done)`: it runs the (job, out) pairs and
 calls done(record) in the driver, one record per job, as each finishes.  A Dask executor keeps
 its cluster between calls (`with executor:` closes it).  A Dask worker runs one job at a time
@@ -392,3 +395,26 @@ def from_settings(kv):
     """The executor of the scripts' settings (`FLAGS`: executor, workers, slurm=FILE, cores, memory, ...)."""
     flags = {k: kv[k] for k in SLURM if k in kv and k != "python"}
     return make(kv.get("executor", "local"), kv.get("workers", 2), kv.get("slurm"), **flags)
+
+
+#: scripts/campaign.py's settings (beside vgcm.executors.FLAGS)
+CAMPAIGN = ("work", "timeout", "threads", "retry_failed")
+
+
+def campaign(argv, root):
+    """scripts/campaign.py TABLE [executor=local|slurm|batch|serial] [workers=N] [key=value ...]:
+    every line of a yade-batch table as a job; the journal in work= (default runs/campaigns/<table>)."""
+    if not argv or "=" in argv[0]:
+        raise ValueError("usage: campaign.py TABLE [executor=local|slurm|batch] [workers=N] [timeout=S] [work=DIR] ...")
+    table = argv[0]
+    kv = _jobs.settings_from(argv[1:], FLAGS + CAMPAIGN)
+    work = kv.get("work") or os.path.join("runs", "campaigns", os.path.splitext(os.path.basename(table))[0])
+    settings = _jobs.Settings(root, threads=kv.get("threads", 1), timeout=kv.get("timeout"))
+    todo = _jobs.table_jobs(table)
+    with from_settings(kv) as ex:
+        recs = _jobs.run_jobs(todo, os.path.join(root, work), ex, settings, retry_failed=bool(kv.get("retry_failed")))
+    failed = [r for r in recs if r["status"] != "ok"]
+    for r in failed:
+        print(f"FAILED {r['test']} {r['out']}: {r['message']}")
+    print(f"campaign {table}: {len(recs) - len(failed)} ok, {len(failed)} failed; journal {os.path.join(work, _jobs.JOURNAL)}")
+    return 1 if failed else 0

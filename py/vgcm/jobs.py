@@ -341,7 +341,7 @@ def _literal(text):
         return text
 
 
-def settings_from(argv, known, root):
+def settings_from(argv, known):
     """key=value arguments (Python literals; bare words strings) -> dict; ValueError for a key not in
     `known` (None: any key)."""
     kv = {}
@@ -353,27 +353,3 @@ def settings_from(argv, known, root):
             raise ValueError(f"unknown setting {k!r}; known: {', '.join(known)}")
         kv[k] = _literal(v)
     return kv
-
-
-#: scripts/campaign.py's settings (beside vgcm.executors.FLAGS)
-CAMPAIGN = ("work", "timeout", "threads", "retry_failed")
-
-
-def campaign(argv, root):
-    """scripts/campaign.py TABLE [executor=local|slurm|batch|serial] [workers=N] [key=value ...]:
-    every line of a yade-batch table as a job; the journal in work= (default runs/campaigns/<table>)."""
-    from . import executors
-    if not argv or "=" in argv[0]:
-        raise ValueError("usage: campaign.py TABLE [executor=local|slurm|batch] [workers=N] [timeout=S] [work=DIR] ...")
-    table = argv[0]
-    kv = settings_from(argv[1:], executors.FLAGS + CAMPAIGN, root)
-    work = kv.get("work") or os.path.join("runs", "campaigns", os.path.splitext(os.path.basename(table))[0])
-    settings = Settings(root, threads=kv.get("threads", 1), timeout=kv.get("timeout"))
-    todo = table_jobs(table)
-    with executors.from_settings(kv) as ex:
-        recs = run_jobs(todo, os.path.join(root, work), ex, settings, retry_failed=bool(kv.get("retry_failed")))
-    failed = [r for r in recs if r["status"] != "ok"]
-    for r in failed:
-        print(f"FAILED {r['test']} {r['out']}: {r['message']}")
-    print(f"campaign {table}: {len(recs) - len(failed)} ok, {len(failed)} failed; journal {os.path.join(work, JOURNAL)}")
-    return 1 if failed else 0

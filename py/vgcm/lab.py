@@ -27,7 +27,6 @@ import time
 from typing import Callable, Optional
 
 from . import boundary, config, macro, outputs, plots, protocols, stops
-from .loading import BRAZILIAN_RATE, Loading
 
 
 @dataclass(frozen=True)
@@ -267,32 +266,23 @@ def _platens(scene, p):
     return scene
 
 
-#: the strain limit and step budget of the biaxial test and the envelope (docs/lab-tests.md, stop rules)
-CONFINED = {"max_strain": 0.04, "max_steps": 1_000_000}
-
+P = config.TEST_PARAMETERS      # each test's own parameters and defaults (vgcm.config)
 TESTS = {
-    "uniaxial": LabTest({}, "rectangle", _one,
+    "uniaxial": LabTest(P["uniaxial"], "rectangle", _one,
                         lambda scene, p, load, obs: protocols.compression(scene, load=load, observers=obs)),
-    # confined tests reach their peak later (1.6-2.1 % strain at 30 MPa): a wider strain limit and step budget
-    "biaxial": LabTest(dict(CONFINED, confinement=10e6, iso_steps=Loading.iso_steps), "rectangle", _one,
+    "biaxial": LabTest(P["biaxial"], "rectangle", _one,
                        lambda scene, p, load, obs: protocols.compression(scene, confinement=p["confinement"], load=load,
                                                                          observers=obs)),
-    "tension": LabTest({}, "rectangle", _one,
+    "tension": LabTest(P["tension"], "rectangle", _one,
                        lambda scene, p, load, obs: protocols.compression(scene, tension=True, load=load, observers=obs)),
-    # sigma_t,ind needs a slower rate than sigma_c (vgcm.loading)
-    # platen_width: the platen contacts' width / the disc cell's radius (> 0); platen_friction: their friction
-    # coefficient (None: the material's mu_c, else >= 0); vgcm.boundary.add_platens, checked by vgcm.config.check_contacts
-    "brazilian": LabTest({"rate": BRAZILIAN_RATE, "platen_width": 2.0, "platen_friction": None}, "disc", _one,
+    "brazilian": LabTest(P["brazilian"], "disc", _one,
                          lambda scene, p, load, obs: protocols.brazilian(_platens(scene, p), load, obs)),
-    # fit_range: None, or (lo, hi) [Pa]: the Mohr-Coulomb fits again over the peaks with lo <= sigma_3 <= hi
-    # (vgcm.macro.mohr_coulomb_fits; checked by vgcm.config.check_fit_range)
-    "envelope": LabTest(dict(CONFINED, confinements=(0.0, 5e6, 10e6, 20e6, 30e6), iso_steps=Loading.iso_steps, fit_range=None),
-                        "rectangle", _envelope),
-    # the uniaxial test with control='bracket' (vgcm.brackets): hold tests at `levels`, or by bisection if ();
-    # hold: the older name of hold_max (kept for existing tables)
-    "holds": LabTest({"control": "bracket", "levels": (), "hold": None}, "rectangle", _one,
+    "envelope": LabTest(P["envelope"], "rectangle", _envelope),
+    # the uniaxial test with control='bracket' (vgcm.brackets): hold tests at `levels`, or by bisection if ()
+    "holds": LabTest(P["holds"], "rectangle", _one,
                      lambda scene, p, load, obs: protocols.compression(scene, load=load, observers=obs)),
 }
+assert set(TESTS) == set(P)
 
 
 def run(test, p):

@@ -138,7 +138,6 @@ class Scene:
         """(Nn, 2) current positions of the assembly's nodes (rigid cells: their vertices moved
         with the body, and the body centre for the inner node)."""
         from yade.wrapper import Omega
-        from .boundary import vertices_xy
         O, asm = Omega(), self.assembly
         out = asm.nodes.copy()
         for c in range(len(asm.cells)):
@@ -222,6 +221,23 @@ class Scene:
         return {"pos": np.array([(c["pos"][0], c["pos"][1]) for c in recs], float).reshape(-1, 2),
                 "iteration": np.array([c["iter"] for c in recs], np.int64),
                 "crack_type": np.array([code["tensile"] if c["type"] == "tensile" else code["shear"] for c in recs], int)}
+
+
+def vertices_xy(body, ks):
+    """Current positions [(2,), ...] of the vertices ks of a cell body: its nodes (flexible), or the
+    body-frame vertices moved with the body (rigid)."""
+    sh = body.shape
+    if sh.flexible:
+        nodes = sh.nodes                  # one conversion of the node list
+        return [np.array((nodes[k][0], nodes[k][1])) for k in ks]
+    from yade import Vector3
+    vs, st = sh.vertices, body.state
+    pos, ori = st.pos, st.ori
+    out = []
+    for k in ks:
+        x = pos + ori * Vector3(vs[k][0], vs[k][1], 0)
+        out.append(np.array((x[0], x[1])))
+    return out
 
 
 def build(asm, material=None, model="flexible", points=3, threads=1, damping=0.7, mass_scaling=True,
