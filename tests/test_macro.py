@@ -54,7 +54,10 @@ def test_elastic_moduli_regression_range():
 
 
 def test_brazilian_strength_formula():
-    assert macro.brazilian_strength(1e5, 0.08, 0.08) == pytest.approx(2e5 / (math.pi * 0.0064))
+    """sigma_t,ind = 2 P / (pi D t): 100 kN on an 80 mm disc 80 mm thick is 9.947 MPa (the Brazilian test's
+    sigma_t column is this function of its P column)."""
+    assert macro.brazilian_strength(1e5, 0.08, 0.08) == pytest.approx(9.947183943e6, rel=1e-9)
+    assert macro.brazilian_strength(2e5, 0.08, 0.08) == 2 * macro.brazilian_strength(1e5, 0.08, 0.08)
 
 
 def test_loading_input_is_checked():

@@ -23,6 +23,7 @@ import math
 from .boundary import BOTTOM, RIGHT, TOP, LEFT, specimen_faces, add_platens
 from . import controls
 from .loading import BRAZILIAN_RATE, RATE, Loading, Sampler, peak_skip, run_sampled
+from .macro import brazilian_strength
 from .scene import run
 
 
@@ -168,7 +169,7 @@ def brazilian(scene, load=None, observers=()):
         ft, fb = O.forces.f(top), O.forces.f(bottom)
         P = 0.5 * (ft[1] - fb[1])
         delta = y0 - (O.bodies[top].state.pos[1] - O.bodies[bottom].state.pos[1])
-        return {"delta": delta, "eps_a": delta / dia, "P": P, "sigma_t": 2 * P / (math.pi * dia * t),
+        return {"delta": delta, "eps_a": delta / dia, "P": P, "sigma_t": brazilian_strength(P, dia, t),
                 "P_top": ft[1], "P_bottom": -fb[1], "speed": s, "unbalanced": scene.integrator.unbalanced}
     sampler = Sampler("brazilian", load, measure, "sigma_t", "eps_a", scene, observers)
     wall, steps = control.drive(sampler, lambda: None, False)    # measure() sets the platen's velocity at every sample
