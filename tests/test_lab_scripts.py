@@ -146,3 +146,28 @@ def test_hold_tests_refuse_bad_levels(tmp_path):
         r = subprocess.run([str(YADE), "-n", "-x", str(ROOT / "scripts" / "holds.py")] + SMALL + args + [f"OUT={tmp_path}/x"],
                            cwd=tmp_path, capture_output=True, text=True, timeout=300)
         assert r.returncode != 0 and msg in r.stdout + r.stderr
+
+
+def test_a_refused_parameter_is_one_line_and_status_2(tmp_path):
+    """From a script: `uniaxial.py: error: ...` on stderr, exit status 2, no traceback (VGCM_DEBUG=1 shows it)."""
+    cmd = [str(YADE), "-n", "-x", str(ROOT / "scripts" / "uniaxial.py"), "rate=-1.0", f"OUT={tmp_path}/x"]
+    r = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=300,
+                       env={k: v for k, v in os.environ.items() if k != "VGCM_DEBUG"})
+    assert r.returncode == 2, r.stdout[-2000:] + r.stderr[-2000:]
+    assert "uniaxial.py: error: rate must be > 0" in r.stderr and "Traceback" not in r.stdout + r.stderr
+    assert not (tmp_path / "x").exists()                      # refused before any work
+    r = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=300, env=dict(os.environ, VGCM_DEBUG="1"))
+    assert r.returncode != 0 and "Traceback" in r.stdout + r.stderr and "rate must be > 0" in r.stdout + r.stderr
+
+
+def test_build_follows_the_thread_count_of_yade(tmp_path):
+    """vgcm.build's default threads is yade's (yade -j 2 gives 2); an explicit other count is refused."""
+    script = tmp_path / "threads.py"
+    script.write_text("import vgcm\nfrom yade.wrapper import Omega\n"
+                      "asm = vgcm.generate(width=0.01, height=0.02)\n"
+                      "vgcm.build(asm, vgcm.material())\nprint('THREADS', Omega().numThreads)\n"
+                      "try:\n    vgcm.build(asm, vgcm.material(), threads=1)\nexcept ValueError as e:\n    print('REFUSED', e)\n")
+    r = subprocess.run([str(YADE), "-j", "2", "-n", "-x", str(script)], cwd=tmp_path, capture_output=True, text=True,
+                       timeout=300)
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+    assert "THREADS 2" in r.stdout and "REFUSED threads=1 but yade runs 2 OpenMP thread(s)" in r.stdout

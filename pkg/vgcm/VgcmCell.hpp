@@ -7,6 +7,12 @@
 // (node k, node k+1, inner node), owned by edge k.  The body's State follows the
 // generating circle, which moves rigidly with the inner node (formulation §1).
 // A rigid cell allocates no node data.
+//
+// Model: N. Monteiro Azevedo, M. L. Braga Farinha, M. Candeias, "VGCM2D-Flexible: a generalized particle
+// contact model for rock fracture taking into account particle deformability" (LNEC) [flexible cells];
+// N. Monteiro Azevedo, M. Candeias, F. Gouveia, "A rigid particle model for rock fracture following the
+// Voronoi tessellation of the grain structure: formulation and validation", Rock Mechanics and Rock
+// Engineering 48(2), 535-557 (2015) [rigid cells].
 #pragma once
 #include "VgcmCst.hpp"
 #include <core/Shape.hpp>

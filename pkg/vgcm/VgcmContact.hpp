@@ -7,6 +7,12 @@
 // with linear shape functions, F12-F13).  Laguerre neighbours get a cohesive
 // contact with 1 (PCM), 2, 3 or 5 Lobatto points; cells that meet later (as
 // circles) get a cohesionless frictional PCM contact.
+//
+// Model: N. Monteiro Azevedo, M. L. Braga Farinha, M. Candeias, "VGCM2D-Flexible: a generalized particle
+// contact model for rock fracture taking into account particle deformability" (LNEC) [flexible cells];
+// N. Monteiro Azevedo, M. Candeias, F. Gouveia, "A rigid particle model for rock fracture following the
+// Voronoi tessellation of the grain structure: formulation and validation", Rock Mechanics and Rock
+// Engineering 48(2), 535-557 (2015) [rigid cells].
 #pragma once
 #include "VgcmCell.hpp"
 #include "VgcmContactFrame.hpp"

@@ -5,6 +5,12 @@
 // forces are stored per point and gathered by VgcmIntegrator, per cell and
 // race-free: onto the triangle nodes (flexible, F23-F24) or as the resultant
 // force and moment (rigid, §5, then also written to O.forces).
+//
+// Model: N. Monteiro Azevedo, M. L. Braga Farinha, M. Candeias, "VGCM2D-Flexible: a generalized particle
+// contact model for rock fracture taking into account particle deformability" (LNEC) [flexible cells];
+// N. Monteiro Azevedo, M. Candeias, F. Gouveia, "A rigid particle model for rock fracture following the
+// Voronoi tessellation of the grain structure: formulation and validation", Rock Mechanics and Rock
+// Engineering 48(2), 535-557 (2015) [rigid cells].
 #pragma once
 #include "VgcmContact.hpp"
 #include "VgcmExactSum.hpp"

@@ -241,8 +241,7 @@ def collapsed(load_now, load_at_rest_start, load):
 
 def unsettled(hold_end):
     """The hold ended at hold_max, not settled (`Adaptive.record['hold_end']`): the cracks kept growing at
-    constant strain, so the hold began past the quasi-static peak (full-size specimens: the slow pass then
-    found a residual strength 10-20 % low)."""
+    constant strain, so the hold began past the quasi-static peak (docs/studies/adaptive-loading.md)."""
     return bool(hold_end) and hold_end.startswith("hold_max")
 
 

@@ -374,9 +374,29 @@ def write_specimen(params):
     return asm
 
 
+#: set to 1 for the traceback of a refused parameter (scripts print one line and exit with status 2)
+DEBUG_VARIABLE = "VGCM_DEBUG"
+
+
+def refuse(script, err):
+    """A refused parameter, from a script: `script: error: message` on stderr and exit status 2 (the traceback
+    only with VGCM_DEBUG=1); from the Python API the ValueError stays."""
+    import sys
+    if os.environ.get(DEBUG_VARIABLE) == "1":
+        raise err
+    print(f"{script}: error: {err}", file=sys.stderr, flush=True)
+    sys.exit(2)
+
+
 def main(test):
-    """Run `test` with the parameters of the command line (vgcm.config.parameters), print its summary."""
-    p = config.parameters(test)
+    """Run `test` with the parameters of the command line (vgcm.config.parameters), print its summary.  A bad
+    parameter is refused before any work (`refuse`)."""
+    try:
+        p = config.parameters(test)
+        config.check(p)
+        config.make_material(p)
+    except ValueError as err:
+        refuse(f"{test}.py", err)
     data = run(test, p)
     print(describe(data))
     if data.get("not_a_strength"):

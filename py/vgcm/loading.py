@@ -103,19 +103,7 @@ class Loading:
     bracket_width  bracket: the bisection ends once the bracket is this wide relative to its middle, in (0, 1)
     max_holds      bracket: ... or after this many holds, >= 1
 
-    Why 'adaptive' should beat a constant rate where the servo did not: the servo reads the
-    unbalanced force ratio, whose inertial floor is proportional to the rate, so it only picks a
-    slower rate everywhere.  The study found the curve before the peak rate-converged well above
-    the default rate and only the peak moving; and on the default specimen at the default rate
-    the crack rate (new broken points per unit strain) is nearly as high at 40 % of the peak
-    strain as at the peak (1.3e6 and 1.7e6, with 2.6e5 at 80 %), the tangent modulus above
-    0.85 E until the last 2 % of the strain, so no reading of the running curve says early
-    enough that the peak is near.  The fast pass finds the peak itself (at a
-    strain a little above the quasi-static one); the rewind puts the scene back well before it,
-    the hold lets the cracks the fast pass left behind grow at constant strain (hold tests at
-    80-87 % of the peak settle within a few thousand steps), and the slow pass resolves the peak
-    at the reference rate: the slow rate is spent between about rewind x the peak strain and the
-    peak only."""
+    Why the adaptive control is built so, and what it was measured to give: docs/studies/adaptive-loading.md."""
     rate: float = RATE
     ramp_steps: int = 1000
     peak_drop: float = 0.05

@@ -20,8 +20,8 @@ from .geometry import polygon_moments
 # libgomp's wait policy, read once when YADE loads it (build/bin/yade and tools/yade-batch set it)
 WAIT_POLICY_HINT = ("OMP_WAIT_POLICY is not set: with more than one thread, libgomp's threads spin between "
                     "YADE's parallel loops and take the first chunk of the InteractionLoop at random, so the "
-                    "contacts and the cells of a step run on different cores (measured: 2-thread steps "
-                    "1.4-1.5 x slower, docs/design.md). Start yade through build/bin/yade or export "
+                    "contacts and the cells of a step run on different cores and the step is slower "
+                    "(docs/design.md, the OpenMP wait policy). Start yade through build/bin/yade or export "
                     "OMP_WAIT_POLICY=passive before starting it.")
 
 
@@ -240,7 +240,7 @@ def vertices_xy(body, ks):
     return out
 
 
-def build(asm, material=None, model="flexible", points=3, threads=1, damping=0.7, mass_scaling=True,
+def build(asm, material=None, model="flexible", points=3, threads=None, damping=0.7, mass_scaling=True,
           new_contacts=True, flexible=None, circle_width=2.0):
     """Turn an Assembly into a running YADE scene (the current scene is reset); returns its `Scene`.
 
@@ -248,7 +248,8 @@ def build(asm, material=None, model="flexible", points=3, threads=1, damping=0.7
     material      a VgcmMat (vgcm.material); default: the flexible-brittle set of Table 1
     model         'flexible' | 'rigid' | 'pcm-flexible' | 'pcm-rigid' (formulation §1)
     points        Lobatto points per Laguerre edge: 1, 2, 3 or 5 (PCM models: 1)
-    threads       OpenMP threads; must equal the count yade runs with (yade -j N)
+    threads       OpenMP threads; None (default): the count yade runs with (O.numThreads, yade -j N); a
+                  different count is refused
     damping       local non-viscous damping alpha (F3), in [0, 1)
     mass_scaling  True: Gershgorin mass scaling and O.dt = 1 (quasi-static); False: real masses and
                   O.dt = 0.72 x the critical step (0.9 x VgcmIntegrator.dtSafety)
@@ -284,6 +285,7 @@ def build(asm, material=None, model="flexible", points=3, threads=1, damping=0.7
     if not isinstance(new_contacts, bool):
         raise ValueError(f"new_contacts must be True or False, got {new_contacts!r}")
     O = Omega()
+    threads = O.numThreads if threads is None else threads
     if threads != O.numThreads:
         raise ValueError(f"threads={threads!r} but yade runs {O.numThreads} OpenMP thread(s): start it as yade -j {threads}")
     if threads > 1 and "OMP_WAIT_POLICY" not in os.environ:
