@@ -110,9 +110,11 @@ def collect(work, version=""):
                                         rate=bb[1]["rate"], rate_label=bb[1]["rate_label"], steps=bb[1]["steps"])
                                    for bb in found if bb is not best]
         b = c.get("bracket")
+        if b:
+            b["interval"] = list(interval(b))
         for run in c["runs"]:
             if b and run["status"] == "ok":
-                run["error_vs_bracket"] = error_vs(run["strength"], b["lower"], b["upper"])
+                run["error_vs_bracket"] = error_vs(run["strength"], *b["interval"])
         c["version"] = version
         with open(os.path.join(REFERENCE, name + ".json"), "w") as f:
             json.dump(c, f, indent=1, sort_keys=True)
@@ -126,6 +128,14 @@ def _literal(text):
         return ast.literal_eval(text)
     except (ValueError, SyntaxError):
         return text
+
+
+def interval(b):
+    """The bracket's (low, high): (lower, upper), or (upper, lower) when held levels overlap (a failed level
+    started below the relaxed load of a stable one: the strength lies between, to the holds' scatter)."""
+    if b["lower"] is None or b["upper"] >= b["lower"]:
+        return b["lower"], b["upper"]
+    return b["upper"], b["lower"]
 
 
 def load_cases(folder=REFERENCE):
@@ -157,8 +167,10 @@ def table(cases):
         d = default[0] if default else None
         other_b = "; ".join(f"bracket from {o['rate_label']}: {mpa(o['lower'])}–{mpa(o['upper'])}"
                             for o in c.get("other_brackets", []))
-        width = f"{100 * b['width']:.2f} %" if b["width"] is not None else f"– ({b['why']})"
-        lines.append(f"| {c['case']} | {mpa(b['lower'])}–{mpa(b['upper'])} | {width} | "
+        lo, hi = interval(b)
+        width = (f"{100 * b['width']:.2f} %" if b["width"] is not None and b["width"] >= 0 else
+                 f"holds overlap {-100 * b['width']:.2f} %" if b["width"] is not None else f"– ({b['why']})")
+        lines.append(f"| {c['case']} | {mpa(lo)}–{mpa(hi)} | {width} | "
                      f"{n('stable')}/{n('failed')}/{n('unclassified')} | "
                      f"{base['rate_label']}, {base['steps']}, {mpa(base['strength'])} | "
                      + (f"{d['rate_label']}, {d['steps']}, {mpa(d['strength'])}, {pct(d.get('error_vs_bracket'))}" if d else "–")

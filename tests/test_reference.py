@@ -21,6 +21,12 @@ def test_error_against_the_bracket():
     assert reference.error_vs(1.0, None, 2.0) is None
 
 
+def test_overlapping_holds_give_the_interval_between():
+    assert reference.interval({"lower": 129.80, "upper": 129.50}) == (129.50, 129.80)
+    assert reference.interval({"lower": 126.9, "upper": 127.6}) == (126.9, 127.6)
+    assert reference.interval({"lower": None, "upper": 127.6}) == (None, 127.6)
+
+
 def test_downsampled_curves_stay_small(tmp_path):
     rows = ["step,eps_a,eps_l,load,unbalanced"] + [f"{20 * i},{i * 1e-7:.10g},{-i * 2e-8:.10g},{(1000 - abs(i - 700)) * 1e5:.10g},0.1"
                                                     for i in range(12000)]
