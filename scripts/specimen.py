@@ -9,4 +9,8 @@ vgcm.GenerationParams; numbers are parsed); under yade-batch the same names come
 from the parameter table.  Writes OUT.png, OUT.vtk and OUT.npz (out=OUT)."""
 from vgcm import config, lab
 
-lab.write_specimen(config.specimen_parameters())
+try:
+    params = config.specimen_parameters()
+except ValueError as err:
+    lab.refuse("specimen.py", err)
+lab.write_specimen(params)

@@ -171,3 +171,10 @@ def test_build_follows_the_thread_count_of_yade(tmp_path):
                        timeout=300)
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
     assert "THREADS 2" in r.stdout and "REFUSED threads=1 but yade runs 2 OpenMP thread(s)" in r.stdout
+
+
+def test_specimen_script_refuses_an_unknown_name(tmp_path):
+    r = subprocess.run([str(YADE), "-n", "-x", str(ROOT / "scripts" / "specimen.py"), "widht=0.02", f"out={tmp_path}/s"],
+                       cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 2 and "specimen.py: error: unknown parameter 'widht'" in r.stderr
+    assert not list(tmp_path.glob("s.*"))

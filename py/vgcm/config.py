@@ -294,7 +294,7 @@ def _number(text):
 def specimen_parameters(argv=None):
     """The parameters of scripts/specimen.py: the fields of vgcm.GenerationParams and `out` (the path
     of the files without extension, default out/specimen), from their defaults, the yade-batch table
-    line and argv (key=value, numbers parsed; default sys.argv[1:])."""
+    line and argv (key=value, numbers parsed; default sys.argv[1:]); ValueError for an unknown name."""
     import dataclasses
     from yade import utils
     from .generation import GenerationParams
@@ -304,6 +304,10 @@ def specimen_parameters(argv=None):
     from yade.params import table
     p = {k: getattr(table, k) for k in known}
     for arg in (sys.argv[1:] if argv is None else argv):
-        key, _, value = arg.partition("=")
+        key, eq, value = arg.partition("=")
+        if not eq:
+            raise ValueError(f"arguments are key=value, got {arg!r}")
+        if key not in known:
+            raise ValueError(f"unknown parameter {key!r}; known: {', '.join(sorted(known))}")
         p[key] = _number(value)
     return p
