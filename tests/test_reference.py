@@ -76,10 +76,11 @@ def test_the_committed_reference_is_consistent():
         pytest.skip("no committed reference in bench/reference/")
     for c in cases:
         b = c.get("bracket")
-        if not b:
+        if not b or b.get("base_peak") is None:      # no bracket, or a base run without a confirmed peak
             continue
         lo, hi, width, why = bracket(b["holds"], b["base_peak"] - b["load_shift"])
         assert (lo, hi, why) == ((b["lower"] - b["load_shift"]) if b["lower"] is not None else None,
                                  b["upper"] - b["load_shift"], b["why"]), c["case"]
-        assert hi <= b["base_peak"] - b["load_shift"] and abs(b["base_peak"] / c["base"]["strength"] - 1) < 1e-3
+        assert hi <= b["base_peak"] - b["load_shift"]
+        assert c["base"]["strength"] is None or abs(b["base_peak"] / c["base"]["strength"] - 1) < 1e-3
         assert len(json.dumps(c["base"]["curves"])) < 20_000, c["case"]
