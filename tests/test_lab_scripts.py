@@ -110,14 +110,24 @@ def test_yade_batch(tmp_path):
     assert (b["params"]["seed"], b["material"]["kn"]) == (3, pytest.approx(211.56e11))
 
 
-def test_default_rates_follow_the_quasi_static_check():
-    """The Brazilian test runs 4 x slower than the compression tests by default (sigma_t,ind drifts
-    by 3 % from 1/128 to 1/256 of the source's rate, sigma_c by 1.6 % from 1/64 to 1/128)."""
+def test_the_reference_judges_todays_defaults():
+    """The default rates are the ones the committed reference judged (bench/reference/: each case's `default`
+    run at 1/64 of the source's rate, Brazilian 1/256), and its flexible brittle uniaxial default is today's
+    main job to the last bit (tests/reference/main.json): the reference's errors are those of this code."""
     from vgcm import config, loading
     assert config.parameters("brazilian", [])["rate"] == loading.BRAZILIAN_RATE == loading.SOURCE_RATE / 256
     for test in ("uniaxial", "biaxial", "tension", "envelope"):
         assert config.parameters(test, [])["rate"] == loading.RATE == loading.SOURCE_RATE / 64
-    assert config.parameters("brazilian", ["rate=1e-8"])["rate"] == 1e-8
+    case = ROOT / "bench" / "reference" / "uniaxial-flexible-brittle-s1.json"
+    if not case.exists():
+        pytest.skip("no committed reference case uniaxial-flexible-brittle-s1")
+    ref = json.loads(case.read_text())
+    default = [r for r in ref["runs"] if r["status"] == "ok" and r["rate"] == loading.RATE]
+    main = json.loads((ROOT / "tests" / "reference" / "main.json").read_text())["figures"]
+    assert len(default) == 1
+    assert (default[0]["strength"], default[0]["steps"], default[0]["E"]) == (main["peak_stress"], main["steps"], main["E"])
+    lo, hi = ref["bracket"]["interval"]
+    assert default[0]["error_vs_bracket"] == pytest.approx((main["peak_stress"] - hi) / hi, rel=1e-12)
 
 
 def test_hold_tests_stable_below_and_failed_near_the_peak(tmp_path):
