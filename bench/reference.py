@@ -4,6 +4,7 @@ collected from a campaign's runs into bench/reference/<case>.json, and the table
 
     python3 bench/reference.py collect runs/reference [version=DESCRIBE]   # -> bench/reference/*.json
     python3 bench/reference.py table                                      # the markdown table
+    python3 bench/reference.py moduli                                     # E and nu over three load ranges
 
 A case is (test, model, law, seed[, confinement]).  Its file holds the bracket (lower, upper, width, why the
 search ended, every hold), the base run (rate, steps, peak, E, nu and its curves down-sampled to <= 20 kB),
@@ -179,9 +180,40 @@ def table(cases):
     return "\n".join(lines)
 
 
+#: the load ranges (fractions of the peak) over which `moduli` regresses E and nu
+MODULUS_RANGES = ((0.05, 0.25), (0.02, 0.10), (0.10, 0.50))
+
+
+def moduli(cases):
+    """The markdown table of E and nu of each uniaxial and direct-tension case from its kept base curves, over
+    MODULUS_RANGES of the peak load (vgcm.macro.elastic_moduli), beside the base run's own (5-25 %)."""
+    sys.path.insert(0, os.path.join(ROOT, "py"))
+    import numpy as np
+    from vgcm import macro
+    head = " | ".join(f"E, ν {100 * lo:g}–{100 * hi:g} %" for lo, hi in MODULUS_RANGES)
+    lines = [f"| case | E [GPa], ν of the run | {head} |", "|---|---|" + "---|" * len(MODULUS_RANGES)]
+    for c in cases:
+        if c["test"] not in ("uniaxial", "tension") or not c.get("base") or not c["base"].get("E"):
+            continue
+        cv, sign = c["base"]["curves"], -1.0 if c["test"] == "tension" else 1.0
+        strain, lateral, load = sign * np.array(cv["eps_a"]), sign * np.array(cv["eps_l"]), np.array(cv["load"])
+        cells = [f"{c['base']['E'] / 1e9:.2f}, {c['base']['nu']:.3f}"]
+        for lo, hi in MODULUS_RANGES:
+            try:
+                E, nu = macro.elastic_moduli(strain, load, lateral, lo=lo, hi=hi)
+                cells.append(f"{E / 1e9:.2f}, {nu:.3f}")
+            except ValueError:
+                cells.append("–")
+        lines.append(f"| {c['case']} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 def main(argv):
-    if not argv or argv[0] not in ("collect", "table"):
-        raise SystemExit("usage: python3 bench/reference.py collect WORK [version=V] | table")
+    if not argv or argv[0] not in ("collect", "table", "moduli"):
+        raise SystemExit("usage: python3 bench/reference.py collect WORK [version=V] | table | moduli")
+    if argv[0] == "moduli":
+        print(moduli(load_cases()))
+        return
     if argv[0] == "collect":
         if len(argv) < 2:
             raise SystemExit("usage: python3 bench/reference.py collect WORK [version=V]")

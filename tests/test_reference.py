@@ -84,3 +84,12 @@ def test_the_committed_reference_is_consistent():
         assert hi <= b["base_peak"] - b["load_shift"]
         assert c["base"]["strength"] is None or abs(b["base_peak"] / c["base"]["strength"] - 1) < 1e-3
         assert len(json.dumps(c["base"]["curves"])) < 20_000, c["case"]
+
+
+def test_moduli_of_a_linear_curve():
+    """E and nu of a linear elastic curve (E = 25 GPa, nu = 0.25, then a drop) are the same over every range."""
+    e = [i * 1e-5 for i in range(100)] + [1e-3]
+    curves = {"eps_a": e, "eps_l": [-0.25 * x for x in e], "load": [25e9 * x for x in e[:-1]] + [1e6]}
+    case = {"case": "uniaxial-x-s1", "test": "uniaxial", "base": {"E": 25e9, "nu": 0.25, "curves": curves}}
+    row = reference.moduli([case]).splitlines()[-1]
+    assert row == "| uniaxial-x-s1 | 25.00, 0.250 | 25.00, 0.250 | 25.00, 0.250 | 25.00, 0.250 |"
