@@ -506,9 +506,10 @@ def _fmt(name, v):
 
 
 def _write(work, prob, res, history):
+    """calibration.json, calibration.md, convergence.png and scatter.png in `work` (vgcm.outputs, vgcm.plots)."""
+    from . import outputs, plots
     os.makedirs(work, exist_ok=True)
-    with open(os.path.join(work, "calibration.json"), "w") as f:
-        json.dump(res, f, indent=1, default=float)
+    outputs.write_json(os.path.join(work, "calibration.json"), res)
     lines = [f"# Calibration: {prob.fixed['model']} model, {prob.fixed['law']} law", "",
              f"Backend {res['backend']}; {res['evaluations']} evaluations ({res['failed']} failed), {res['runs']} lab-test "
              f"runs ({', '.join(prob.tests)}), {res['wall_time_s'] / 60:.1f} min wall; best misfit {res['misfit']:.4g} "
@@ -528,48 +529,10 @@ def _write(work, prob, res, history):
               "```"] + list(res["reproduce"].values()) + ["```", ""]
     if res["command"]:
         lines += ["The calibration:", "", "```", res["command"], "```", ""]
-    with open(os.path.join(work, "calibration.md"), "w") as f:
-        f.write("\n".join(lines))
-    _plots(work, prob, history)
-
-
-def _plots(work, prob, history):
-    import matplotlib
-    import matplotlib.ticker
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    m = [h["misfit"] for h in history]
-    best = [min(m[:i + 1]) for i in range(len(m))]
-    fig, ax = plt.subplots(figsize=(6, 4))
-    ax.semilogy(range(1, len(m) + 1), [x if math.isfinite(x) else float("nan") for x in m], ".", color="0.6", label="evaluation")
-    ax.semilogy(range(1, len(m) + 1), best, "-", color="C3", label="best so far")
-    ax.set(xlabel="evaluations", ylabel="misfit", title="convergence")
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(os.path.join(work, "convergence.png"), dpi=110)
-    plt.close(fig)
-    names, targets = prob.names, list(prob.targets)
-    fig, axes = plt.subplots(len(targets), len(names), figsize=(2.2 * len(names) + 1, 1.9 * len(targets) + 1), squeeze=False)
-    for j, k in enumerate(names):
-        for i, t in enumerate(targets):
-            pts = [(h["params"][k], h["measured"][t]) for h in history if h["measured"][t] is not None]
-            ax = axes[i][j]
-            if pts:
-                ax.plot([p[0] for p in pts], [p[1] * UNITS[t][0] for p in pts], ".", ms=3)
-            ax.axhline(prob.targets[t]["value"] * UNITS[t][0], color="C3", lw=0.8)
-            if prob.free[k]["scale"] == "log":
-                ax.set_xscale("log")
-                ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
-            ax.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(3) if prob.free[k]["scale"] != "log" else
-                                       matplotlib.ticker.LogLocator(numticks=3))
-            ax.tick_params(labelsize=6)
-            if i == len(targets) - 1:
-                ax.set_xlabel(k, fontsize=8)
-            if j == 0:
-                ax.set_ylabel(f"{t} {UNITS[t][1]}", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(os.path.join(work, "scatter.png"), dpi=100)
-    plt.close(fig)
+    outputs.write_text(os.path.join(work, "calibration.md"), "\n".join(lines))
+    scales = {k: prob.free[k]["scale"] for k in prob.names}
+    targets = {t: (prob.targets[t]["value"], UNITS[t]) for t in prob.targets}
+    plots.plot_calibration(work, history, prob.names, scales, targets)
 
 
 #: named specs (scripts/calibrate.py NAME): the source's experimental row of Augig granite, the flexible

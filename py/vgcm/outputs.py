@@ -42,6 +42,12 @@ def write_json(path, data):
         f.write("\n")
 
 
+def write_text(path, text):
+    """A text file (a Markdown page, a table), with a final newline."""
+    with open(path, "w") as f:
+        f.write(text if text.endswith("\n") else text + "\n")
+
+
 def write_csv(path, curves):
     keys = list(curves)
     with open(path, "w", newline="") as f:

@@ -7,8 +7,11 @@
     plot_cracks(png, result)          crack counts by type vs strain
     plot_pattern(png, scene)          the cells now, with the cracked contact points coloured by type
     plot_envelope(png, s3, s1, ...)   peak states with the Mohr-Coulomb (free, anchored) and Hoek-Brown fits
+    plot_calibration(folder, ...)     a calibration's convergence and parameter-target scatter
 
 `result` is a `vgcm.protocols.Result`, `scene` a `vgcm.Scene`."""
+import os
+
 import numpy as np
 
 CRACK_COLOURS = {"tensile": "tab:red", "shear": "tab:blue"}
@@ -152,4 +155,49 @@ def plot_envelope(png, sigma3, sigma1, mc=None, hb=None, sigma_c=None, title="",
     ax.set_title(title or "strength envelope", fontsize=9)
     fig.tight_layout()
     fig.savefig(png, dpi=150)
+    plt.close(fig)
+
+
+def plot_calibration(folder, history, names, scales, targets):
+    """A calibration's pictures in `folder`: convergence.png (the misfit of each evaluation and the best so far)
+    and scatter.png (each target against each free parameter, the target as a line).  history: the evaluations
+    (dicts with misfit, params, measured); names: the free parameters; scales: name -> 'log' | 'linear';
+    targets: target -> (value, (display factor, unit))."""
+    import math
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import matplotlib.ticker
+    m = [h["misfit"] for h in history]
+    best = [min(m[:i + 1]) for i in range(len(m))]
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.semilogy(range(1, len(m) + 1), [x if math.isfinite(x) else float("nan") for x in m], ".", color="0.6", label="evaluation")
+    ax.semilogy(range(1, len(m) + 1), best, "-", color="C3", label="best so far")
+    ax.set(xlabel="evaluations", ylabel="misfit", title="convergence")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(folder, "convergence.png"), dpi=110)
+    plt.close(fig)
+    keys = list(targets)
+    fig, axes = plt.subplots(len(keys), len(names), figsize=(2.2 * len(names) + 1, 1.9 * len(keys) + 1), squeeze=False)
+    for j, k in enumerate(names):
+        for i, t in enumerate(keys):
+            value, (factor, unit) = targets[t]
+            pts = [(h["params"][k], h["measured"][t]) for h in history if h["measured"][t] is not None]
+            ax = axes[i][j]
+            if pts:
+                ax.plot([p[0] for p in pts], [p[1] * factor for p in pts], ".", ms=3)
+            ax.axhline(value * factor, color="C3", lw=0.8)
+            if scales[k] == "log":
+                ax.set_xscale("log")
+                ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+            ax.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(3) if scales[k] != "log" else
+                                       matplotlib.ticker.LogLocator(numticks=3))
+            ax.tick_params(labelsize=6)
+            if i == len(keys) - 1:
+                ax.set_xlabel(k, fontsize=8)
+            if j == 0:
+                ax.set_ylabel(f"{t} {unit}", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(folder, "scatter.png"), dpi=100)
     plt.close(fig)
