@@ -33,7 +33,7 @@ def test_a_softening_peak_before_the_first_break_is_a_strength():
     """Bilinear law: the contact points soften before they break, so the peak can come with no broken point;
     cracks after it make it a fracture (a Brazilian disc of the calibration: 0 at the peak, 73 at the end)."""
     import numpy as np
-    from vgcm.lab import _cracks_at_peak
+    from vgcm.summary import _cracks_at_peak
     c = {"cracks_tensile": np.array([0, 0, 0, 40, 73]), "cracks_shear": np.zeros(5, int)}
     assert _cracks_at_peak(c, 2, "x") == {"cracks_at_peak": {"tensile": 0, "shear": 0}, "not_a_strength": ""}
     c["cracks_tensile"][:] = 0

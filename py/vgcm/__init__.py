@@ -25,6 +25,7 @@ Where things are:
     series       the VTK time series of a run (frames for ParaView);  render: its pictures, by VTK off screen
     config       the scripts' parameters: defaults, parsing, checks
     lab          the registry of lab tests and the whole runs the scripts make
+    summary      the macro-properties of one loading run as the lab tests report them, and their stdout lines
     studies      analyses of batches of runs (trade-offs, tables, sweeps)
     jobs, executors   campaigns of lab tests as jobs (resumable), run by Dask (local or Slurm) or yade-batch
     calibrate    calibration of micro-parameters to lab targets
@@ -42,7 +43,7 @@ _HOME = {"Assembly": "assembly", "from_circles": "assembly", "generate": "assemb
          "build": "scene", "run": "scene", "Scene": "scene", "MODELS": "scene"}
 _MODULES = ("adaptive", "assembly", "boundary", "brackets", "calibrate", "config", "controls", "executors", "generation",
             "geometry", "jobs", "lab", "loading", "lobatto", "macro", "mesh", "outputs", "packing", "plots", "protocols",
-            "render", "scene", "series", "stops", "studies")
+            "render", "scene", "series", "stops", "studies", "summary")
 
 __all__ = ["Assembly", "from_circles", "GenerationParams", "MODELS", "Scene", "build", "generate", "lab", "lobatto",
            "macro", "material", "protocols", "run", "TABLE1"]
