@@ -10,13 +10,16 @@ A case is (test, model, law, seed[, confinement]).  Its file holds the bracket (
 search ended, every hold), the base run (rate, steps, peak, E, nu and its curves down-sampled to <= 20 kB),
 the constant default's run of the same case (strength, steps) and its error against the bracket, any
 other constant-rate run of the case (e.g. 1/256), and the code version the runs came from.  A case bracketed
-from several base runs keeps the consistent bracket of the slowest one and lists the others."""
+from several base runs keeps the consistent bracket of the slowest one and lists the others.  The bracket
+is computed again from the holds by vgcm.brackets.bracket (the rule of this code), not read from the run."""
 import csv
 import json
 import os
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "py"))
+from vgcm.brackets import bracket as _bracket  # noqa: E402  (standard library only)
 REFERENCE = os.path.join(ROOT, "bench", "reference")
 #: the strength of each test in its JSON, and the load column of its CSV
 STRENGTH = {"uniaxial": ("peak_stress", "load"), "biaxial": ("peak_stress", "load"),
@@ -93,6 +96,9 @@ def collect(work, version=""):
             ctl = data["control"]
             shift = data["peak_stress"] - data["peak_deviator"] if "peak_deviator" in data else 0.0   # biaxial: sigma_1
             b = ctl["bracket"]
+            if ctl.get("base_peak"):     # the bracket of the holds by today's rule (vgcm.brackets.bracket)
+                lo, hi, width, why = _bracket(ctl["holds"], ctl["base_peak"][0])
+                b = {"lower": lo, "upper": hi, "width": width, "why": why}
             c.setdefault("_brackets", []).append((
                 {"lower": b["lower"] + shift if b["lower"] is not None else None, "upper": b["upper"] + shift,
                  "width": b["width"], "why": b["why"], "end": ctl["end"], "base_steps": ctl["base_steps"],
@@ -187,7 +193,6 @@ MODULUS_RANGES = ((0.05, 0.25), (0.02, 0.10), (0.10, 0.50))
 def moduli(cases):
     """The markdown table of E and nu of each uniaxial and direct-tension case from its kept base curves, over
     MODULUS_RANGES of the peak load (vgcm.macro.elastic_moduli), beside the base run's own (5-25 %)."""
-    sys.path.insert(0, os.path.join(ROOT, "py"))
     import numpy as np
     from vgcm import macro
     head = " | ".join(f"E, ν {100 * lo:g}–{100 * hi:g} %" for lo, hi in MODULUS_RANGES)

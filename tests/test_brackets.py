@@ -28,6 +28,12 @@ def test_bracket_from_the_holds():
     lo, hi, _, _ = bracket([hold(5.0, FAILED, 110.0), hold(5.3, STABLE, 126.7, 126.2)], 130.0)
     assert (lo, hi) == (126.2, 130.0)
     assert bracket([hold(5.4, FAILED, 128.8)], 130.0)[::3] == (None, "no stable level")
+    # a failed level that started below the highest stable relaxed load was failing while braked: no bound
+    lo, hi, width, why = bracket([hold(5.45, STABLE, 129.83, 129.80), hold(5.459, FAILED, 129.50, 123.0),
+                                  hold(5.47, FAILED, 129.95, 123.1)], 130.54)
+    assert (lo, hi) == (129.80, 129.95) and width > 0 and why.startswith("1 failed level(s) started below")
+    lo, hi, _, why = bracket([hold(5.45, STABLE, 129.83, 129.80), hold(5.459, FAILED, 129.50, 123.0)], 130.54)
+    assert (lo, hi) == (129.80, 130.54) and why
 
 
 def test_bisection_steps_down_then_halves():

@@ -54,7 +54,8 @@ def test_collect_takes_the_bracket_of_the_slowest_base(tmp_path, monkeypatch):
     def bracket_run(rate, lo, hi):
         return dict(common, params={"rate": rate}, tensile_strength_direct=hi,
                     control={"bracket": {"lower": lo, "upper": hi, "width": (hi - lo) / (0.5 * (hi + lo)), "why": ""},
-                             "end": "x", "base_steps": 90, "hold_steps": 10, "holds": [], "base_peak": [hi, 3e-4]})
+                             "end": "x", "base_steps": 90, "hold_steps": 10, "base_peak": [hi, 3e-4],
+                             "holds": [{"level": 3e-4, "strain": 3e-4, "outcome": "stable", "start_load": lo, "end_load": lo}]})
     recs = [_job(work, "b128", "tension", {"control": "bracket", "rate": 4.8828125e-9}, bracket_run(4.8828125e-9, 8.5e6, 8.77e6)),
             _job(work, "b512", "tension", {"control": "bracket", "rate": 1.220703125e-9}, bracket_run(1.220703125e-9, 8.5e6, 8.6e6)),
             _job(work, "d", "tension", {"control": "constant", "rate": 9.765625e-9},

@@ -18,7 +18,8 @@ hold tests; docs/studies/reference.md):
     bracket    lower bound: the relaxed load (at the end of the hold) of the highest stable level;
                upper bound: the lower of the start load of the lowest failed level above it and the
                base run's peak (with the bilinear law a held level may never fail: the base peak then
-               bounds it).  Levels are `Loading.levels` as given, or chosen by bisection in strain
+               bounds it); a failed level that started below the lower bound (it was failing while the
+               face braked) bounds nothing.  Levels are `Loading.levels` as given, or chosen by bisection in strain
                (`next_level`) until the bracket is <= bracket_width wide (relative to its middle),
                max_holds holds have run, or two levels are closer than LEVEL_RESOLUTION x the peak strain
                or two samples' travel at `rate`.
@@ -45,17 +46,20 @@ STABLE, FAILED, UNCLASSIFIED = "stable", "failed", "unclassified"
 def bracket(holds, base_peak):
     """(lower, upper, width, why) of the quasi-static strength from the held levels (dicts with strain,
     outcome, start_load, end_load) and the base run's peak load; width = (upper - lower) / middle; lower is
-    None without a stable level (why says so)."""
+    None without a stable level (why says so).  A failed level above the highest stable one bounds the
+    strength from above by its start load, unless that load is below the stable level's relaxed one: its
+    cracks grew while the face braked, the specimen was failing before the rest began (why counts them)."""
     stable = [h for h in holds if h["outcome"] == STABLE]
     if not stable:
         return None, base_peak, None, "no stable level"
     top = max(stable, key=lambda h: h["strain"])
     lower = top["end_load"]
-    failed = [h["start_load"] for h in holds if h["outcome"] == FAILED and h["strain"] > top["strain"]]
+    above = [h["start_load"] for h in holds if h["outcome"] == FAILED and h["strain"] > top["strain"]]
+    failed = [v for v in above if v >= lower]
     upper = min([base_peak] + failed)
-    if upper < lower:                      # a relaxed stable load above a failed start: inconsistent holds
-        return lower, upper, (upper - lower) / (0.5 * (upper + lower)), "a failed level starts below a stable level's relaxed load"
-    return lower, upper, (upper - lower) / (0.5 * (upper + lower)), ""
+    why = "" if len(failed) == len(above) else (f"{len(above) - len(failed)} failed level(s) started below the relaxed "
+                                                 "load of the highest stable one (failing while braked): no bound")
+    return lower, upper, (upper - lower) / (0.5 * (upper + lower)), why
 
 
 def next_level(holds, peak_strain, max_holds, resolution=0.0):
