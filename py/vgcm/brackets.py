@@ -129,10 +129,11 @@ class Bracket:
         self.factor = target if abs(target - self.factor) <= step else self.factor + math.copysign(step, target - self.factor)
         return self.factor
 
-    def brake_strain(self, strain):
-        """Where the face comes to rest if it brakes now from the current factor (over factor x ramp_steps
-        steps at a mean factor/2)."""
-        return strain + 0.5 * self.factor ** 2 * self.load.ramp_steps * (self.strain_per_step or 0.0)
+    def brake_strain(self, strain, factor=None):
+        """Where the face comes to rest if it brakes from `strain` at speed `factor` (default: the current one),
+        over factor x ramp_steps steps at a mean factor/2."""
+        factor = self.factor if factor is None else factor
+        return strain + 0.5 * factor ** 2 * self.load.ramp_steps * (self.strain_per_step or 0.0)
 
     # snapshots of the base run -----------------------------------------------
     def wants_snapshot(self, iteration, load, running_max):
@@ -156,7 +157,7 @@ class Bracket:
 
     def choose(self, level):
         """The last snapshot from which the face comes to rest at <= level (the first, at the start, if none)."""
-        ok = [s for s in self.snapshots if s.strain + 0.5 * s.factor ** 2 * self.load.ramp_steps * (self.strain_per_step or 0) <= level]
+        ok = [s for s in self.snapshots if self.brake_strain(s.strain, s.factor) <= level]
         return ok[-1] if ok else self.snapshots[0]
 
     # one hold -----------------------------------------------------------------
@@ -210,7 +211,7 @@ class Bracket:
             return
         while True:
             width = self.result(None)["width"] if self.holds else None
-            if width is not None and 0 <= width <= L.bracket_width:    # < 0: inconsistent holds, bisect on
+            if width is not None and 0 <= width <= L.bracket_width:
                 self.end = f"bracket <= {L.bracket_width:g} wide"
                 return
             # two levels closer than two samples' travel come to rest at the same sample
