@@ -17,5 +17,6 @@ def write_json(path, data):
     """Write the results to `path` (nothing if the path is empty)."""
     if path:
         import json
+
         with open(path, "w") as f:
             json.dump(data, f, indent=1)

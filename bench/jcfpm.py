@@ -34,6 +34,7 @@ reported (wall clock, O.numThreads threads).  The steps are run by a Python loop
 of O.step() rather than O.run(steps, True): the latter waits for the background
 run by polling every 40 ms, so its wall time is rounded up to a multiple of
 40 ms (up to +0.13 ms/step on a 300-step block); the loop adds < 1 us/step."""
+
 import json
 import math
 import statistics
@@ -43,9 +44,18 @@ import time
 import numpy as np
 from scipy.spatial import cKDTree
 from yade import utils
-from yade.wrapper import (Bo1_Sphere_Aabb, ForceResetter, Ig2_Sphere_Sphere_ScGeom, InsertionSortCollider,
-                          InteractionLoop, Ip2_JCFpmMat_JCFpmMat_JCFpmPhys, JCFpmMat,
-                          Law2_ScGeom_JCFpmPhys_JointedCohesiveFrictionalPM, NewtonIntegrator, Omega)
+from yade.wrapper import (
+    Bo1_Sphere_Aabb,
+    ForceResetter,
+    Ig2_Sphere_Sphere_ScGeom,
+    InsertionSortCollider,
+    InteractionLoop,
+    Ip2_JCFpmMat_JCFpmMat_JCFpmPhys,
+    JCFpmMat,
+    Law2_ScGeom_JCFpmPhys_JointedCohesiveFrictionalPM,
+    NewtonIntegrator,
+    Omega,
+)
 
 W, H, N = 0.080, 0.160, 1630  # specimen width, height [m], number of particles
 FILL = 0.86  # area fraction covered by the disks (slightly above random jamming)
@@ -90,8 +100,17 @@ def build(x, r):
     """Set up the JCFpm scene; returns the number of bonds after the bonding step."""
     O = Omega()
     O.reset()
-    mat = O.materials.append(JCFpmMat(young=10e9, poisson=0.25, density=2600, frictionAngle=math.radians(30),
-                                      tensileStrength=5e6, cohesion=20e6, label="rock"))
+    mat = O.materials.append(
+        JCFpmMat(
+            young=10e9,
+            poisson=0.25,
+            density=2600,
+            frictionAngle=math.radians(30),
+            tensileStrength=5e6,
+            cohesion=20e6,
+            label="rock",
+        )
+    )
     rmax = r.max()
     bodies = []
     for (px, py), ri in zip(x, r):
@@ -109,8 +128,11 @@ def build(x, r):
     O.engines = [
         ForceResetter(),
         InsertionSortCollider([bo1]),
-        InteractionLoop([ig2], [Ip2_JCFpmMat_JCFpmMat_JCFpmPhys(cohesiveTresholdIteration=1)],
-                        [Law2_ScGeom_JCFpmPhys_JointedCohesiveFrictionalPM()]),
+        InteractionLoop(
+            [ig2],
+            [Ip2_JCFpmMat_JCFpmMat_JCFpmPhys(cohesiveTresholdIteration=1)],
+            [Law2_ScGeom_JCFpmPhys_JointedCohesiveFrictionalPM()],
+        ),
         NewtonIntegrator(damping=0.2, gravity=(0, 0, 0)),
     ]
     O.dt = 0.5 * utils.PWaveTimeStep()
@@ -144,12 +166,22 @@ def main():
     med, lo, hi = statistics.median(times), min(times), max(times)
     threads, particles = O.numThreads, len(O.bodies)
     print(f"(bonds intact after timing: {count_bonds()}, top-row displacement {1e6 * VEL * O.time:.1f} um)")
-    print(f"jcfpm: threads {threads} particles {particles} bonds {bonds}  "
-          f"median {med:.3f} ms/step ({lo:.3f} .. {hi:.3f})")
+    print(
+        f"jcfpm: threads {threads} particles {particles} bonds {bonds}  median {med:.3f} ms/step ({lo:.3f} .. {hi:.3f})"
+    )
     if out:
-        res = dict(model="jcfpm", threads=threads, particles=particles, bonds=bonds, ms_per_step_median=med,
-                   ms_per_step_min=lo, ms_per_step_max=hi, ns_per_particle_step=1e6 * med / particles,
-                   blocks=blocks, steps_per_block=steps)
+        res = dict(
+            model="jcfpm",
+            threads=threads,
+            particles=particles,
+            bonds=bonds,
+            ms_per_step_median=med,
+            ms_per_step_min=lo,
+            ms_per_step_max=hi,
+            ns_per_particle_step=1e6 * med / particles,
+            blocks=blocks,
+            steps_per_block=steps,
+        )
         with open(out, "w") as f:
             json.dump(res, f, indent=1)
 

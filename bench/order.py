@@ -6,13 +6,14 @@ alternating blocks of one process (the ratio survives the host's drift).
     yade [-j T] -n -x bench/order.py [model=flexible] [steps=200] [rounds=15] [seed=7] [out=FILE.json]
 
 seed: the random permutation.  Both scenes are loaded as in bench/steps.py."""
+
 import os
 import statistics
 import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))   # yade -x: the bench folder
+sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))  # yade -x: the bench folder
 from common import parse_args, write_json  # noqa: E402
 from compare import block, vgcm_scene  # noqa: E402
 
@@ -21,12 +22,20 @@ def main():
     from yade import O
     import vgcm
     from vgcm import config
+
     a = parse_args(sys.argv[1:], dict(model="flexible", steps=200, rounds=15, seed=7, out=""), "bench/order.py")
     morton = config.make_specimen(config.parameters("uniaxial", []))
     perm = np.random.default_rng(a["seed"]).permutation(len(morton.circles))
     g = morton.params
-    shuffled = vgcm.from_circles(morton.circles[perm, :2], morton.circles[perm, 2], morton.outline, thickness=g["thickness"],
-                                 inner_margin=g["inner_margin"], snap=g["snap"] * g["dmin"], params=g)
+    shuffled = vgcm.from_circles(
+        morton.circles[perm, :2],
+        morton.circles[perm, 2],
+        morton.outline,
+        thickness=g["thickness"],
+        inner_margin=g["inner_margin"],
+        snap=g["snap"] * g["dmin"],
+        params=g,
+    )
     gap = lambda asm: float(np.median(np.abs(asm.edges["a"].astype(int) - asm.edges["b"].astype(int))))
     vgcm_scene(a["model"], morton)
     ids = {"morton": 0, "random": O.addScene()}
@@ -41,13 +50,20 @@ def main():
             O.switchToScene(i)
             ms[k].append(block(a["steps"]))
     ratio = [r / m for r, m in zip(ms["random"], ms["morton"])]
-    res = dict(threads=O.numThreads, model=a["model"], cells=len(morton.cells), median_id_gap={"morton": gap(morton), "random": gap(shuffled)},
-               ms_per_step={k: statistics.median(v) for k, v in ms.items()},
-               random_over_morton=(statistics.median(ratio), min(ratio), max(ratio)))
-    print(f"order: threads {O.numThreads} {a['model']}: morton {res['ms_per_step']['morton']:.3f} ms/step, random "
-          f"{res['ms_per_step']['random']:.3f}; random/morton {res['random_over_morton'][0]:.2f} "
-          f"({res['random_over_morton'][1]:.2f} .. {res['random_over_morton'][2]:.2f}); median neighbour id gap "
-          f"{res['median_id_gap']['morton']:g} vs {res['median_id_gap']['random']:g}")
+    res = dict(
+        threads=O.numThreads,
+        model=a["model"],
+        cells=len(morton.cells),
+        median_id_gap={"morton": gap(morton), "random": gap(shuffled)},
+        ms_per_step={k: statistics.median(v) for k, v in ms.items()},
+        random_over_morton=(statistics.median(ratio), min(ratio), max(ratio)),
+    )
+    print(
+        f"order: threads {O.numThreads} {a['model']}: morton {res['ms_per_step']['morton']:.3f} ms/step, random "
+        f"{res['ms_per_step']['random']:.3f}; random/morton {res['random_over_morton'][0]:.2f} "
+        f"({res['random_over_morton'][1]:.2f} .. {res['random_over_morton'][2]:.2f}); median neighbour id gap "
+        f"{res['median_id_gap']['morton']:g} vs {res['median_id_gap']['random']:g}"
+    )
     write_json(a["out"], res)
 
 

@@ -12,6 +12,7 @@ the constant default's run of the same case (strength, steps) and its error agai
 other constant-rate run of the case (e.g. 1/256), and the code version the runs came from.  A case bracketed
 from several base runs keeps the consistent bracket of the slowest one and lists the others.  The bracket
 is computed again from the holds by vgcm.brackets.bracket (the rule of this code), not read from the run."""
+
 import csv
 import json
 import os
@@ -20,10 +21,15 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "py"))
 from vgcm.brackets import bracket as _bracket  # noqa: E402  (standard library only)
+
 REFERENCE = os.path.join(ROOT, "bench", "reference")
 #: the strength of each test in its JSON, and the load column of its CSV
-STRENGTH = {"uniaxial": ("peak_stress", "load"), "biaxial": ("peak_stress", "load"),
-            "tension": ("tensile_strength_direct", "load"), "brazilian": ("tensile_strength_indirect", "sigma_t")}
+STRENGTH = {
+    "uniaxial": ("peak_stress", "load"),
+    "biaxial": ("peak_stress", "load"),
+    "tension": ("tensile_strength_direct", "load"),
+    "brazilian": ("tensile_strength_indirect", "sigma_t"),
+}
 CURVE_COLUMNS = ("step", "eps_a", "eps_l", "load", "sigma_t", "P", "cracks_tensile", "cracks_shear")
 MAX_ROWS = 250
 SOURCE_RATE = 6.25e-7
@@ -79,43 +85,90 @@ def collect(work, version=""):
         test = r["test"]
         conf = float(p.get("confinement", 0.0)) if test == "biaxial" else 0.0
         name = case_name(test, p.get("model", "flexible"), p.get("law", "brittle"), r["seed"], conf)
-        c = cases.setdefault(name, {"case": name, "test": test, "model": p.get("model", "flexible"),
-                                    "law": p.get("law", "brittle"), "seed": r["seed"], "confinement": conf,
-                                    "runs": []})
+        c = cases.setdefault(
+            name,
+            {
+                "case": name,
+                "test": test,
+                "model": p.get("model", "flexible"),
+                "law": p.get("law", "brittle"),
+                "seed": r["seed"],
+                "confinement": conf,
+                "runs": [],
+            },
+        )
         if r["status"] != "ok":
-            c["runs"].append({"control": p.get("control", "constant"), "rate": p.get("rate"), "status": "failed",
-                              "message": r["message"]})
+            c["runs"].append(
+                {
+                    "control": p.get("control", "constant"),
+                    "rate": p.get("rate"),
+                    "status": "failed",
+                    "message": r["message"],
+                }
+            )
             continue
         data = json.load(open(os.path.join(r["out"], f"{test}.json")))
         key, col = STRENGTH[test]
-        run = {"control": p.get("control", "constant"), "rate": data["params"]["rate"],
-               "rate_label": _rate_label(data["params"]["rate"], test), "status": "ok", "steps": data["steps"],
-               "strength": data.get(key), "peak_strain": data.get("peak_strain"), "E": data.get("E"), "nu": data.get("nu"),
-               "cracks": data.get("cracks"), "cpu_time_s": data.get("cpu_time_s"), "wall_time_s": data.get("wall_time_s")}
+        run = {
+            "control": p.get("control", "constant"),
+            "rate": data["params"]["rate"],
+            "rate_label": _rate_label(data["params"]["rate"], test),
+            "status": "ok",
+            "steps": data["steps"],
+            "strength": data.get(key),
+            "peak_strain": data.get("peak_strain"),
+            "E": data.get("E"),
+            "nu": data.get("nu"),
+            "cracks": data.get("cracks"),
+            "cpu_time_s": data.get("cpu_time_s"),
+            "wall_time_s": data.get("wall_time_s"),
+        }
         if run["control"] == "bracket":
             ctl = data["control"]
-            shift = data["peak_stress"] - data["peak_deviator"] if "peak_deviator" in data else 0.0   # biaxial: sigma_1
+            shift = data["peak_stress"] - data["peak_deviator"] if "peak_deviator" in data else 0.0  # biaxial: sigma_1
             b = ctl["bracket"]
-            if ctl.get("base_peak"):     # the bracket of the holds by today's rule (vgcm.brackets.bracket)
+            if ctl.get("base_peak"):  # the bracket of the holds by today's rule (vgcm.brackets.bracket)
                 lo, hi, width, why = _bracket(ctl["holds"], ctl["base_peak"][0])
                 b = {"lower": lo, "upper": hi, "width": width, "why": why}
-            c.setdefault("_brackets", []).append((
-                {"lower": b["lower"] + shift if b["lower"] is not None else None, "upper": b["upper"] + shift,
-                 "width": b["width"], "why": b["why"], "end": ctl["end"], "base_steps": ctl["base_steps"],
-                 "hold_steps": ctl["hold_steps"], "holds": ctl["holds"], "load_shift": shift,
-                 "base_peak": ctl["base_peak"][0] + shift if ctl.get("base_peak") else None},
-                dict(run, modulus_method=data.get("modulus_method"), curves=downsample(os.path.join(r["out"], f"{test}.csv")))))
+            c.setdefault("_brackets", []).append(
+                (
+                    {
+                        "lower": b["lower"] + shift if b["lower"] is not None else None,
+                        "upper": b["upper"] + shift,
+                        "width": b["width"],
+                        "why": b["why"],
+                        "end": ctl["end"],
+                        "base_steps": ctl["base_steps"],
+                        "hold_steps": ctl["hold_steps"],
+                        "holds": ctl["holds"],
+                        "load_shift": shift,
+                        "base_peak": ctl["base_peak"][0] + shift if ctl.get("base_peak") else None,
+                    },
+                    dict(
+                        run,
+                        modulus_method=data.get("modulus_method"),
+                        curves=downsample(os.path.join(r["out"], f"{test}.csv")),
+                    ),
+                )
+            )
         else:
             c["runs"].append(run)
     os.makedirs(REFERENCE, exist_ok=True)
     for name, c in sorted(cases.items()):
         found = c.pop("_brackets", [])
-        if found:      # several: from base runs at different rates; the consistent one of the slowest base
+        if found:  # several: from base runs at different rates; the consistent one of the slowest base
             best = min(found, key=lambda bb: (bb[0]["width"] is None or bb[0]["width"] < 0, bb[1]["rate"]))
             c["bracket"], c["base"] = best
-            c["other_brackets"] = [dict({k: bb[0][k] for k in ("lower", "upper", "width", "why", "end")},
-                                        rate=bb[1]["rate"], rate_label=bb[1]["rate_label"], steps=bb[1]["steps"])
-                                   for bb in found if bb is not best]
+            c["other_brackets"] = [
+                dict(
+                    {k: bb[0][k] for k in ("lower", "upper", "width", "why", "end")},
+                    rate=bb[1]["rate"],
+                    rate_label=bb[1]["rate_label"],
+                    steps=bb[1]["steps"],
+                )
+                for bb in found
+                if bb is not best
+            ]
         b = c.get("bracket")
         if b:
             b["interval"] = list(interval(b))
@@ -131,6 +184,7 @@ def collect(work, version=""):
 
 def _literal(text):
     import ast
+
     try:
         return ast.literal_eval(text)
     except (ValueError, SyntaxError):
@@ -158,9 +212,11 @@ def table(cases):
     """The markdown table: per case the bracket, its width, the base run, the constant default's error."""
     mpa = lambda v: f"{v / 1e6:.2f}" if v is not None else "–"
     pct = lambda v: f"{100 * v:+.2f} %" if v is not None else "–"
-    lines = ["| case | bracket [MPa] | width | holds (stable/failed/uncl.) | base run: rate, steps, peak [MPa] | "
-             "default: rate, steps, strength [MPa], error vs bracket | other runs |",
-             "|---|---|---|---|---|---|---|"]
+    lines = [
+        "| case | bracket [MPa] | width | holds (stable/failed/uncl.) | base run: rate, steps, peak [MPa] | "
+        "default: rate, steps, strength [MPa], error vs bracket | other runs |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for c in cases:
         b, base = c.get("bracket"), c.get("base")
         if not b:
@@ -168,21 +224,39 @@ def table(cases):
             continue
         n = lambda o: sum(h["outcome"] == o for h in b["holds"])
         runs = [r for r in c["runs"] if r["status"] == "ok"]
-        default = [r for r in runs if r["rate_label"] in ("1/64",) and c["test"] != "brazilian"
-                   or r["rate_label"] == "1/256" and c["test"] == "brazilian"]
+        default = [
+            r
+            for r in runs
+            if r["rate_label"] in ("1/64",)
+            and c["test"] != "brazilian"
+            or r["rate_label"] == "1/256"
+            and c["test"] == "brazilian"
+        ]
         other = [r for r in runs if r not in default]
         d = default[0] if default else None
-        other_b = "; ".join(f"bracket from {o['rate_label']}: {mpa(o['lower'])}–{mpa(o['upper'])}"
-                            for o in c.get("other_brackets", []))
+        other_b = "; ".join(
+            f"bracket from {o['rate_label']}: {mpa(o['lower'])}–{mpa(o['upper'])}" for o in c.get("other_brackets", [])
+        )
         lo, hi = interval(b)
-        width = (f"{100 * b['width']:.2f} %" if b["width"] is not None and b["width"] >= 0 else
-                 f"holds overlap {-100 * b['width']:.2f} %" if b["width"] is not None else f"– ({b['why']})")
-        lines.append(f"| {c['case']} | {mpa(lo)}–{mpa(hi)} | {width} | "
-                     f"{n('stable')}/{n('failed')}/{n('unclassified')} | "
-                     f"{base['rate_label']}, {base['steps']}, {mpa(base['strength'])} | "
-                     + (f"{d['rate_label']}, {d['steps']}, {mpa(d['strength'])}, {pct(d.get('error_vs_bracket'))}" if d else "–")
-                     + " | " + "; ".join([f"{r['rate_label']}: {mpa(r['strength'])} ({pct(r.get('error_vs_bracket'))})"
-                                          for r in other] + ([other_b] if other_b else [])) + " |")
+        width = (
+            f"{100 * b['width']:.2f} %"
+            if b["width"] is not None and b["width"] >= 0
+            else f"holds overlap {-100 * b['width']:.2f} %"
+            if b["width"] is not None
+            else f"– ({b['why']})"
+        )
+        lines.append(
+            f"| {c['case']} | {mpa(lo)}–{mpa(hi)} | {width} | "
+            f"{n('stable')}/{n('failed')}/{n('unclassified')} | "
+            f"{base['rate_label']}, {base['steps']}, {mpa(base['strength'])} | "
+            + (f"{d['rate_label']}, {d['steps']}, {mpa(d['strength'])}, {pct(d.get('error_vs_bracket'))}" if d else "–")
+            + " | "
+            + "; ".join(
+                [f"{r['rate_label']}: {mpa(r['strength'])} ({pct(r.get('error_vs_bracket'))})" for r in other]
+                + ([other_b] if other_b else [])
+            )
+            + " |"
+        )
     return "\n".join(lines)
 
 
@@ -195,6 +269,7 @@ def moduli(cases):
     MODULUS_RANGES of the peak load (vgcm.macro.elastic_moduli), beside the base run's own (5-25 %)."""
     import numpy as np
     from vgcm import macro
+
     head = " | ".join(f"E, ν {100 * lo:g}–{100 * hi:g} %" for lo, hi in MODULUS_RANGES)
     lines = [f"| case | E [GPa], ν of the run | {head} |", "|---|---|" + "---|" * len(MODULUS_RANGES)]
     for c in cases:

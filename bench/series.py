@@ -15,6 +15,7 @@ times with each writer and reports, per writer, the bytes of one frame and the f
                                             (three files; fewer arrays)
 
 and the time to read the frame's data from the scene (frame_data).  Writes bench/results/series.json."""
+
 import json
 import os
 import shutil
@@ -40,6 +41,7 @@ print(f"{len(asm.cells)} cells, {res.steps} steps in {time.time() - t0:.0f} s; c
 
 class Rows:
     """The sampler's view the frame needs (start, rows, strain key) for the cracks' strain."""
+
     start = 0
     strain_key = "eps_a"
     rows = [dict(step=int(s), eps_a=float(e)) for s, e in zip(res.curves["step"], res.curves["eps_a"])]
@@ -55,17 +57,21 @@ for _ in range(rounds):
 def vtk_writer(compressor, f32=False):
     def write(folder):
         for part, (pts, cells, pdata, cdata) in data.items():
-            outputs.write_vtu(os.path.join(folder, part + ".vtu"), pts, cells, pdata, cdata, {"step": 1}, compressor, f32)
+            outputs.write_vtu(
+                os.path.join(folder, part + ".vtu"), pts, cells, pdata, cdata, {"step": 1}, compressor, f32
+            )
+
     return write
 
 
 def meshio_writer(f32):
     def write(folder):
         import meshio
-        narrow = (lambda v: v.astype(np.float32) if f32 and v.dtype.kind == "f" else v)
+
+        narrow = lambda v: v.astype(np.float32) if f32 and v.dtype.kind == "f" else v
         for part, (pts, cells, pdata, cdata) in data.items():
-            (kind, block), = cells
-            if kind == "polygon":             # meshio: one block per polygon size
+            ((kind, block),) = cells
+            if kind == "polygon":  # meshio: one block per polygon size
                 sizes = np.array([len(c) for c in block])
                 ks = np.unique(sizes)
                 blocks = [("polygon", np.array([c for c in block if len(c) == k])) for k in ks]
@@ -73,10 +79,14 @@ def meshio_writer(f32):
             else:
                 blocks, cd = [(kind, block)], {n: [narrow(v)] for n, v in cdata.items()}
             xyz = np.column_stack([pts, np.zeros(len(pts))]) if len(pts) else np.zeros((0, 3))
-            pd = {n: narrow(np.column_stack([v, np.zeros(len(v))]) if v.ndim == 2 and v.shape[1] == 2 else v)
-                  for n, v in pdata.items()}
-            meshio.Mesh(narrow(xyz), blocks, point_data=pd, cell_data=cd).write(os.path.join(folder, part + ".vtu"),
-                                                                                binary=True, compression="zlib")
+            pd = {
+                n: narrow(np.column_stack([v, np.zeros(len(v))]) if v.ndim == 2 and v.shape[1] == 2 else v)
+                for n, v in pdata.items()
+            }
+            meshio.Mesh(narrow(xyz), blocks, point_data=pd, cell_data=cd).write(
+                os.path.join(folder, part + ".vtu"), binary=True, compression="zlib"
+            )
+
     return write
 
 
@@ -84,21 +94,35 @@ def legacy_writer(folder):
     outputs.scene_vtk(os.path.join(folder, "frame"), scene)
 
 
-writers = {"vtk-zlib-f64": vtk_writer("zlib"), "vtk-zlib-f32": vtk_writer("zlib", True), "vtk-lz4-f32": vtk_writer("lz4", True),
-           "vtk-lzma-f32": vtk_writer("lzma", True), "vtk-none-f32": vtk_writer(None, True), "legacy-ascii": legacy_writer}
+writers = {
+    "vtk-zlib-f64": vtk_writer("zlib"),
+    "vtk-zlib-f32": vtk_writer("zlib", True),
+    "vtk-lz4-f32": vtk_writer("lz4", True),
+    "vtk-lzma-f32": vtk_writer("lzma", True),
+    "vtk-none-f32": vtk_writer(None, True),
+    "legacy-ascii": legacy_writer,
+}
 try:
     import meshio  # noqa: F401
+
     writers.update({"meshio-zlib-f64": meshio_writer(False), "meshio-zlib-f32": meshio_writer(True)})
 except ImportError:
     print("meshio is not installed: not compared")
-warm = tempfile.mkdtemp(prefix="vgcm-series-")       # the first write loads VTK's modules
+warm = tempfile.mkdtemp(prefix="vgcm-series-")  # the first write loads VTK's modules
 writers["vtk-zlib-f32"](warm)
 parts = {part: os.path.getsize(os.path.join(warm, part + ".vtu")) for part in data}
 shutil.rmtree(warm)
-out = {"cells": len(asm.cells), "triangles": len(asm.triangles), "nodes": len(asm.nodes), "steps": res.steps,
-       "contact_points": len(data["points"][0]), "cracks": len(data["cracks"][0]), "frame_data_ms": 1e3 * min(t_data),
-       "vtk_zlib_f32_bytes_by_part": parts,
-       "writers": {}}
+out = {
+    "cells": len(asm.cells),
+    "triangles": len(asm.triangles),
+    "nodes": len(asm.nodes),
+    "steps": res.steps,
+    "contact_points": len(data["points"][0]),
+    "cracks": len(data["cracks"][0]),
+    "frame_data_ms": 1e3 * min(t_data),
+    "vtk_zlib_f32_bytes_by_part": parts,
+    "writers": {},
+}
 for name, write in writers.items():
     times = []
     for _ in range(rounds):
@@ -108,15 +132,17 @@ for name, write in writers.items():
         times.append(time.time() - t)
         size = sum(os.path.getsize(os.path.join(folder, f)) for f in os.listdir(folder))
         ok = None
-        if name.startswith(("vtk", "meshio")):     # VTK's reader opens each file, with every array
+        if name.startswith(("vtk", "meshio")):  # VTK's reader opens each file, with every array
             ok = True
             for part in data:
                 d = outputs.read_vtu(os.path.join(folder, part + ".vtu"))
                 ok &= len(d["points"]) == len(data[part][0]) and set(data[part][2]) <= set(d["point_data"])
         shutil.rmtree(folder)
     out["writers"][name] = {"bytes": size, "ms": 1e3 * min(times), "vtk_reads": ok}
-print(f"frame data from the scene: {out['frame_data_ms']:.0f} ms ({out['contact_points']} contact points, "
-      f"{out['cracks']} cracks, {out['nodes']} nodes)")
+print(
+    f"frame data from the scene: {out['frame_data_ms']:.0f} ms ({out['contact_points']} contact points, "
+    f"{out['cracks']} cracks, {out['nodes']} nodes)"
+)
 print("vtk-zlib-f32 by part [kB]: " + ", ".join(f"{k} {v / 1e3:.0f}" for k, v in parts.items()))
 print(f"{'writer':14s} {'kB/frame':>9s} {'ms/frame':>9s}  VTK reads")
 for name, w in out["writers"].items():

@@ -14,10 +14,19 @@ Reference output (defaults, seed 1):
 
 Model: N. Monteiro Azevedo, M. L. Braga Farinha, M. Candeias, "VGCM2D-Flexible: a generalized particle
 contact model for rock fracture taking into account particle deformability" (LNEC)."""
+
 from yade import utils
-from yade.wrapper import (Omega, ForceResetter, VgcmCollider, Bo1_VgcmCell_Aabb, InteractionLoop,
-                          Ig2_VgcmCell_VgcmCell_VgcmGeom, Ip2_VgcmMat_VgcmMat_VgcmPhys,
-                          Law2_VgcmGeom_VgcmPhys_CohesiveFrictional, VgcmIntegrator)
+from yade.wrapper import (
+    Omega,
+    ForceResetter,
+    VgcmCollider,
+    Bo1_VgcmCell_Aabb,
+    InteractionLoop,
+    Ig2_VgcmCell_VgcmCell_VgcmGeom,
+    Ip2_VgcmMat_VgcmMat_VgcmPhys,
+    Law2_VgcmGeom_VgcmPhys_CohesiveFrictional,
+    VgcmIntegrator,
+)
 import numpy as np
 
 import vgcm
@@ -40,10 +49,11 @@ O.engines = [
     ForceResetter(),
     VgcmCollider([Bo1_VgcmCell_Aabb()], margin=0.02 * float(asm.cells["radius"].min()), label="vgcmCollider"),
     InteractionLoop(
-        [Ig2_VgcmCell_VgcmCell_VgcmGeom(points=3, circleWidth=2.0)],     # platenWidth: the platen contacts' width
-        [Ip2_VgcmMat_VgcmMat_VgcmPhys()],                                # platenFriction: -1 = the material's mu_c
+        [Ig2_VgcmCell_VgcmCell_VgcmGeom(points=3, circleWidth=2.0)],  # platenWidth: the platen contacts' width
+        [Ip2_VgcmMat_VgcmMat_VgcmPhys()],  # platenFriction: -1 = the material's mu_c
         [Law2_VgcmGeom_VgcmPhys_CohesiveFrictional(label="vgcmLaw")],
-        label="vgcmLoop"),
+        label="vgcmLoop",
+    ),
     VgcmIntegrator(damping=0.7, massScaling=True, label="vgcmIntegrator"),
 ]
 for a, b in zip(asm.edges["a"], asm.edges["b"]):
@@ -52,8 +62,10 @@ O.dt = 1.0
 O.engines[-1].refreshMasses()
 
 scene = vgcm.Scene(asm, mat, "flexible", 3, np.ones(len(asm.cells), bool))
-add_platens(scene, friction=p.platen_friction)          # sets the Ig2/Ip2 platen attributes above
+add_platens(scene, friction=p.platen_friction)  # sets the Ig2/Ip2 platen attributes above
 r = protocols.brazilian(scene, Loading(rate=3.90625e-8, ramp_steps=200, sample_every=5, progress=0))
 c = r.curves
-print(f"RESULT cells={len(asm.cells)} steps={r.steps} sigma_t={macro.peak(c['eps_a'], c['sigma_t'])[0]:.4e} "
-      f"cracks={int(c['cracks_tensile'][-1])}/{int(c['cracks_shear'][-1])}")
+print(
+    f"RESULT cells={len(asm.cells)} steps={r.steps} sigma_t={macro.peak(c['eps_a'], c['sigma_t'])[0]:.4e} "
+    f"cracks={int(c['cracks_tensile'][-1])}/{int(c['cracks_shear'][-1])}"
+)

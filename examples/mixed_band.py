@@ -16,11 +16,20 @@ Models: N. Monteiro Azevedo, M. L. Braga Farinha, M. Candeias, "VGCM2D-Flexible:
 contact model for rock fracture taking into account particle deformability" (LNEC); N. Monteiro Azevedo,
 M. Candeias, F. Gouveia, "A rigid particle model for rock fracture following the Voronoi tessellation of
 the grain structure: formulation and validation", Rock Mechanics and Rock Engineering 48(2), 535-557 (2015)."""
+
 import numpy as np
 from yade import utils
-from yade.wrapper import (Omega, ForceResetter, VgcmCollider, Bo1_VgcmCell_Aabb, InteractionLoop,
-                          Ig2_VgcmCell_VgcmCell_VgcmGeom, Ip2_VgcmMat_VgcmMat_VgcmPhys,
-                          Law2_VgcmGeom_VgcmPhys_CohesiveFrictional, VgcmIntegrator)
+from yade.wrapper import (
+    Omega,
+    ForceResetter,
+    VgcmCollider,
+    Bo1_VgcmCell_Aabb,
+    InteractionLoop,
+    Ig2_VgcmCell_VgcmCell_VgcmGeom,
+    Ip2_VgcmMat_VgcmMat_VgcmPhys,
+    Law2_VgcmGeom_VgcmPhys_CohesiveFrictional,
+    VgcmIntegrator,
+)
 
 import vgcm
 from vgcm import macro, protocols
@@ -32,7 +41,7 @@ from yade.params import table as p  # noqa: E402
 
 O = Omega()
 asm = vgcm.generate(width=0.02, height=0.04, seed=p.seed)
-mat = vgcm.material()                                               # the flexible Table-1 set, for every contact
+mat = vgcm.material()  # the flexible Table-1 set, for every contact
 y = asm.cells["centroid"][:, 1]
 flexible = np.abs(y - 0.5 * (y.min() + y.max())) <= 0.5 * p.band * (asm.outline[:, 1].max() - asm.outline[:, 1].min())
 O.resetThisScene()
@@ -46,7 +55,8 @@ O.engines = [
         [Ig2_VgcmCell_VgcmCell_VgcmGeom(points=3, circleWidth=2.0)],
         [Ip2_VgcmMat_VgcmMat_VgcmPhys()],
         [Law2_VgcmGeom_VgcmPhys_CohesiveFrictional(label="vgcmLaw")],
-        label="vgcmLoop"),
+        label="vgcmLoop",
+    ),
     VgcmIntegrator(damping=0.7, massScaling=True, label="vgcmIntegrator"),
 ]
 for a, b in zip(asm.edges["a"], asm.edges["b"]):
@@ -58,5 +68,7 @@ scene = vgcm.Scene(asm, mat, "flexible", 3, flexible)
 r = protocols.compression(scene, load=Loading(rate=3.90625e-8, ramp_steps=200, sample_every=5, progress=0))
 c = r.curves
 E, nu = macro.elastic_moduli(c["eps_a"], c["load"], c["eps_l"], lo=0.05, hi=0.25)
-print(f"RESULT cells={len(asm.cells)} flexible={int(flexible.sum())} steps={r.steps} E={E:.4e} nu={nu:.4f} "
-      f"sigma_c={macro.peak(c['eps_a'], c['load'])[0]:.4e}")
+print(
+    f"RESULT cells={len(asm.cells)} flexible={int(flexible.sum())} steps={r.steps} E={E:.4e} nu={nu:.4f} "
+    f"sigma_c={macro.peak(c['eps_a'], c['load'])[0]:.4e}"
+)

@@ -18,11 +18,21 @@ last bit, and fracture amplifies that (0.9 % here: the scatter of a small specim
 
 Model: N. Monteiro Azevedo, M. L. Braga Farinha, M. Candeias, "VGCM2D-Flexible: a generalized particle
 contact model for rock fracture taking into account particle deformability" (LNEC)."""
+
 import numpy as np
 from yade import utils
-from yade.wrapper import (Omega, ForceResetter, VgcmCollider, Bo1_VgcmCell_Aabb, InteractionLoop,
-                          Ig2_VgcmCell_VgcmCell_VgcmGeom, Ip2_VgcmMat_VgcmMat_VgcmPhys,
-                          Law2_VgcmGeom_VgcmPhys_CohesiveFrictional, VgcmIntegrator, PyRunner)
+from yade.wrapper import (
+    Omega,
+    ForceResetter,
+    VgcmCollider,
+    Bo1_VgcmCell_Aabb,
+    InteractionLoop,
+    Ig2_VgcmCell_VgcmCell_VgcmGeom,
+    Ip2_VgcmMat_VgcmMat_VgcmPhys,
+    Law2_VgcmGeom_VgcmPhys_CohesiveFrictional,
+    VgcmIntegrator,
+    PyRunner,
+)
 
 import vgcm
 from vgcm import macro
@@ -33,27 +43,28 @@ utils.readParamsFromTable(width=0.02, height=0.04, seed=1, rate=3.90625e-8, step
 from yade.params import table as p  # noqa: E402  (filled by the line above)
 
 O = Omega()
-asm = vgcm.generate(width=p.width, height=p.height, seed=p.seed)      # Laguerre cells with their meshes
-mat = vgcm.material()                                                # Table 1: flexible cells, brittle law
+asm = vgcm.generate(width=p.width, height=p.height, seed=p.seed)  # Laguerre cells with their meshes
+mat = vgcm.material()  # Table 1: flexible cells, brittle law
 O.resetThisScene()
 O.materials.append(mat)
-O.bodies.append([cell_body(asm, c, mat, flexible=True) for c in range(len(asm.cells))])   # body id = cell index
+O.bodies.append([cell_body(asm, c, mat, flexible=True) for c in range(len(asm.cells))])  # body id = cell index
 
 O.engines = [
     ForceResetter(),
     # contacts between cells that were not Laguerre neighbours (after fracture)
     VgcmCollider([Bo1_VgcmCell_Aabb()], margin=0.02 * float(asm.cells["radius"].min()), label="vgcmCollider"),
     InteractionLoop(
-        [Ig2_VgcmCell_VgcmCell_VgcmGeom(points=3, circleWidth=2.0)],      # 3 Lobatto points per edge
+        [Ig2_VgcmCell_VgcmCell_VgcmGeom(points=3, circleWidth=2.0)],  # 3 Lobatto points per edge
         [Ip2_VgcmMat_VgcmMat_VgcmPhys()],
-        [Law2_VgcmGeom_VgcmPhys_CohesiveFrictional(label="vgcmLaw")],     # Mohr-Coulomb with tension cut-off
-        label="vgcmLoop"),
-    VgcmIntegrator(damping=0.7, massScaling=True, label="vgcmIntegrator"),   # local damping, Gershgorin masses
+        [Law2_VgcmGeom_VgcmPhys_CohesiveFrictional(label="vgcmLaw")],  # Mohr-Coulomb with tension cut-off
+        label="vgcmLoop",
+    ),
+    VgcmIntegrator(damping=0.7, massScaling=True, label="vgcmIntegrator"),  # local damping, Gershgorin masses
     PyRunner(iterPeriod=20, command="record()", label="recorder"),
 ]
-for a, b in zip(asm.edges["a"], asm.edges["b"]):          # the Laguerre contacts, created bonded
+for a, b in zip(asm.edges["a"], asm.edges["b"]):  # the Laguerre contacts, created bonded
     utils.createInteraction(int(a), int(b))
-O.dt = 1.0                                                # mass scaling: a unit time step
+O.dt = 1.0  # mass scaling: a unit time step
 O.engines[3].refreshMasses()
 
 # the faces: bottom held (y everywhere, x at one vertex), top moved down
@@ -75,7 +86,9 @@ def record():
     height = faces.mean(TOP, "y") - faces.mean(BOTTOM, "y")
     width = faces.mean(RIGHT, "x") - faces.mean(LEFT, "x")
     top, bottom = faces.reaction(TOP), faces.reaction(BOTTOM)
-    rows.append(((height0 - height) / height0, (width0 - width) / width0, 0.5 * (top[1] - bottom[1]) / (width * mat.thickness)))
+    rows.append(
+        ((height0 - height) / height0, (width0 - width) / width0, 0.5 * (top[1] - bottom[1]) / (width * mat.thickness))
+    )
 
 
 O.run(p.steps, True)

@@ -7,6 +7,7 @@ Every parameter: vgcm.config.PARAMETERS and vgcm.config.TEST_PARAMETERS["brazili
 
 Writes OUT/brazilian.json (macro-properties and every input), OUT/brazilian.csv (the curves),
 PNG plots and VTK files of the final state."""
+
 from vgcm import lab
 
 lab.main("brazilian")

@@ -9,6 +9,7 @@ key=value: any setting over the spec's (budget, batch, seed, final_seeds, backen
 timeout, executor, workers, slurm=FILE, cores, memory, walltime, queue, account, jobs), and
 fixed.KEY=VALUE for a fixed script parameter (fixed.width=0.04).  Writes work/journal.jsonl
 (a rerun resumes from it), calibration.json, calibration.md, convergence.png, scatter.png."""
+
 import os
 import sys
 

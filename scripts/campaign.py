@@ -8,6 +8,7 @@
 One line per finished job and a campaign line (done/failed/running, ETA); the journal
 work/journal.jsonl makes a rerun resume (finished jobs are not run again).  Each job writes
 its OUT as the table says; the table keeps working with yade-batch as it is."""
+
 import os
 import sys
 

@@ -8,6 +8,7 @@ Every parameter: vgcm.config.PARAMETERS and vgcm.config.TEST_PARAMETERS["envelop
 Writes OUT/envelope.json (the fits, the peaks and every input), OUT/envelope.png, the unconfined
 run as OUT/uniaxial.* (as scripts/uniaxial.py writes it) and OUT/envelope_p<p>MPa.csv and
 _curve.png for each confined run."""
+
 from vgcm import lab
 
 lab.main("envelope")

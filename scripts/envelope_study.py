@@ -4,6 +4,7 @@ cracks and circle contacts at the peak, the cracking onset, the slopes between c
 
     yade -n -x scripts/envelope_study.py runs/envelope-convexity [more folders]   -> prints, writes FOLDER/envelope.md
 (numpy, no YADE: PYTHONPATH=py /usr/bin/python3 scripts/envelope_study.py ... works too)"""
+
 import sys
 from pathlib import Path
 

@@ -10,6 +10,7 @@ peak.  Every uniaxial parameter applies (vgcm.config); `hold` is the older name 
 
 Writes OUT/holds.json (the uniaxial figures of the base run, and `control`: the holds and the bracket),
 OUT/holds.csv and the plots."""
+
 from vgcm import lab
 
 lab.main("holds")

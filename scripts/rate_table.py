@@ -4,6 +4,7 @@
     yade -n -x scripts/rate_table.py runs/quasistatic-seeds [more folders] [key=KEY]   -> prints it, writes FOLDER/rates.md
 (more folders: their runs join the first folder's, e.g. the default-rate runs of another campaign; KEY: the JSON key of the strength; default per test, vgcm.studies.tables.STRENGTH_KEY.
 Standard library only: python3 scripts/rate_table.py ... works too)"""
+
 import sys
 from pathlib import Path
 

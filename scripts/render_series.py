@@ -7,6 +7,7 @@ rendered off screen by VTK (vgcm.render):
     python3 scripts/render_series.py out/uniaxial.pvd --field von_mises --warp 20
 
 Plain python3 with VTK (python3-vtk9), from anywhere; without DISPLAY it starts its own Xvfb."""
+
 import argparse
 import os
 import sys
@@ -29,7 +30,9 @@ args = ap.parse_args()
 stem = os.path.splitext(args.pvd)[0]
 if args.strip or args.frames:
     picks = [int(k) for k in args.frames.split(",")] if args.frames else None
-    png = render.render_strip(args.pvd, args.png or stem + "_strip.png", args.strip, args.height, args.warp, args.field, picks)
+    png = render.render_strip(
+        args.pvd, args.png or stem + "_strip.png", args.strip, args.height, args.warp, args.field, picks
+    )
     print(f"wrote {png}")
 else:
     folder = args.out or stem + "_frames"

@@ -7,6 +7,7 @@
 Any `key=value` argument overrides a `vgcm.generate` parameter (the fields of
 vgcm.GenerationParams; numbers are parsed); under yade-batch the same names come
 from the parameter table.  Writes OUT.png, OUT.vtk and OUT.npz (out=OUT)."""
+
 from vgcm import config, lab
 
 try:

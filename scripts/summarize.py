@@ -3,6 +3,7 @@
 
     yade -n -x scripts/summarize.py runs/table1 [more folders]   -> prints it, writes FOLDER/summary.md
 (standard library only: python3 scripts/summarize.py ... works too)"""
+
 import sys
 from pathlib import Path
 

@@ -3,6 +3,7 @@
 K_n and eta (rigid and flexible) and against nu_fe (flexible), as Figures 6-7 of the source.
 
     yade -n -x scripts/sweep_plots.py runs/sweeps   -> runs/sweeps/sweep_kn.png, sweep_eta.png, sweep_nufe.png, sweeps.md"""
+
 import sys
 from pathlib import Path
 

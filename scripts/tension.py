@@ -7,6 +7,7 @@ Every parameter: vgcm.config.PARAMETERS and vgcm.config.TEST_PARAMETERS["tension
 
 Writes OUT/tension.json (macro-properties and every input), OUT/tension.csv (the curves),
 PNG plots and VTK files of the final state."""
+
 from vgcm import lab
 
 lab.main("tension")

@@ -6,6 +6,7 @@
     python3 scripts/tradeoffs.py runs/tradeoffs docs/studies/tradeoffs-full.md --table scripts/tables/tradeoffs.txt
 
 Plain python3 (standard library only, no YADE), from the repository root."""
+
 import argparse
 import sys
 from pathlib import Path

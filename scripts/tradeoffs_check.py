@@ -7,6 +7,7 @@
 
 SOURCE: the one-knob batch whose recommendations are checked (default runs/tradeoffs, the full-size batch).
 Plain python3 (standard library only, no YADE), from the repository root."""
+
 import argparse
 import sys
 from pathlib import Path

@@ -7,6 +7,7 @@ Every parameter: vgcm.config.PARAMETERS and vgcm.config.TEST_PARAMETERS["uniaxia
 
 Writes OUT/uniaxial.json (macro-properties and every input), OUT/uniaxial.csv (the curves),
 PNG plots and VTK files of the final state."""
+
 from vgcm import lab
 
 lab.main("uniaxial")

@@ -5,6 +5,7 @@ campaigns scripts/tables/damage-readings.txt and scripts/tables/validation-envel
     build/bin/yade -n -x scripts/validation.py [runs=runs] [out=docs/validation.md]
 (numpy and scipy, no YADE: PYTHONPATH=py /usr/bin/python3 scripts/validation.py ... works too; from the
 repository root)"""
+
 import sys
 from pathlib import Path
 

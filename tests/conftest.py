@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """Run the tests inside the built YADE: `import yadeimport` (a link to the
 build's yade launcher) boots YADE with the vgcm plugin in this process."""
+
 import os
 import sys
 from pathlib import Path
@@ -14,7 +15,7 @@ sys.path.insert(0, str(BUILD / "py"))
 # as build/bin/yade does: libgomp reads it once, when the launcher loads YADE (docs/design.md)
 os.environ.setdefault("OMP_WAIT_POLICY", "passive")
 _argv = sys.argv
-sys.argv = [_argv[0]]          # the launcher parses sys.argv: hide pytest's options
+sys.argv = [_argv[0]]  # the launcher parses sys.argv: hide pytest's options
 try:
     import yadeimport  # noqa: F401
 finally:
@@ -43,4 +44,6 @@ def small():
 
 def pytest_configure(config):
     config.addinivalue_line("markers", "slow: a long run (minutes); deselect with -m 'not slow'")
-    config.addinivalue_line("markers", "slurm: needs a local Slurm (tools/local-slurm.sh); deselect with -m 'not slurm'")
+    config.addinivalue_line(
+        "markers", "slurm: needs a local Slurm (tools/local-slurm.sh); deselect with -m 'not slurm'"
+    )

@@ -11,6 +11,7 @@ Environment (each optional):
     FAKE_YADE_FAIL     a Python expression of the parameters: when true, exit 1 with a ValueError
     FAKE_YADE_NOPEAK   the same, but write a JSON whose run ended on the step budget (no peak)
     FAKE_YADE_SLEEP    seconds to sleep before writing (timeouts)"""
+
 import ast
 import json
 import math
@@ -33,14 +34,23 @@ def response(p):
     noise = lambda i: 1 + 0.008 * math.sin(1.7 * s * (i + 1) + i) - 0.008 * math.sin(1.7 * (i + 1) + i) + rough
     E = 25e9 * (kn / 2e13) ** 0.8 * (1 + 0.6 * (eta - 0.3)) * (1 - 0.15 * math.tanh(st / tau - 0.3)) * noise(0)
     nu = (0.25 - 0.35 * (eta - 0.3) + 0.04 * math.tanh(4 * (mu - 0.5))) * noise(1)
-    sc = 3.0 * tau * (1 + 0.8 * mu) * (st / 12e6) ** 0.3 * (gfn / 100) ** 0.05 * (1 + 0.1 * math.tanh(4 * (eta - 0.3))) * noise(2)
+    sc = (
+        3.0
+        * tau
+        * (1 + 0.8 * mu)
+        * (st / 12e6) ** 0.3
+        * (gfn / 100) ** 0.05
+        * (1 + 0.1 * math.tanh(4 * (eta - 0.3)))
+        * noise(2)
+    )
     std = 0.6 * st * (gfn / 100) ** 0.12 * noise(3)
     sti = 0.75 * st * (gfn / 100) ** 0.18 * (1 + 0.1 * mu) * noise(4)
     c = 0.45 * tau * (st / 12e6) ** 0.2 * noise(5)
     phi = (30 + 40 * mu / (1 + mu)) * noise(6)
     m_hb = 8 + 10 * mu * (tau / st) / 3
-    return dict(E=E, nu=nu, sigma_c=sc, tensile_strength_direct=std, tensile_strength_indirect=sti, c=c, phi_deg=phi,
-                hb_m=m_hb)
+    return dict(
+        E=E, nu=nu, sigma_c=sc, tensile_strength_direct=std, tensile_strength_indirect=sti, c=c, phi_deg=phi, hb_m=m_hb
+    )
 
 
 def _args(argv):
@@ -56,7 +66,7 @@ def _args(argv):
             kv[k] = v
         i += 1
     batch = os.environ.get("YADE_BATCH")
-    if batch:                                  # yade-batch: the table's line
+    if batch:  # yade-batch: the table's line
         table, line = batch.rsplit(":", 1)
         rows = [l.split("#")[0].split() for l in open(table)]
         head, vals = rows[0], rows[int(line) - 1]
@@ -85,8 +95,14 @@ def main(argv):
         return 1
     r = response(p)
     nopeak = os.environ.get("FAKE_YADE_NOPEAK") and eval(os.environ["FAKE_YADE_NOPEAK"], {}, dict(DEFAULTS, **env))
-    data = {"test": test, "stop": "step budget 100" if nopeak else "load below 0.8 x peak", "steps": 1234,
-            "cracks": {"tensile": 3, "shear": 1}, "params": p, "wall_time_s": 0.01}
+    data = {
+        "test": test,
+        "stop": "step budget 100" if nopeak else "load below 0.8 x peak",
+        "steps": 1234,
+        "cracks": {"tensile": 3, "shear": 1},
+        "params": p,
+        "wall_time_s": 0.01,
+    }
     if test in ("uniaxial", "envelope"):
         data.update(E=r["E"], nu=r["nu"], peak_stress=r["sigma_c"])
     if test == "envelope":
@@ -94,7 +110,9 @@ def main(argv):
     if test == "tension":
         data.update(tensile_strength_direct=r["tensile_strength_direct"], peak_stress=r["tensile_strength_direct"])
     if test == "brazilian":
-        data.update(tensile_strength_indirect=r["tensile_strength_indirect"], peak_stress=r["tensile_strength_indirect"])
+        data.update(
+            tensile_strength_indirect=r["tensile_strength_indirect"], peak_stress=r["tensile_strength_indirect"]
+        )
     out = p.get("OUT", "out")
     os.makedirs(out, exist_ok=True)
     with open(os.path.join(out, test + ".json"), "w") as f:

@@ -2,6 +2,7 @@
 """The adaptive loading control (vgcm.loading.Loading.control = 'adaptive'): its logic on synthetic
 inputs (vgcm.adaptive.Adaptive, no scene), its settings' checks, and one small specimen loaded at the
 constant default rate and adaptively."""
+
 import json
 
 import pytest
@@ -12,8 +13,20 @@ from vgcm.loading import Loading
 
 
 def adaptive(**kw):
-    kw = dict(dict(control="adaptive", ramp_steps=100, sample_every=10, fast=4.0, slow=0.5, settle_steps=50,
-                   settle_unbalanced=1e-4, hold_max=1000, snapshot_every=50), **kw)
+    kw = dict(
+        dict(
+            control="adaptive",
+            ramp_steps=100,
+            sample_every=10,
+            fast=4.0,
+            slow=0.5,
+            settle_steps=50,
+            settle_unbalanced=1e-4,
+            hold_max=1000,
+            snapshot_every=50,
+        ),
+        **kw,
+    )
     return Adaptive(Loading(**kw))
 
 
@@ -23,25 +36,28 @@ def test_default_is_the_constant_rate():
     assert loading.CONTROLS == ("constant", "adaptive", "bracket")
 
 
-@pytest.mark.parametrize("field, value, message", [
-    ("control", "fastest", "control must be one of 'constant', 'adaptive', 'bracket'"),
-    ("fast", 0.5, "fast must be >= 1"),
-    ("slow", 0.0, r"slow must be in \(0, 1\]"),
-    ("slow", 2.0, r"slow must be in \(0, 1\]"),
-    ("rewind", 1.0, r"rewind must be in \(0, 1\)"),
-    ("rewind", 0.0, r"rewind must be in \(0, 1\)"),
-    ("snapshot_every", 10, "snapshot_every must be >= sample_every"),
-    ("settle_steps", 5, "settle_steps must be >= sample_every"),
-    ("settle_unbalanced", 0.0, "settle_unbalanced must be > 0"),
-    ("settle_unbalanced", float("nan"), "settle_unbalanced must be > 0"),
-    ("hold_max", 0, "hold_max must be >= 1"),
-    ("after_peak", 0.0, "after_peak must be > 0"),
-    ("fallback", 1.0, r"fallback must be in \(0, 1\)"),
-    ("fallback", 0.0, r"fallback must be in \(0, 1\)"),
-    ("probe", 1.0, r"probe must be in \[0, 1\)"),
-    ("probe", -0.1, r"probe must be in \[0, 1\)"),
-    ("fast", True, "fast must be >= 1"),
-])
+@pytest.mark.parametrize(
+    "field, value, message",
+    [
+        ("control", "fastest", "control must be one of 'constant', 'adaptive', 'bracket'"),
+        ("fast", 0.5, "fast must be >= 1"),
+        ("slow", 0.0, r"slow must be in \(0, 1\]"),
+        ("slow", 2.0, r"slow must be in \(0, 1\]"),
+        ("rewind", 1.0, r"rewind must be in \(0, 1\)"),
+        ("rewind", 0.0, r"rewind must be in \(0, 1\)"),
+        ("snapshot_every", 10, "snapshot_every must be >= sample_every"),
+        ("settle_steps", 5, "settle_steps must be >= sample_every"),
+        ("settle_unbalanced", 0.0, "settle_unbalanced must be > 0"),
+        ("settle_unbalanced", float("nan"), "settle_unbalanced must be > 0"),
+        ("hold_max", 0, "hold_max must be >= 1"),
+        ("after_peak", 0.0, "after_peak must be > 0"),
+        ("fallback", 1.0, r"fallback must be in \(0, 1\)"),
+        ("fallback", 0.0, r"fallback must be in \(0, 1\)"),
+        ("probe", 1.0, r"probe must be in \[0, 1\)"),
+        ("probe", -0.1, r"probe must be in \[0, 1\)"),
+        ("fast", True, "fast must be >= 1"),
+    ],
+)
 def test_bad_settings_are_refused_by_name(field, value, message):
     with pytest.raises(ValueError, match=message):
         Loading(**dict({"control": "adaptive", "sample_every": 20}, **{field: value}))
@@ -55,6 +71,7 @@ def test_servo_and_adaptive_exclude_each_other():
 def test_bad_settings_fail_before_any_step():
     """The script parameters reach Loading through vgcm.config.check, which runs before the specimen."""
     from vgcm import config
+
     p = config.defaults("uniaxial")
     p.update(control="adaptive", rewind=1.5)
     with pytest.raises(ValueError, match="rewind must be"):
@@ -81,9 +98,9 @@ def test_speed_ramps_to_fast_then_stops_and_restarts_slow():
     while ctl.phase == "hold":
         it += L.sample_every
         speeds.append(ctl.update(it, 7, 1e-5))
-    hold, restart = speeds[:-1], speeds[-1]      # the last update ended the hold: the slow pass begins
+    hold, restart = speeds[:-1], speeds[-1]  # the last update ended the hold: the slow pass begins
     assert hold[-1] == 0.0 and all(b <= a for a, b in zip(hold, hold[1:]))
-    assert restart == pytest.approx(L.slow * L.sample_every / L.ramp_steps)     # 0 -> slow over ramp_steps
+    assert restart == pytest.approx(L.slow * L.sample_every / L.ramp_steps)  # 0 -> slow over ramp_steps
     for _ in range(20):
         it += L.sample_every
         s = ctl.update(it, 7, 1e-5)
@@ -117,18 +134,18 @@ def test_hold_ends_when_settled():
     ctl.rewound(ctl.snapshots[0], 100, 0, 5, (1.0, 1.0))
     ctl.factor = ctl.span = 0.0
     it, cracks = 0, 5
-    for _ in range(10):                 # cracks still growing: no end
+    for _ in range(10):  # cracks still growing: no end
         it += L.sample_every
         cracks += 1
         ctl.update(it, cracks, 1e-6)
     assert ctl.phase == "hold"
-    for _ in range(10):                 # quiet, but the ratio is high: no end
+    for _ in range(10):  # quiet, but the ratio is high: no end
         it += L.sample_every
         ctl.update(it, cracks, 1e-3)
     assert ctl.phase == "hold"
     quiet_from = it
     it += L.sample_every
-    ctl.update(it, cracks, 1e-5)        # quiet for settle_steps already, ratio low: ends
+    ctl.update(it, cracks, 1e-5)  # quiet for settle_steps already, ratio low: ends
     assert ctl.phase == "slow" and it - quiet_from < L.settle_steps + 2 * L.sample_every
     assert ctl.record["hold_end"] == "settled" and ctl.record["hold_steps"] == it
     assert ctl.record["hold_cracks"] == [5, cracks]
@@ -141,7 +158,7 @@ def test_hold_ends_at_hold_max():
     it = 0
     while ctl.phase == "hold":
         it += 10
-        ctl.update(it, it, 1.0)          # a crack per step: never quiet
+        ctl.update(it, it, 1.0)  # a crack per step: never quiet
     assert it == 200 and ctl.record["hold_end"] == "hold_max 200 steps"
 
 
@@ -152,6 +169,7 @@ def test_rate_goes_down_when_the_cracks_burst():
     stops before rewind x the peak strain, and the speed after it is below the fast pass's.  Every
     snapshot is kept (the probe, the hold and the fallbacks each go back to one)."""
     from vgcm.macro import FirstPeak
+
     ctl = adaptive(rewind=0.8)
     L = ctl.load
     kappa = 2.5e-7
@@ -162,7 +180,7 @@ def test_rate_goes_down_when_the_cracks_burst():
     for k in range(1, 400):
         it += L.sample_every
         eps += s * L.sample_every * kappa
-        cracks = k if eps < 1e-3 else k + int(1e9 * (eps - 1e-3) ** 2)        # the burst beyond 1e-3
+        cracks = k if eps < 1e-3 else k + int(1e9 * (eps - 1e-3) ** 2)  # the burst beyond 1e-3
         load = 1e9 * eps if eps <= 1e-3 else 1e9 * 1e-3 - 2e10 * (eps - 1e-3)
         s = ctl.update(it, cracks, 1e-2)
         rows.append((eps, load, cracks, s))
@@ -176,7 +194,7 @@ def test_rate_goes_down_when_the_cracks_burst():
     assert len(ctl.snapshots) == 1 + sum(1 for _ in range(L.snapshot_every, it, L.snapshot_every))
     limit = L.rewind * found[1]
     snap = ctl.choose(limit)
-    braking = 0.5 * snap.factor * L.ramp_steps * kappa         # the face stops this far beyond the snapshot
+    braking = 0.5 * snap.factor * L.ramp_steps * kappa  # the face stops this far beyond the snapshot
     assert ctl.stop_strain(snap) == pytest.approx(snap.strain + braking, rel=0.02) and ctl.stop_strain(snap) <= limit
     assert all(ctl.stop_strain(x) > limit for x in ctl.snapshots if x.iteration > snap.iteration)
     assert 0 < snap.strain and limit - ctl.stop_strain(snap) <= L.fast * L.snapshot_every * kappa
@@ -201,10 +219,17 @@ def small_runs(tmp_path_factory):
     """The 20 x 40 mm specimen (seed 1) at the constant default rate, adaptively (defaults) and adaptively
     with a fast pass at 6 x rate (its peak overshoots: the first hold fails and the control falls back)."""
     from vgcm import config, lab
+
     out = {}
-    for name, kw in (("constant", {}), ("adaptive", {"control": "adaptive"}), ("fast6", {"control": "adaptive", "fast": 6.0})):
+    for name, kw in (
+        ("constant", {}),
+        ("adaptive", {"control": "adaptive"}),
+        ("fast6", {"control": "adaptive", "fast": 6.0}),
+    ):
         p = config.defaults("uniaxial")
-        p.update(width=0.02, height=0.04, plots=False, vtk=False, progress=0, OUT=str(tmp_path_factory.mktemp(name)), **kw)
+        p.update(
+            width=0.02, height=0.04, plots=False, vtk=False, progress=0, OUT=str(tmp_path_factory.mktemp(name)), **kw
+        )
         lab.run("uniaxial", p)
         out[name] = json.loads(open(f"{p['OUT']}/uniaxial.json").read())
     return out
@@ -219,11 +244,14 @@ def test_small_specimen_adaptive_matches_the_constant_rate(small_runs):
     assert a["steps"] < c["steps"]
     r = a["control"]
     # every step spent counts: the fast pass (its discarded part included), the probe, the hold, the slow pass, the rest
-    assert r["steps_spent"] == a["steps"] == (r["fast_steps"] + r["probe_steps"] + r["hold_steps"] + r["slow_steps"]
-                                              + r["after_steps"])
+    assert (
+        r["steps_spent"]
+        == a["steps"]
+        == (r["fast_steps"] + r["probe_steps"] + r["hold_steps"] + r["slow_steps"] + r["after_steps"])
+    )
     assert r["after_steps"] > 0 and r["fallbacks"] == [] and r["late_peak"] is None
     assert r["hold_end"] == "settled" and r["hold_strain"] <= 0.9 * r["fast_peak"][1]
-    assert a["peak_strain"] > r["hold_strain"]          # the peak is the slow pass's, after the hold
+    assert a["peak_strain"] > r["hold_strain"]  # the peak is the slow pass's, after the hold
     assert r["peak_from"] > 0
 
 
@@ -231,6 +259,7 @@ def test_probe_gives_the_secants_at_rest(small_runs):
     """E and nu of an adaptive run are the secants to the probe's settled state, in the elastic range;
     the fast pass's own curve gives them too (E_curve, nu_curve)."""
     from vgcm.macro import secant_moduli
+
     a = small_runs["adaptive"]
     r = a["control"]
     assert r["probe_end"] == "settled" and r["probe_row"]["speed"] == 0.0
@@ -246,11 +275,23 @@ def test_a_late_peak_falls_back(small_runs):
     the fast pass at 6 x rate leaves more damage than one at 4 x, docs/studies/adaptive-loading.md)."""
     c, f = small_runs["constant"], small_runs["fast6"]
     r = f["control"]
-    assert len(r["fallbacks"]) == 1 and r["fallbacks"][0]["why"] in ("the load fell during the hold",
-                                                                      "the peak came within the restart ramp")
+    assert len(r["fallbacks"]) == 1 and r["fallbacks"][0]["why"] in (
+        "the load fell during the hold",
+        "the peak came within the restart ramp",
+    )
     assert r["hold_strain"] <= 0.9 * r["fallbacks"][0]["hold_strain"] and r["late_peak"] is None
-    assert r["steps_spent"] == f["steps"] == (r["fast_steps"] + r["probe_steps"] + r["fallbacks"][0]["steps"]
-                                              + r["hold_steps"] + r["slow_steps"] + r["after_steps"])
+    assert (
+        r["steps_spent"]
+        == f["steps"]
+        == (
+            r["fast_steps"]
+            + r["probe_steps"]
+            + r["fallbacks"][0]["steps"]
+            + r["hold_steps"]
+            + r["slow_steps"]
+            + r["after_steps"]
+        )
+    )
     assert r["hold_strain"] < f["peak_strain"] < r["fallbacks"][0]["hold_strain"]
     assert f["peak_stress"] == pytest.approx(c["peak_stress"], rel=0.025)
 
@@ -260,27 +301,29 @@ def test_late_peak_and_collapse_rules():
     the specimen has collapsed once the load is below stop_fraction x its value at the rest's start."""
     from vgcm.adaptive import collapsed
     from vgcm.macro import FirstPeak
-    L = Loading(control="adaptive", ramp_steps=100, sample_every=10)      # restart ramp: 10 samples
+
+    L = Loading(control="adaptive", ramp_steps=100, sample_every=10)  # restart ramp: 10 samples
     rule = FirstPeak(L.peak_drop, 0)
-    for v in (10.0, 9.9, 9.0):          # no rise after the rest
+    for v in (10.0, 9.9, 9.0):  # no rise after the rest
         rule.add(v, 0.0)
     assert rule.found is not None and late_peak(rule, L) == "the peak came within the restart ramp"
     rule = FirstPeak(L.peak_drop, 0)
     for k, v in enumerate([9.0 + 0.1 * j for j in range(30)] + [9.0]):
         rule.add(v, 1e-4 * k)
     assert rule.found is not None and late_peak(rule, L) == ""
-    assert collapsed(6.9, 10.0, L) and not collapsed(7.1, 10.0, L)      # stop_fraction 0.7
+    assert collapsed(6.9, 10.0, L) and not collapsed(7.1, 10.0, L)  # stop_fraction 0.7
 
 
 def test_a_hold_that_does_not_settle_falls_back():
     """A hold that ends at hold_max (cracks still growing at rest) began past the quasi-static peak."""
     from vgcm.adaptive import unsettled
+
     ctl = adaptive(hold_max=200)
     ctl.add_snapshot(0, 0, 0.0)
     ctl.add_snapshot(50, 5, 1e-4)
     ctl.rewound(ctl.snapshots[1], 100, 0, 10, (1.0, 2e-4))
     cracks = 10
-    for it in range(50, 400, 10):       # a crack every sample: never quiet
+    for it in range(50, 400, 10):  # a crack every sample: never quiet
         cracks += 1
         ctl.update(it, cracks, 0.0)
         if ctl.phase != "hold":
@@ -304,7 +347,8 @@ def test_adaptive_warns_where_it_is_not_validated():
     from types import SimpleNamespace
     from vgcm import controls
     from vgcm.loading import Loading
-    scene = SimpleNamespace()          # the checks of 'tension' and 'uniaxial' read nothing of the scene
+
+    scene = SimpleNamespace()  # the checks of 'tension' and 'uniaxial' read nothing of the scene
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         for control in ("adaptive", "constant", "bracket"):
@@ -314,15 +358,18 @@ def test_adaptive_warns_where_it_is_not_validated():
     assert caught[0].category is RuntimeWarning
 
 
-@pytest.mark.parametrize("model, law, warns", [("rigid", "brittle", True), ("rigid", "bilinear", False),
-                                               ("flexible", "brittle", False)])
+@pytest.mark.parametrize(
+    "model, law, warns", [("rigid", "brittle", True), ("rigid", "bilinear", False), ("flexible", "brittle", False)]
+)
 def test_brazilian_warns_for_the_rigid_brittle_disc_only(model, law, warns):
     """Measured over seeds 1-3: the rigid brittle disc +47 % / -9 % off, the rigid bilinear one within 0.02 %."""
     import warnings
     from vgcm import config, protocols
     from vgcm.loading import BRAZILIAN_RATE
-    p = config.parameters("brazilian", [f"model={model}", f"law={law}", "diameter=0.02", "plots=False", "vtk=False",
-                                        "progress=0"])
+
+    p = config.parameters(
+        "brazilian", [f"model={model}", f"law={law}", "diameter=0.02", "plots=False", "vtk=False", "progress=0"]
+    )
     asm = config.make_specimen(p, disc=True)
     mat, _ = config.make_material(p)
     scene = config.make_scene(asm, mat, p)

@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """bench/adaptive.py: the jobs it runs and the numbers its report derives from their JSON files."""
+
 import json
 import os
 import sys
@@ -19,7 +20,7 @@ def _args(work, **kw):
 def test_each_case_runs_default_half_rate_and_adaptive(tmp_path):
     a = _args(tmp_path)
     cs = adaptive.cases(a)
-    assert len(cs) == 3 * 2 * 2 * 4 and cs[0][0] == 1 and cs[-1][0] == 3       # seed by seed
+    assert len(cs) == 3 * 2 * 2 * 4 and cs[0][0] == 1 and cs[-1][0] == 3  # seed by seed
     for case in cs:
         js = adaptive.case_jobs(case, a["work"])
         test = case[3]
@@ -59,31 +60,49 @@ def test_report_ratios_and_deviations(tmp_path):
     ju, jb = adaptive.case_jobs(uni, a["work"]), adaptive.case_jobs(bra, a["work"])
     _write(ju["constant"], steps=50000, cpu_time_s=20.0, peak_stress=101e6, E=25.2e9, nu=0.2424)
     _write(ju["reference"], steps=100000, cpu_time_s=40.0, peak_stress=100e6, E=25.0e9, nu=0.24)
-    _write(ju["adaptive"], steps=15000, cpu_time_s=6.0, peak_stress=100.5e6, E=25.1e9, nu=0.2406,
-           control={"fallbacks": [{"steps": 100}]})
+    _write(
+        ju["adaptive"],
+        steps=15000,
+        cpu_time_s=6.0,
+        peak_stress=100.5e6,
+        E=25.1e9,
+        nu=0.2406,
+        control={"fallbacks": [{"steps": 100}]},
+    )
     _write_curve(ju["constant"], 0.202)
     _write_curve(ju["reference"], 0.2)
     _write(jb["constant"], steps=40000, cpu_time_s=4.0, tensile_strength_indirect=6.2e6)
     _write(jb["reference"], steps=80000, cpu_time_s=8.0, tensile_strength_indirect=6.0e6)
     rows = adaptive.rows(a)
-    assert [r["test"] for r in rows] == ["uniaxial"]                # the Brazilian case is not finished
+    assert [r["test"] for r in rows] == ["uniaxial"]  # the Brazilian case is not finished
     _write(jb["adaptive"], steps=20000, cpu_time_s=2.0, tensile_strength_indirect=6.12e6, control={"fallbacks": []})
     rows = {r["test"]: r for r in adaptive.rows(a)}
     u, b = rows["uniaxial"], rows["brazilian"]
     assert u["steps_ratio"] == pytest.approx(0.3) and b["steps_ratio"] == pytest.approx(0.5)
-    assert u["strength_dev"]["constant"] == pytest.approx(0.01) and u["strength_dev"]["adaptive"] == pytest.approx(0.005)
+    assert u["strength_dev"]["constant"] == pytest.approx(0.01) and u["strength_dev"]["adaptive"] == pytest.approx(
+        0.005
+    )
     assert u["E_dev"]["adaptive"] == pytest.approx(0.004) and u["nu_dev"]["adaptive"] == pytest.approx(0.0025)
-    assert u["fallbacks"] == 1 and u["accurate"] and u["cheap"]     # 0.5 % <= 1 %, 0.4 %, 0.25 % <= 0.5 %; 0.3 <= 1/3
+    assert u["fallbacks"] == 1 and u["accurate"] and u["cheap"]  # 0.5 % <= 1 %, 0.4 %, 0.25 % <= 0.5 %; 0.3 <= 1/3
     assert b["E_dev"]["adaptive"] is None and b["strength_dev"]["adaptive"] == pytest.approx(0.02)
     assert not b["accurate"] and not b["cheap"]
     text = adaptive.report(a)
     assert "| uniaxial | 1 | 0.30 (0.30–0.30) |" in text and "| 1 of 1 | 1 of 1 |" in text
     assert "steps default 90000, reference 180000, adaptive 35000 (0.39 of the default's)" in text
-    assert "| flexible | brittle | 1 | 0.2000 (+1.00 %) | 0.2000 (+1.00 %) | +0.00 % |" in text   # the nu ranges
+    assert "| flexible | brittle | 1 | 0.2000 (+1.00 %) | 0.2000 (+1.00 %) | +0.00 % |" in text  # the nu ranges
 
 
-@pytest.mark.parametrize("arg, name", [("tests=uniaxal", "tests"), ("laws=plastic", "laws"), ("models=rigd", "models"),
-                                       ("seeds=1,x", "seeds"), ("seeds=0", "seeds"), ("workers=0", "workers")])
+@pytest.mark.parametrize(
+    "arg, name",
+    [
+        ("tests=uniaxal", "tests"),
+        ("laws=plastic", "laws"),
+        ("models=rigd", "models"),
+        ("seeds=1,x", "seeds"),
+        ("seeds=0", "seeds"),
+        ("workers=0", "workers"),
+    ],
+)
 def test_bad_arguments_are_refused_by_name(arg, name):
     with pytest.raises(SystemExit, match=f"bench/adaptive.py: {name} must be"):
         adaptive._args([arg])

@@ -2,6 +2,7 @@
 """The hold-test bracket (vgcm.brackets, Loading.control = 'bracket'): the bracket and the bisection on
 synthetic holds, the hold classification one sample at a time, and small specimens of each test whose
 base run is the constant-rate run to the last bit."""
+
 import json
 
 import pytest
@@ -16,8 +17,13 @@ def hold(level, outcome, start, end=None):
 
 
 def test_bracket_from_the_holds():
-    holds = [hold(5.0, STABLE, 120.0, 119.5), hold(5.3, STABLE, 126.7, 126.2), hold(5.4, FAILED, 128.8, 104.0),
-             hold(5.5, FAILED, 129.9, 58.0), hold(5.35, UNCLASSIFIED, 127.5, 127.0)]
+    holds = [
+        hold(5.0, STABLE, 120.0, 119.5),
+        hold(5.3, STABLE, 126.7, 126.2),
+        hold(5.4, FAILED, 128.8, 104.0),
+        hold(5.5, FAILED, 129.9, 58.0),
+        hold(5.35, UNCLASSIFIED, 127.5, 127.0),
+    ]
     lo, hi, width, why = bracket(holds, 133.1)
     assert (lo, hi, why) == (126.2, 128.8, "")
     assert width == pytest.approx(2.6 / 127.5, rel=1e-12)
@@ -29,8 +35,10 @@ def test_bracket_from_the_holds():
     assert (lo, hi) == (126.2, 130.0)
     assert bracket([hold(5.4, FAILED, 128.8)], 130.0)[::3] == (None, "no stable level")
     # a failed level that started below the highest stable relaxed load was failing while braked: no bound
-    lo, hi, width, why = bracket([hold(5.45, STABLE, 129.83, 129.80), hold(5.459, FAILED, 129.50, 123.0),
-                                  hold(5.47, FAILED, 129.95, 123.1)], 130.54)
+    lo, hi, width, why = bracket(
+        [hold(5.45, STABLE, 129.83, 129.80), hold(5.459, FAILED, 129.50, 123.0), hold(5.47, FAILED, 129.95, 123.1)],
+        130.54,
+    )
     assert (lo, hi) == (129.80, 129.95) and width > 0 and why.startswith("1 failed level(s) started below")
     lo, hi, _, why = bracket([hold(5.45, STABLE, 129.83, 129.80), hold(5.459, FAILED, 129.50, 123.0)], 130.54)
     assert (lo, hi) == (129.80, 130.54) and why
@@ -65,8 +73,18 @@ def test_bisection_steps_down_then_halves():
 
 
 def control(**kw):
-    kw = dict(dict(control="bracket", ramp_steps=100, sample_every=10, settle_steps=50, settle_unbalanced=1e-4,
-                   hold_max=200, peak_drop=0.05), **kw)
+    kw = dict(
+        dict(
+            control="bracket",
+            ramp_steps=100,
+            sample_every=10,
+            settle_steps=50,
+            settle_unbalanced=1e-4,
+            hold_max=200,
+            peak_drop=0.05,
+        ),
+        **kw,
+    )
     return Bracket(Loading(**kw))
 
 
@@ -98,28 +116,45 @@ def test_a_hold_settles_fails_or_stays_unclassified():
 
 
 def test_bad_bracket_settings_refused():
-    for kw, msg in (({"levels": (5e-3, 4e-3)}, "levels must be"), ({"levels": (-1.0,)}, "levels must be"),
-                    ({"bracket_width": 0.0}, "bracket_width must be"), ({"max_holds": 0}, "max_holds must be"),
-                    ({"servo": 1e-3}, "servo must be 0 with control='bracket'")):
+    for kw, msg in (
+        ({"levels": (5e-3, 4e-3)}, "levels must be"),
+        ({"levels": (-1.0,)}, "levels must be"),
+        ({"bracket_width": 0.0}, "bracket_width must be"),
+        ({"max_holds": 0}, "max_holds must be"),
+        ({"servo": 1e-3}, "servo must be 0 with control='bracket'"),
+    ):
         with pytest.raises(ValueError, match=msg):
             Loading(control="bracket", **kw)
 
 
-SMALL = dict(width=0.02, height=0.04, diameter=0.03, plots=False, vtk=False, progress=0, rate=3.90625e-8, ramp_steps=200,
-             sample_every=5)
+SMALL = dict(
+    width=0.02,
+    height=0.04,
+    diameter=0.03,
+    plots=False,
+    vtk=False,
+    progress=0,
+    rate=3.90625e-8,
+    ramp_steps=200,
+    sample_every=5,
+)
 
 
 @pytest.fixture(scope="module")
 def small_brackets(tmp_path_factory):
     """Each test at the constant rate and with control='bracket' (bisection, at most 4 holds)."""
     from vgcm import config, lab
+
     out = {}
     for test in ("uniaxial", "tension", "brazilian"):
         for name, kw in (("constant", {}), ("bracket", {"control": "bracket", "max_holds": 4, "hold_max": 8000})):
             p = config.defaults(test)
             p.update(SMALL, OUT=str(tmp_path_factory.mktemp(f"{test}-{name}")), **kw)
             lab.run(test, p)
-            out[test, name] = (json.loads(open(f"{p['OUT']}/{test}.json").read()), open(f"{p['OUT']}/{test}.csv").read())
+            out[test, name] = (
+                json.loads(open(f"{p['OUT']}/{test}.json").read()),
+                open(f"{p['OUT']}/{test}.csv").read(),
+            )
     return out
 
 

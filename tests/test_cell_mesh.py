@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """Flexible cells: the inner constant-strain triangles and VgcmIntegrator
 (formulation §6, §7; for a single cell: the patch test, stability, energy, save/load)."""
+
 import math
 
 import numpy as np
@@ -16,6 +17,7 @@ E, NU, T = 51.6e9, 0.23, 0.08
 def one_cell(small):
     """A scene with one flexible cell (an interior cell of the small specimen)."""
     from yade.wrapper import Omega, VgcmIntegrator
+
     O = Omega()
     O.resetThisScene()
     c = int(np.argmax(small.cells["n_vertices"]))
@@ -30,7 +32,7 @@ def one_cell(small):
 
 def plane_stress(eps):
     exx, eyy, gxy = eps
-    k = E / (1 - NU ** 2)
+    k = E / (1 - NU**2)
     return np.array([k * (exx + NU * eyy), k * (NU * exx + eyy), k * (1 - NU) / 2 * gxy])
 
 
@@ -43,7 +45,7 @@ def impose(body, grad, rotation=0.0, inner_free=True):
     x = (X + X @ np.asarray(grad).T) @ R.T
     n = len(X)
     if inner_free:
-        x[-1] = X[-1] @ R.T        # start the inner node off its equilibrium (no strain on it)
+        x[-1] = X[-1] @ R.T  # start the inner node off its equilibrium (no strain on it)
     s.nodes = [tuple(p) for p in x]
     s.nodeVel = [(0.0, 0.0)] * n
     s.nodeBlocked = [3] * (n - 1) + ([0] if inner_free else [3])
@@ -53,7 +55,7 @@ def impose(body, grad, rotation=0.0, inner_free=True):
 def test_patch_test_uniform_plane_stress(one_cell, rotation):
     """Patch test: linear field on the boundary nodes -> every triangle carries the plane-stress solution."""
     O, b = one_cell
-    g = np.array([[2.0e-3, 0.7e-3], [0.7e-3, -1.1e-3]])        # symmetric: a pure strain
+    g = np.array([[2.0e-3, 0.7e-3], [0.7e-3, -1.1e-3]])  # symmetric: a pure strain
     impose(b, g, rotation)
     O.run(3000, True)
     eps = np.array([g[0, 0], g[1, 1], 2 * g[0, 1]])
@@ -83,7 +85,7 @@ def reference_stiffness(X):
     """Independent K_e = t A B^T D B of the fan triangles (vertices, then the inner node)."""
     n = len(X)
     K = np.zeros((2 * n, 2 * n))
-    k = E / (1 - NU ** 2)
+    k = E / (1 - NU**2)
     D = k * np.array([[1, NU, 0], [NU, 1, 0], [0, 0, (1 - NU) / 2]])
     for t in range(n - 1):
         ids = [t, (t + 1) % (n - 1), n - 1]
@@ -110,7 +112,7 @@ def test_small_strain_forces_equal_minus_k_u(one_cell):
     expected = -reference_stiffness(X) @ u.ravel()
     # rotation of the elements ~ |u|/edge ~ 1e-5: the co-rotational forces differ from -K u at that order
     np.testing.assert_allclose(f, expected, rtol=0, atol=1e-4 * np.abs(expected).max())
-    np.testing.assert_allclose(f.reshape(-1, 2).sum(axis=0), 0, atol=1e-9 * np.abs(f).max())   # no net internal force
+    np.testing.assert_allclose(f.reshape(-1, 2).sum(axis=0), 0, atol=1e-9 * np.abs(f).max())  # no net internal force
 
 
 def perturb(b, amp=1e-7, seed=1):
@@ -154,16 +156,16 @@ def test_mass_scaling_dt1_no_energy_growth(one_cell):
     e = np.array(e) / e0
     # bounded (the shadow energy of the scheme is exact only for linear motion; the free cell also rotates)
     assert np.abs(e - 1).max() < 5e-3
-    assert abs(e[-10:].mean() - e[:10].mean()) < 2e-3                   # no drift
+    assert abs(e[-10:].mean() - e[:10].mean()) < 2e-3  # no drift
     assert np.all(np.isfinite(np.array(b.shape.nodes)))
-    assert integ.criticalDt >= 1.0                    # m = 0.25 K_t dt^2 makes dt = 1 admissible
+    assert integ.criticalDt >= 1.0  # m = 0.25 K_t dt^2 makes dt = 1 admissible
 
 
 def test_step_above_critical_stops_with_a_diagnosis(one_cell):
     O, b = one_cell
     integ = O.engines[0]
     integ.massScaling = False
-    O.dt = 1e-3                                       # far above the real-mass critical step (~1e-7 s)
+    O.dt = 1e-3  # far above the real-mass critical step (~1e-7 s)
     with pytest.raises(Exception, match="critical"):
         vgcm.run(1)
     assert O.iter == 0
@@ -177,7 +179,7 @@ def test_damping_brings_the_cell_to_rest(one_cell):
     O.run(1, True)
     e0 = integ.kinetic + integ.elastic
     O.run(5000, True)
-    assert integ.kinetic + integ.elastic < 1e-6 * e0            # damped to rest (a free cell: no stress at rest)
+    assert integ.kinetic + integ.elastic < 1e-6 * e0  # damped to rest (a free cell: no stress at rest)
     assert integ.dampingWork < 0
 
 

@@ -3,6 +3,7 @@
 platenWidth with a Brazilian platen), the platens' friction (platenFriction), the counter
 Law2_VgcmGeom_VgcmPhys_CohesiveFrictional.circleContacts and the script parameters circle_width,
 new_contacts, platen_width, platen_friction."""
+
 import csv
 import json
 
@@ -17,8 +18,12 @@ R = 0.005
 
 def _row():
     """Three 10 x 10 mm cells in a row (circles of radius 5 mm): Laguerre contacts 0-1 and 1-2 only."""
-    return vgcm.from_circles([[0.005, 0.005], [0.015, 0.005], [0.025, 0.005]], [R, R, R],
-                             [(0, 0), (0.03, 0), (0.03, 0.01), (0, 0.01)], thickness=T)
+    return vgcm.from_circles(
+        [[0.005, 0.005], [0.015, 0.005], [0.025, 0.005]],
+        [R, R, R],
+        [(0, 0), (0.03, 0), (0.03, 0.01), (0, 0.01)],
+        thickness=T,
+    )
 
 
 @pytest.fixture(scope="module")
@@ -30,15 +35,16 @@ def _meet(asm, circle_width=2.0, approach=-1e-6, radius2=None):
     """Rigid cells 0 and 2 made to meet as circles (the middle cell taken away, cell 2 put 0.1 mm into
     cell 0's circle, then moving at `approach` m per step along x); returns (scene, the 0-2 interaction)."""
     from yade.wrapper import Omega
+
     O = Omega()
     mat = vgcm.material(**vgcm.TABLE1["rigid-brittle"])
     scene = vgcm.build(asm, mat, model="rigid", new_contacts=True, circle_width=circle_width)
     for b in O.bodies:
         b.dynamic = False
-    O.bodies[0].dynamic = True                      # the collider pairs a dynamic body
+    O.bodies[0].dynamic = True  # the collider pairs a dynamic body
     if radius2 is not None:
         O.bodies[2].shape.radius = radius2
-    O.bodies[1].state.pos = (0.015, 0.02, 0)        # the middle cell away
+    O.bodies[1].state.pos = (0.015, 0.02, 0)  # the middle cell away
     r2 = O.bodies[2].shape.radius
     O.bodies[2].state.pos = (0.005 + R + r2 - 1e-4, 0.005, 0)
     O.bodies[2].state.vel = (approach, 0, 0)
@@ -57,7 +63,7 @@ def test_circle_contact_stiffness_scales_with_circle_width(row, w):
     assert I.geom.width == w * 0.004
     assert I.geom.areas[0] == w * 0.004 * T
     assert I.phys.kn[0] == mat.kn * (w * 0.004 * T)
-    assert I.phys.mu == mat.mu                       # not a platen: the material's friction
+    assert I.phys.mu == mat.mu  # not a platen: the material's friction
 
 
 def test_default_width_is_the_smaller_diameter(row):
@@ -78,6 +84,7 @@ def test_counter_counts_circle_contacts_and_the_compressed_ones(row):
     assert scene.law.circleContacts() == (1, 0)
     vgcm.build(row, vgcm.material(), model="rigid")
     from yade.wrapper import Omega
+
     assert len([i for i in Omega().interactions if i.isReal]) == 2
     assert scene.law.circleContacts() == (0, 0)
 
@@ -87,6 +94,7 @@ def _pressed_and_slid(asm, width, friction, press=20, slide=300):
     slid along x by 1e-7 m per step for `slide` steps (the sliding limit mu F^N / k_s is ~1e-6 m);
     returns (scene, top platen id, its contacts)."""
     from yade.wrapper import Omega
+
     O = Omega()
     mat = vgcm.material(**vgcm.TABLE1["rigid-brittle"])
     scene = vgcm.build(asm, mat, model="rigid")
@@ -127,37 +135,55 @@ def test_platen_defaults_are_the_diameter_and_the_material_friction(row):
         assert I.geom.width == 2 * R and I.phys.mu == scene.material.mu
 
 
-@pytest.mark.parametrize("make, name", [
-    (lambda W: W.Ig2_VgcmCell_VgcmCell_VgcmGeom(circleWidth=0), "circleWidth must be > 0"),
-    (lambda W: W.Ig2_VgcmCell_VgcmCell_VgcmGeom(platenWidth=-1), "platenWidth must be > 0"),
-    (lambda W: W.Ig2_VgcmCell_VgcmCell_VgcmGeom(circleWidth=float("nan")), "circleWidth must be > 0"),
-    (lambda W: W.Ip2_VgcmMat_VgcmMat_VgcmPhys(platenFriction=-0.1), "platenFriction must be -1"),
-    (lambda W: setattr(W.Ig2_VgcmCell_VgcmCell_VgcmGeom(), "circleWidth", -2.0), "circleWidth must be > 0"),
-])
+@pytest.mark.parametrize(
+    "make, name",
+    [
+        (lambda W: W.Ig2_VgcmCell_VgcmCell_VgcmGeom(circleWidth=0), "circleWidth must be > 0"),
+        (lambda W: W.Ig2_VgcmCell_VgcmCell_VgcmGeom(platenWidth=-1), "platenWidth must be > 0"),
+        (lambda W: W.Ig2_VgcmCell_VgcmCell_VgcmGeom(circleWidth=float("nan")), "circleWidth must be > 0"),
+        (lambda W: W.Ip2_VgcmMat_VgcmMat_VgcmPhys(platenFriction=-0.1), "platenFriction must be -1"),
+        (lambda W: setattr(W.Ig2_VgcmCell_VgcmCell_VgcmGeom(), "circleWidth", -2.0), "circleWidth must be > 0"),
+    ],
+)
 def test_functors_refuse_bad_attributes(make, name):
     from yade import wrapper
+
     with pytest.raises(ValueError, match=name):
         make(wrapper)
 
 
-@pytest.mark.parametrize("kwargs, name", [
-    (dict(circle_width=0), "circle_width"), (dict(circle_width="a"), "circle_width"),
-    (dict(circle_width=True), "circle_width"), (dict(new_contacts="yes"), "new_contacts"),
-])
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        (dict(circle_width=0), "circle_width"),
+        (dict(circle_width="a"), "circle_width"),
+        (dict(circle_width=True), "circle_width"),
+        (dict(new_contacts="yes"), "new_contacts"),
+    ],
+)
 def test_build_refuses_bad_contact_options_before_resetting_the_scene(row, kwargs, name):
     from yade.wrapper import Omega
+
     O = Omega()
     vgcm.build(row, vgcm.material(), model="rigid")
     O.run(3, True)
     with pytest.raises(ValueError, match=name):
         vgcm.build(row, vgcm.material(), model="rigid", **kwargs)
-    assert O.iter == 3 and len(O.bodies) == 3      # the scene before is untouched
+    assert O.iter == 3 and len(O.bodies) == 3  # the scene before is untouched
 
 
-@pytest.mark.parametrize("kwargs, name", [(dict(width=0.0), "width must be"), (dict(width=-1), "width must be"),
-                                          (dict(friction=-0.1), "friction must be"), (dict(friction="a"), "friction must be")])
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        (dict(width=0.0), "width must be"),
+        (dict(width=-1), "width must be"),
+        (dict(friction=-0.1), "friction must be"),
+        (dict(friction="a"), "friction must be"),
+    ],
+)
 def test_add_platens_refuses_bad_options(row, kwargs, name):
     from yade.wrapper import Omega
+
     scene = vgcm.build(row, vgcm.material(), model="rigid")
     with pytest.raises(ValueError, match=name):
         boundary.add_platens(scene, **kwargs)
@@ -174,16 +200,23 @@ def test_add_platens_needs_new_contacts(row):
 def no_specimen(monkeypatch):
     def forbidden(*a, **k):
         raise AssertionError("the specimen was made before the parameters were checked")
+
     monkeypatch.setattr(config, "make_specimen", forbidden)
 
 
-@pytest.mark.parametrize("test, argv, name", [
-    ("biaxial", ["circle_width=0"], "circle_width"), ("uniaxial", ["circle_width=a"], "circle_width"),
-    ("biaxial", ["new_contacts=1"], "new_contacts"),
-    ("brazilian", ["platen_width=-1"], "platen_width"), ("brazilian", ["platen_width=0"], "platen_width"),
-    ("brazilian", ["platen_friction=-0.1"], "platen_friction"), ("brazilian", ["platen_friction='mu'"], "platen_friction"),
-    ("brazilian", ["new_contacts=False"], "new_contacts=False"),
-])
+@pytest.mark.parametrize(
+    "test, argv, name",
+    [
+        ("biaxial", ["circle_width=0"], "circle_width"),
+        ("uniaxial", ["circle_width=a"], "circle_width"),
+        ("biaxial", ["new_contacts=1"], "new_contacts"),
+        ("brazilian", ["platen_width=-1"], "platen_width"),
+        ("brazilian", ["platen_width=0"], "platen_width"),
+        ("brazilian", ["platen_friction=-0.1"], "platen_friction"),
+        ("brazilian", ["platen_friction='mu'"], "platen_friction"),
+        ("brazilian", ["new_contacts=False"], "new_contacts=False"),
+    ],
+)
 @pytest.mark.filterwarnings("ignore:Overwriting yade.params.table")
 def test_lab_refuses_bad_contact_parameters_before_any_work(tmp_path, no_specimen, test, argv, name):
     p = config.parameters(test, argv + [f"OUT={tmp_path}/x"])
@@ -200,8 +233,18 @@ def test_parameters_and_their_defaults():
     assert "platen_width" not in config.defaults("biaxial")
 
 
-SMALL = dict(width=0.02, height=0.04, diameter=0.02, progress=0, plots=False, vtk=False, rate=3.90625e-8, ramp_steps=200,
-             sample_every=5, seed=4)
+SMALL = dict(
+    width=0.02,
+    height=0.04,
+    diameter=0.02,
+    progress=0,
+    plots=False,
+    vtk=False,
+    rate=3.90625e-8,
+    ramp_steps=200,
+    sample_every=5,
+    seed=4,
+)
 
 
 def _lab(tmp_path, test, **kw):
@@ -217,6 +260,7 @@ def test_brazilian_records_the_platen_options_and_the_circle_contacts_at_the_pea
     frictionless platens of width 1: the JSON records the options and the counter's value in the CSV row
     of the peak; the platen contacts are the options' (k_n = K_n x R x t, mu = 0)."""
     from yade.wrapper import Omega
+
     data, rows, js = _lab(tmp_path, "brazilian", platen_width=1.0, platen_friction=0.0, max_steps=3000)
     assert js["params"]["platen_width"] == 1.0 and js["params"]["platen_friction"] == 0.0
     assert js["params"]["circle_width"] == 2.0 and js["params"]["new_contacts"] is True

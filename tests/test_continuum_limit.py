@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """Stiff-contact limit: with K_n x 1e4 (and unbreakable contacts)
 a flexible specimen is one plane-stress body: macroscopic E and nu equal E_fe, nu_fe."""
+
 import numpy as np
 import pytest
 
@@ -9,9 +10,10 @@ import vgcm
 
 def test_stiff_contacts_give_the_continuum(small):
     from yade.wrapper import Omega
+
     O = Omega()
     base = vgcm.material()
-    mat = vgcm.material(kn=base.kn * 1e4, sigma_t=1e12, tau=1e12)          # stiff and unbreakable
+    mat = vgcm.material(kn=base.kn * 1e4, sigma_t=1e12, tau=1e12)  # stiff and unbreakable
     vgcm.build(small, mat, model="flexible", new_contacts=False)
     W, H, t = small.params["width"], small.params["height"], small.params["thickness"]
     strain = -1e-4
@@ -21,10 +23,10 @@ def test_stiff_contacts_give_the_continuum(small):
         blocked = [0] * len(s.nodes)
         nodes = [tuple(p) for p in s.nodes]
         for i, (x, y) in enumerate(nodes[:-1]):
-            if abs(y - H) < 1e-12:                                     # top face: displaced, x free
+            if abs(y - H) < 1e-12:  # top face: displaced, x free
                 blocked[i] |= 2
                 top.append((b.id, i))
-            elif abs(y) < 1e-12:                                       # bottom face: y fixed, x free
+            elif abs(y) < 1e-12:  # bottom face: y fixed, x free
                 blocked[i] |= 2
                 bottom.append((b.id, i))
             if abs(x) < 1e-12:
@@ -36,12 +38,13 @@ def test_stiff_contacts_give_the_continuum(small):
         nodes = [((x, y * (1 + strain)) if abs(y - H) < 1e-12 else (x, y)) for (x, y) in nodes]
         s.nodes = nodes
         s.nodeBlocked = blocked
-    first = min(bottom)                                                # one bottom node also fixed in x
+    first = min(bottom)  # one bottom node also fixed in x
     O.bodies[first[0]].shape.nodeBlocked = [
-        (3 if i == first[1] else v) for i, v in enumerate(O.bodies[first[0]].shape.nodeBlocked)]
+        (3 if i == first[1] else v) for i, v in enumerate(O.bodies[first[0]].shape.nodeBlocked)
+    ]
     O.run(40000, True)
-    force = sum(O.bodies[i].shape.nodeForce[k][1] for i, k in top)    # internal force on the top nodes
-    sigma = -force / (W * t)                                           # platen stress; compression < 0
+    force = sum(O.bodies[i].shape.nodeForce[k][1] for i, k in top)  # internal force on the top nodes
+    sigma = -force / (W * t)  # platen stress; compression < 0
     x = {f: np.mean([O.bodies[i].shape.nodes[k][0] for i, k in faces[f]]) for f in faces}
     lateral = (x["right"] - x["left"]) / W - 1
     E = sigma / strain

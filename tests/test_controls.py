@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """The loading controls behind one interface (vgcm.loading.Control, vgcm.controls): the registry, a new
 control plugged in without touching the protocols, and protocols/sampler/lab that name no control."""
+
 import ast
 import json
 from pathlib import Path
@@ -23,13 +24,28 @@ def test_protocols_sampler_and_lab_name_no_control(module):
     """They import no control module and never compare Loading.control with a name."""
     tree = ast.parse((PKG / module).read_text())
     imported = {a.name for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) for a in n.names} | {
-        n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module}
+        n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module
+    }
     assert not imported & {"adaptive", "brackets", "Adaptive", "Bracket", "AdaptiveControl", "BracketControl"}
-    def is_control(node):           # load.control, p["control"], control
-        return (isinstance(node, ast.Attribute) and node.attr == "control" or isinstance(node, ast.Name) and node.id == "control"
-                or isinstance(node, ast.Subscript) and isinstance(node.slice, ast.Constant) and node.slice.value == "control")
-    names = {c.value for n in ast.walk(tree) if isinstance(n, ast.Compare) and any(map(is_control, [n.left, *n.comparators]))
-             for c in [n.left, *n.comparators] if isinstance(c, ast.Constant)}
+
+    def is_control(node):  # load.control, p["control"], control
+        return (
+            isinstance(node, ast.Attribute)
+            and node.attr == "control"
+            or isinstance(node, ast.Name)
+            and node.id == "control"
+            or isinstance(node, ast.Subscript)
+            and isinstance(node.slice, ast.Constant)
+            and node.slice.value == "control"
+        )
+
+    names = {
+        c.value
+        for n in ast.walk(tree)
+        if isinstance(n, ast.Compare) and any(map(is_control, [n.left, *n.comparators]))
+        for c in [n.left, *n.comparators]
+        if isinstance(c, ast.Constant)
+    }
     assert not names - {"constant"}, names
 
 
@@ -58,6 +74,7 @@ def test_a_new_control_plugs_in(tmp_path, monkeypatch):
     """A control registered under a new name runs every protocol unchanged: half the rate gives the same
     curve as the constant control at half the rate, and its record reaches the JSON."""
     from vgcm import config, lab
+
     monkeypatch.setitem(controls.REGISTRY, "half", HalfSpeed)
     monkeypatch.setattr(loading, "CONTROLS", loading.CONTROLS + ("half",))
     base = dict(width=0.01, height=0.02, plots=False, vtk=False, progress=0, ramp_steps=200, sample_every=5)

@@ -5,17 +5,19 @@ Notation (one point of area A): k = k_s = eta K_n A, C = tau A, u_e,s = C/k, u_f
 F_n,max = sigma_n,t A, u_e,n = sigma_n,t/K_n, u_f,n = 2 G_f,n/sigma_n,t.  'plastic': D = u_p/u_f from the
 irreversible displacement u_p; 'current': D from the current total displacement U, between the onset
 u_e (shear: at the current F^N, (C + mu F^N)/k) and u_f."""
+
 import numpy as np
 import pytest
 
 import vgcm
 
-A = 1e-4          # contact area of the point [m^2]
+A = 1e-4  # contact area of the point [m^2]
 READINGS = ("plastic", "current")
 
 
 def path(mat, dxn, dxs):
     from yade.wrapper import VgcmPointLaw
+
     r = VgcmPointLaw.path(mat, A, list(map(float, dxn)), list(map(float, dxs)))
     return {k: np.array(v) for k, v in r.items()}
 
@@ -35,16 +37,25 @@ def test_elastic_energy_fracture_energy_is_the_brittle_law_exactly(damage):
     lies below u_f,s = C/k_s: the point still breaks at its peak), and on a random path."""
     b = vgcm.material(**vgcm.TABLE1["flexible-bilinear"])
     brittle = vgcm.material(kn=b.kn, eta=b.eta, mu=b.mu, sigma_t=b.sigmaT, tau=b.tau)
-    lim = vgcm.material(kn=b.kn, eta=b.eta, mu=b.mu, sigma_t=b.sigmaT, tau=b.tau, law="bilinear", damage=damage,
-                        gfn=brittle.elasticEnergyTension, gfs=brittle.elasticEnergyShear)
+    lim = vgcm.material(
+        kn=b.kn,
+        eta=b.eta,
+        mu=b.mu,
+        sigma_t=b.sigmaT,
+        tau=b.tau,
+        law="bilinear",
+        damage=damage,
+        gfn=brittle.elasticEnergyTension,
+        gfs=brittle.elasticEnergyShear,
+    )
     ue, use = b.sigmaT / b.kn, b.tau / (b.eta * b.kn)
     n = 3000
     rng = np.random.default_rng(4)
     paths = [
-        (ramp(2 * ue, n), np.zeros(n)),                                              # tension
-        (np.r_[ramp(-0.5 * ue, 10), np.zeros(n)], np.r_[np.zeros(10), ramp(3 * use, n)]),   # shear, compression
-        (np.r_[ramp(0.5 * ue, 10), np.zeros(n)], np.r_[np.zeros(10), ramp(-3 * use, n)]),   # shear, tension
-        (rng.normal(0, 0.02 * ue, n), rng.normal(0.001 * use, 0.02 * use, n)),      # random
+        (ramp(2 * ue, n), np.zeros(n)),  # tension
+        (np.r_[ramp(-0.5 * ue, 10), np.zeros(n)], np.r_[np.zeros(10), ramp(3 * use, n)]),  # shear, compression
+        (np.r_[ramp(0.5 * ue, 10), np.zeros(n)], np.r_[np.zeros(10), ramp(-3 * use, n)]),  # shear, tension
+        (rng.normal(0, 0.02 * ue, n), rng.normal(0.001 * use, 0.02 * use, n)),  # random
     ]
     for dxn, dxs in paths:
         rb, rl = path(brittle, dxn, dxs), path(lim, dxn, dxs)
@@ -84,7 +95,7 @@ def test_readings_agree_in_tension_unloading_included():
     np.testing.assert_allclose(rc["fn"], rp["fn"], rtol=1e-9, atol=1e-9 * bilinear("plastic").sigmaT * A)
     np.testing.assert_allclose(rc["damage"], rp["damage"], atol=1e-9)
     assert np.all(np.diff(rc["damage"]) >= 0)
-    assert np.ptp(rc["damage"][n:2 * n]) == 0                                  # closing does not damage
+    assert np.ptp(rc["damage"][n : 2 * n]) == 0  # closing does not damage
     assert rc["dissipatedDamage"][-1] == pytest.approx(rp["dissipatedDamage"][-1], rel=1e-6)
 
 
@@ -111,14 +122,14 @@ def test_readings_differ_when_the_normal_force_changes():
     k, C, mu = mp.eta * mp.kn * A, mp.tau * A, mp.mu
     a, L = C / k, 2 * mp.gfs / mp.tau
     b = 0.2 * (L - a)
-    P = b * k / mu                                              # compression [N]
+    P = b * k / mu  # compression [N]
     U1, U2 = a + 0.3 * (L - a), a + b + 0.6 * (L - a - b)
     n1, n2, n3 = 6000, 10, 40000
     dxn = np.r_[np.zeros(n1), ramp(-P / (mp.kn * A), n2), np.zeros(n3)]
     dxs = -np.r_[ramp(U1, n1), np.zeros(n2), ramp(U2 - U1, n3)]  # F^S = -k_s sum(dxs) > 0
     rp, rc = path(mp, dxn, dxs), path(mc, dxn, dxs)
     D0 = (U1 - a) / (L - a)
-    for r in (rp, rc):                                          # 1. and 2.
+    for r in (rp, rc):  # 1. and 2.
         assert r["fs"][n1 - 1] == pytest.approx(C * (1 - D0), rel=1e-9)
         assert r["damage"][n1 - 1] == pytest.approx(D0, rel=1e-9)
         assert r["fn"][n1 + n2 - 1] == pytest.approx(P, rel=1e-12)
@@ -132,9 +143,9 @@ def test_readings_differ_when_the_normal_force_changes():
     M = L - a - b
     Um = (C * D0 + mu * P + k * U1 + C * (a + b) / M) / (k + C / M)
     step = (U2 - U1) / n3
-    assert rp["fs"][n1 + n2:].max() == pytest.approx(C * (1 - D0) + mu * P, abs=C / (L - a) * step)   # within a step
-    assert rc["fs"][n1 + n2:].max() == pytest.approx(C * (1 - D0) + k * (Um - U1), abs=k * step)
-    assert rc["fs"][n1 + n2:].max() < rp["fs"][n1 + n2:].max() - 0.01 * C
+    assert rp["fs"][n1 + n2 :].max() == pytest.approx(C * (1 - D0) + mu * P, abs=C / (L - a) * step)  # within a step
+    assert rc["fs"][n1 + n2 :].max() == pytest.approx(C * (1 - D0) + k * (Um - U1), abs=k * step)
+    assert rc["fs"][n1 + n2 :].max() < rp["fs"][n1 + n2 :].max() - 0.01 * C
 
 
 @pytest.mark.parametrize("damage", READINGS)
@@ -157,6 +168,7 @@ def test_cohesive_work_at_constant_compression(damage):
 
 def test_bad_damage_is_refused_naming_the_parameter():
     from yade.wrapper import VgcmMat, VgcmPointLaw
+
     with pytest.raises(ValueError, match="damage must be 'plastic' or 'current'"):
         vgcm.material(**dict(vgcm.TABLE1["flexible-bilinear"], damage="total"))
     m = VgcmMat(law="bilinear", gfn=66.1, gfs=2078.7, damage="Current")
@@ -165,6 +177,7 @@ def test_bad_damage_is_refused_naming_the_parameter():
     with pytest.raises(ValueError, match=r"VgcmMat\.damage"):
         VgcmPointLaw.path(m, A, [0.0], [0.0])
     from vgcm import config
+
     p = dict(config.PARAMETERS, law="bilinear", damage="currant")
     with pytest.raises(ValueError, match="damage must be"):
         config.make_material(p)
@@ -181,9 +194,11 @@ def test_contact_keeps_the_current_displacements():
     """A rigid pair pulled apart with damage='current': the contact stores U_n per point, and full separation
     dissipates G_f,n A (A = H t, the Laguerre edge times the thickness)."""
     from yade.wrapper import Omega
+
     W, H, T = 0.01, 0.01, 0.08
-    asm = vgcm.from_circles([[0.005, 0.005], [0.015, 0.005]], [0.0055, 0.0055],
-                            [(0, 0), (2 * W, 0), (2 * W, H), (0, H)], thickness=T)
+    asm = vgcm.from_circles(
+        [[0.005, 0.005], [0.015, 0.005]], [0.0055, 0.0055], [(0, 0), (2 * W, 0), (2 * W, H), (0, H)], thickness=T
+    )
     mat = vgcm.material(**dict(vgcm.TABLE1["rigid-bilinear"], damage="current"))
     O = Omega()
     scene = vgcm.build(asm, mat, model="rigid", new_contacts=False)
@@ -194,21 +209,22 @@ def test_contact_keeps_the_current_displacements():
     O.run(3000, True)
     phys = O.interactions[0, 1].phys
     assert phys.currentDamage and len(phys.un) == len(phys.kn) and len(phys.us) == len(phys.kn)
-    np.testing.assert_allclose(phys.un, 3000 * rate, rtol=1e-6)        # every point opens with the body
+    np.testing.assert_allclose(phys.un, 3000 * rate, rtol=1e-6)  # every point opens with the body
     O.run(3000, True)
     assert all(phys.broken)
     assert scene.law.dissipatedDamage == pytest.approx(mat.gfn * H * T, rel=1e-3)
 
 
-
 def test_default_reading_is_the_sources_current_displacements():
     """formulation §4: 'current' is the default of the attribute and of vgcm.material, and it reaches the contacts."""
     from yade.wrapper import Omega, VgcmMat
+
     assert VgcmMat().damage == "current"
     mat = vgcm.material(**vgcm.TABLE1["rigid-bilinear"])
     assert mat.damage == "current"
-    asm = vgcm.from_circles([[0.005, 0.005], [0.015, 0.005]], [0.0055, 0.0055],
-                            [(0, 0), (0.02, 0), (0.02, 0.01), (0, 0.01)], thickness=0.08)
+    asm = vgcm.from_circles(
+        [[0.005, 0.005], [0.015, 0.005]], [0.0055, 0.0055], [(0, 0), (0.02, 0), (0.02, 0.01), (0, 0.01)], thickness=0.08
+    )
     vgcm.build(asm, mat, model="rigid", new_contacts=False)
     Omega().run(1, True)
     assert Omega().interactions[0, 1].phys.currentDamage

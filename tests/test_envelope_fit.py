@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """The envelope's Mohr-Coulomb fits (vgcm.macro.mohr_coulomb_fits): free intercept and anchored at the
 uniaxial sigma_c, over every confinement and over `fit_range`, and the check of `fit_range`."""
+
 import math
 
 import numpy as np
@@ -84,7 +85,9 @@ def test_convex_envelope_phi_depends_on_the_range():
     assert phi(5) < every["phi_deg"] < phi(8) and every["range"] == [0, 30e6]
     assert every["intercept"] < sc
     assert every["k"] == pytest.approx(4130 / 580, rel=1e-12)
-    assert every["intercept"] == pytest.approx(sc + (83 - 13 * 4130 / 580) * 1e6, rel=1e-12)   # mean(s1 - sc) - k mean(s3)
+    assert every["intercept"] == pytest.approx(
+        sc + (83 - 13 * 4130 / 580) * 1e6, rel=1e-12
+    )  # mean(s1 - sc) - k mean(s3)
     anchored = low["mc_anchored"]
     assert anchored["k"] == pytest.approx(9525 / 1425, rel=1e-14) and anchored["intercept"] == sc
     assert phi(5) < anchored["phi_deg"] < every["phi_deg"] < phi(8)
@@ -103,13 +106,14 @@ def test_fits_without_fit_range_and_with_a_failing_fit():
     assert set(fits) == {"mc_free", "mc_anchored", "mc_free_range", "mc_anchored_range"}
     assert fits["mc_free_range"] is None and fits["mc_anchored_range"] is None
     # bit for bit the fit the envelope had as c, phi_deg
-    assert {k: fits["mc_free"][k] for k in ("c", "phi_deg", "k")} == {k: macro.mohr_coulomb(S3, s1)[k]
-                                                                       for k in ("c", "phi_deg", "k")}
+    assert {k: fits["mc_free"][k] for k in ("c", "phi_deg", "k")} == {
+        k: macro.mohr_coulomb(S3, s1)[k] for k in ("c", "phi_deg", "k")
+    }
     # a sigma_c above the confined peaks: the anchored fit has no friction angle; it says so, the others stand
     fits = macro.mohr_coulomb_fits(S3[:3], [100e6, 108e6, 116e6], 150e6, (0, 10e6))
     assert "k = " in fits["mc_anchored"]["error"] and "k = " in fits["mc_anchored_range"]["error"]
     assert fits["mc_anchored"]["confinements"] == [0, 5e6, 10e6]
-    with pytest.raises(ValueError, match="k = "):      # c, phi_deg themselves: as mohr_coulomb
+    with pytest.raises(ValueError, match="k = "):  # c, phi_deg themselves: as mohr_coulomb
         macro.mohr_coulomb_fits(S3[:3], [100e6, 100e6, 99e6], 100e6)
 
 
@@ -119,10 +123,19 @@ def test_fit_range_is_checked_before_any_run(tmp_path):
     config.check(base)
     for ok in ((0, 10e6), (5e6, 30e6), [0.0, 5e6], (1e6, 1e9)):
         config.check(dict(base, fit_range=ok))
-    bad = ((10e6, 5e6), (5e6, 5e6), (-1e6, 10e6), (5e6,), 5e6, "low", (True, 10e6), (0, float("nan")),
-           (11e6, 19e6),          # no confinement inside
-           (15e6, 25e6),          # one (20 MPa): the free fit needs two
-           (0, 4e6))              # only the uniaxial point: the anchored fit needs a confined one
+    bad = (
+        (10e6, 5e6),
+        (5e6, 5e6),
+        (-1e6, 10e6),
+        (5e6,),
+        5e6,
+        "low",
+        (True, 10e6),
+        (0, float("nan")),
+        (11e6, 19e6),  # no confinement inside
+        (15e6, 25e6),  # one (20 MPa): the free fit needs two
+        (0, 4e6),
+    )  # only the uniaxial point: the anchored fit needs a confined one
     for r in bad:
         with pytest.raises(ValueError, match="fit_range"):
             config.check(dict(base, fit_range=r))

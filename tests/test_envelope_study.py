@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """The envelope-shape table (vgcm.studies.envelope_study) on synthetic biaxial runs: the peak read from the JSON,
 the cracks and circle contacts in the peak's row, the cracking onset, the slopes between confinements."""
+
 import csv
 import json
 
@@ -19,16 +20,32 @@ def write_run(folder, s3, q_peak, e_peak, cracks_peak, circles=None):
     eps = np.r_[np.linspace(0, e_peak, 101), np.linspace(e_peak, 1.2 * e_peak, 21)[1:]]
     q = np.where(eps <= e_peak, q_peak * eps / e_peak, q_peak * (1 - 0.4 * (eps - e_peak) / (0.2 * e_peak)))
     n = np.round(cracks_peak * np.minimum(eps / e_peak, 1.2) ** 4)
-    cols = {"eps_a": eps, "load": q, "sigma_a": q + s3, "cracks_tensile": np.round(0.75 * n), "cracks_shear": n - np.round(0.75 * n)}
+    cols = {
+        "eps_a": eps,
+        "load": q,
+        "sigma_a": q + s3,
+        "cracks_tensile": np.round(0.75 * n),
+        "cracks_shear": n - np.round(0.75 * n),
+    }
     if circles is not None:
         cols["circle_contacts"] = np.full(len(eps), circles)
     with open(folder / "biaxial.csv", "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(cols)
         w.writerows(zip(*cols.values()))
-    (folder / "biaxial.json").write_text(json.dumps({"confinement": s3, "peak_deviator": q_peak, "peak_strain": e_peak,
-                                                     "loading": LOADING, "steps": 1000, "stop": "load below 0.7 x peak",
-                                                     "params": {"confinement": s3}}))
+    (folder / "biaxial.json").write_text(
+        json.dumps(
+            {
+                "confinement": s3,
+                "peak_deviator": q_peak,
+                "peak_strain": e_peak,
+                "loading": LOADING,
+                "steps": 1000,
+                "stop": "load below 0.7 x peak",
+                "params": {"confinement": s3},
+            }
+        )
+    )
 
 
 def test_rows_and_slopes(tmp_path):

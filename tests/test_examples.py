@@ -2,6 +2,7 @@
 """examples/: each script runs and prints its reference output (its docstring's RESULT line, to the last
 digit printed); an edit of one engine attribute in an example changes the result; the yade-batch table
 runs its lines."""
+
 import os
 import re
 import subprocess
@@ -15,8 +16,14 @@ EXAMPLES = ROOT / "examples"
 
 
 def run(script, cwd, env=None):
-    r = subprocess.run([str(BUILD / "bin" / "yade"), "-n", "-x", str(script)], cwd=cwd, capture_output=True, text=True,
-                       timeout=600, env=dict(os.environ, **(env or {})))
+    r = subprocess.run(
+        [str(BUILD / "bin" / "yade"), "-n", "-x", str(script)],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        timeout=600,
+        env=dict(os.environ, **(env or {})),
+    )
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
     return re.findall(r"^RESULT .*$", r.stdout, re.M)[-1]
 
@@ -44,12 +51,24 @@ def test_an_edited_engine_attribute_changes_the_result(tmp_path):
 
 def test_the_batch_table_runs_each_line(tmp_path):
     log = tmp_path / "job.%.log"
-    r = subprocess.run([str(BUILD / "bin" / "yade-batch"), "-j", "2", "--no-http", f"--log={log}",
-                        str(EXAMPLES / "batch.txt"), str(EXAMPLES / "uniaxial_step_by_step.py")],
-                       cwd=tmp_path, capture_output=True, text=True, timeout=900)
+    r = subprocess.run(
+        [
+            str(BUILD / "bin" / "yade-batch"),
+            "-j",
+            "2",
+            "--no-http",
+            f"--log={log}",
+            str(EXAMPLES / "batch.txt"),
+            str(EXAMPLES / "uniaxial_step_by_step.py"),
+        ],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=900,
+    )
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
-    logs = sorted(tmp_path.glob("job.*.log"), key=lambda f: int(f.name.split(".")[1]))      # by table line
+    logs = sorted(tmp_path.glob("job.*.log"), key=lambda f: int(f.name.split(".")[1]))  # by table line
     results = [re.findall(r"^RESULT .*$", f.read_text(), re.M) for f in logs]
     assert len(results) == 3 and all(len(v) == 1 for v in results)
-    assert results[0][0] == reference(EXAMPLES / "uniaxial_step_by_step.py")        # seed 1 at the default rate
+    assert results[0][0] == reference(EXAMPLES / "uniaxial_step_by_step.py")  # seed 1 at the default rate
     assert len({v[0] for v in results}) == 3

@@ -2,6 +2,7 @@
 """Extreme inputs: material parameters over 6 decades, Dmax/Dmin = 10, slivers, 200 MPa, fast and
 slow loading, unstable time steps, NaN, stiffness jumps and 10^6 resting steps; each case either
 passes a stated physical check or is refused / stopped with an error naming the cause."""
+
 import math
 
 import numpy as np
@@ -18,6 +19,7 @@ MM = 1e-3
 
 def omega():
     from yade.wrapper import Omega
+
     return Omega()
 
 
@@ -36,7 +38,7 @@ def reuss(asm, mat):
         return 0.0
     e = asm.edges
     nx, ny = e["normal"][:, 0], e["normal"][:, 1]
-    s = (e["length"] * (ny ** 4 + (nx * ny) ** 2 / mat.eta)).sum() / asm.area()
+    s = (e["length"] * (ny**4 + (nx * ny) ** 2 / mat.eta)).sum() / asm.area()
     return 1 / (1 / mat.feYoung + s / mat.kn)
 
 
@@ -54,8 +56,9 @@ def static_uniaxial(asm, mat, strain=3e-4, settle=10000, tail=0, **build):
     tail > 0 also kinetic_max: the largest kinetic energy over the last `tail` steps, sampled every
     10 steps — a slow mode's energy at one step depends on its phase)."""
     scene = vgcm.build(asm, mat, **build)
-    r = protocols.compression(scene, load=loading.Loading(progress=0, max_strain=strain, ramp_steps=200,
-                                                          peak_drop=0.5, sample_every=10))
+    r = protocols.compression(
+        scene, load=loading.Loading(progress=0, max_strain=strain, ramp_steps=200, peak_drop=0.5, sample_every=10)
+    )
     f = Faces(asm, mat.thickness)
     f.prescribe(TOP, "y", 0.0)
     f.prescribe(BOTTOM, "y", 0.0)
@@ -65,17 +68,33 @@ def static_uniaxial(asm, mat, strain=3e-4, settle=10000, tail=0, **build):
         omega().run(10, True)
         kmax = max(kmax, scene.integrator.kinetic)
     s, ea, el = faces_state(asm, f, r, mat.thickness)
-    return dict(E=s / ea, nu=-el / ea, sigma=s, mean=macro.mean_triangle_stress(asm), kinetic=scene.integrator.kinetic,
-                kinetic_max=kmax,
-                work=0.5 * s * ea * asm.area() * mat.thickness, critical=scene.integrator.criticalDt, reuss=reuss(asm, mat),
-                efe=mat.feYoung)
+    return dict(
+        E=s / ea,
+        nu=-el / ea,
+        sigma=s,
+        mean=macro.mean_triangle_stress(asm),
+        kinetic=scene.integrator.kinetic,
+        kinetic_max=kmax,
+        work=0.5 * s * ea * asm.area() * mat.thickness,
+        critical=scene.integrator.criticalDt,
+        reuss=reuss(asm, mat),
+        efe=mat.feYoung,
+    )
 
 
 # --- material parameters: eta, nu_fe, K_n, E_fe ------------------------------------------------
-VARIANTS = {"table1": {}, "eta=0": dict(eta=0.0), "eta=1e-3": dict(eta=1e-3), "eta=1": dict(eta=1.0),
-            "nu_fe=0": dict(fe_poisson=0.0), "nu_fe=0.49": dict(fe_poisson=0.49),
-            "kn/1e3": dict(kn=KN * 1e-3), "kn*1e3": dict(kn=KN * 1e3),
-            "E_fe/1e3": dict(fe_young=EFE * 1e-3), "E_fe*1e3": dict(fe_young=EFE * 1e3)}
+VARIANTS = {
+    "table1": {},
+    "eta=0": dict(eta=0.0),
+    "eta=1e-3": dict(eta=1e-3),
+    "eta=1": dict(eta=1.0),
+    "nu_fe=0": dict(fe_poisson=0.0),
+    "nu_fe=0.49": dict(fe_poisson=0.49),
+    "kn/1e3": dict(kn=KN * 1e-3),
+    "kn*1e3": dict(kn=KN * 1e3),
+    "E_fe/1e3": dict(fe_young=EFE * 1e-3),
+    "E_fe*1e3": dict(fe_young=EFE * 1e3),
+}
 _STATIC = {}
 
 
@@ -95,7 +114,7 @@ def test_elastic_modulus_within_bounds(block, name):
     assert np.isfinite(v["E"]) and v["E"] > 0
     assert 0.995 * v["reuss"] <= v["E"] <= 1.005 * v["efe"]
     assert v["kinetic"] < 1e-4 * v["work"]
-    assert v["critical"] == pytest.approx(1 / 0.9, rel=1e-12)            # every node mass-scaled (s = 0.9)
+    assert v["critical"] == pytest.approx(1 / 0.9, rel=1e-12)  # every node mass-scaled (s = 0.9)
     assert -v["mean"][1] == pytest.approx(v["sigma"], rel=0.01)
     assert abs(v["mean"][0]) < 0.01 * v["sigma"]
 
@@ -114,31 +133,44 @@ def test_elastic_modulus_trends(block):
     # (to the settling error: measured 5.6e-7 and 3.3e-5)
     assert E["kn*1e3"] / E["E_fe/1e3"] == pytest.approx(1e3, rel=2e-4)
     assert E["E_fe*1e3"] / E["kn/1e3"] == pytest.approx(1e3, rel=2e-4)
-    assert E["kn*1e3"] == pytest.approx(EFE, rel=0.005)                  # rigid contacts: the mesh
+    assert E["kn*1e3"] == pytest.approx(EFE, rel=0.005)  # rigid contacts: the mesh
 
 
-@pytest.mark.parametrize("kwargs, pattern", [
-    (dict(eta=-1e-3), r"eta.*>= 0"), (dict(eta=float("inf")), r"eta.*>= 0"),
-    (dict(fe_poisson=0.5), r"fe_poisson.*\[0, 0\.5\)"), (dict(fe_poisson=-0.01), r"fe_poisson.*\[0, 0\.5\)"),
-    (dict(kn=0.0), r"kn.*> 0"), (dict(kn=-KN), r"kn.*> 0"), (dict(kn="stiff"), r"kn.*> 0"), (dict(kn=True), r"kn.*> 0"),
-    (dict(fe_young=0.0), r"fe_young.*> 0"), (dict(fe_young=-EFE), r"fe_young.*> 0"),
-    (dict(fe_young=float("nan")), r"fe_young.*> 0"), (dict(fe_young=None), r"fe_young.*> 0"),
-])
+@pytest.mark.parametrize(
+    "kwargs, pattern",
+    [
+        (dict(eta=-1e-3), r"eta.*>= 0"),
+        (dict(eta=float("inf")), r"eta.*>= 0"),
+        (dict(fe_poisson=0.5), r"fe_poisson.*\[0, 0\.5\)"),
+        (dict(fe_poisson=-0.01), r"fe_poisson.*\[0, 0\.5\)"),
+        (dict(kn=0.0), r"kn.*> 0"),
+        (dict(kn=-KN), r"kn.*> 0"),
+        (dict(kn="stiff"), r"kn.*> 0"),
+        (dict(kn=True), r"kn.*> 0"),
+        (dict(fe_young=0.0), r"fe_young.*> 0"),
+        (dict(fe_young=-EFE), r"fe_young.*> 0"),
+        (dict(fe_young=float("nan")), r"fe_young.*> 0"),
+        (dict(fe_young=None), r"fe_young.*> 0"),
+    ],
+)
 def test_out_of_range_material_is_refused(kwargs, pattern):
     with pytest.raises(ValueError, match=pattern):
         vgcm.material(**kwargs)
 
 
-@pytest.mark.parametrize("args, kwargs, pattern", [
-    (([[0.005, 0.005], [0.015, 0.005]], [0.0055, -0.001]), {}, r"radii.*> 0"),
-    (([[0.005, 0.005], [0.015, 0.005]], [0.0055, 0.0]), {}, r"radii.*> 0"),
-    (([[0.005, float("nan")], [0.015, 0.005]], [0.0055, 0.0055]), {}, r"centers.*finite"),
-    (([[0.005, 0.005], [0.015, 0.005]], [0.0055]), {}, r"radii.*shape"),
-    ((np.zeros((0, 2)), []), {}, r"centers.*N >= 1"),
-    (([[0.005, 0.005], [0.015, 0.005]], [0.0055, 0.0055]), dict(thickness=0.0), r"thickness.*> 0"),
-    (([[0.005, 0.005], [0.015, 0.005]], [0.0055, 0.0055]), dict(inner_margin=0.7), r"inner_margin.*\(0, 0\.5\)"),
-    (([[0.005, 0.005], [0.015, 0.005]], [0.0055, 0.0055]), dict(snap=-1.0), r"snap.*>= 0"),
-])
+@pytest.mark.parametrize(
+    "args, kwargs, pattern",
+    [
+        (([[0.005, 0.005], [0.015, 0.005]], [0.0055, -0.001]), {}, r"radii.*> 0"),
+        (([[0.005, 0.005], [0.015, 0.005]], [0.0055, 0.0]), {}, r"radii.*> 0"),
+        (([[0.005, float("nan")], [0.015, 0.005]], [0.0055, 0.0055]), {}, r"centers.*finite"),
+        (([[0.005, 0.005], [0.015, 0.005]], [0.0055]), {}, r"radii.*shape"),
+        ((np.zeros((0, 2)), []), {}, r"centers.*N >= 1"),
+        (([[0.005, 0.005], [0.015, 0.005]], [0.0055, 0.0055]), dict(thickness=0.0), r"thickness.*> 0"),
+        (([[0.005, 0.005], [0.015, 0.005]], [0.0055, 0.0055]), dict(inner_margin=0.7), r"inner_margin.*\(0, 0\.5\)"),
+        (([[0.005, 0.005], [0.015, 0.005]], [0.0055, 0.0055]), dict(snap=-1.0), r"snap.*>= 0"),
+    ],
+)
 def test_bad_circles_are_refused(args, kwargs, pattern):
     with pytest.raises(ValueError, match=pattern):
         vgcm.from_circles(*args, [(0, 0), (0.02, 0), (0.02, 0.01), (0, 0.01)], **kwargs)
@@ -150,7 +182,9 @@ def check_cells(asm):
     strictly inside) summing to the cell area, cell areas summing to the outline area.  Returns the
     triangle areas and qualities 2A/L_max^2."""
     p = asm.nodes[asm.triangles]
-    area = 0.5 * ((p[:, 1, 0] - p[:, 0, 0]) * (p[:, 2, 1] - p[:, 0, 1]) - (p[:, 1, 1] - p[:, 0, 1]) * (p[:, 2, 0] - p[:, 0, 0]))
+    area = 0.5 * (
+        (p[:, 1, 0] - p[:, 0, 0]) * (p[:, 2, 1] - p[:, 0, 1]) - (p[:, 1, 1] - p[:, 0, 1]) * (p[:, 2, 0] - p[:, 0, 0])
+    )
     assert np.all(asm.cells["n_vertices"] >= 3) and np.all(area > 0)
     np.testing.assert_allclose(np.add.reduceat(area, asm.cells["first_triangle"]), asm.cells["area"], rtol=1e-9)
     assert asm.area() == pytest.approx(asm.outline_area(), rel=1e-12)
@@ -162,9 +196,9 @@ def test_dmax_dmin_10(block):
     0.035), the elastic run settles in the bounds (measured E = 1.126 x Reuss = 0.53 E_fe)."""
     asm = vgcm.generate(width=0.02, height=0.02, dmin=0.0005, dmax=0.005, seed=3)
     r = asm.circles[:, 2]
-    assert r.max() / r.min() > 9 and len(asm.cells) == len(r) - len(asm.info["hidden"])   # measured 9.6; 61 cells
+    assert r.max() / r.min() > 9 and len(asm.cells) == len(r) - len(asm.info["hidden"])  # measured 9.6; 61 cells
     check_cells(asm)
-    assert asm.info["min_edge"] > 1e-9 * 0.0005                     # generate merges only below snap * dmin
+    assert asm.info["min_edge"] > 1e-9 * 0.0005  # generate merges only below snap * dmin
     v = static_uniaxial(asm, vgcm.material(**UNBREAKABLE))
     assert 0.995 * v["reuss"] <= v["E"] <= v["efe"]
     assert -v["mean"][1] == pytest.approx(v["sigma"], rel=0.01) and v["kinetic"] < 1e-4 * v["work"]
@@ -180,7 +214,7 @@ def grid(radii=2.6 * MM, strip=None, grow=None, snap=0.0):
         r[1] *= grow
     if strip:
         c.append([15 * MM, 2.5 * MM])
-        r.append(math.sqrt((strip / MM + 0.204) * 2.5) * MM)   # power lines at 15 mm -/+ strip/2 (R = 2.6 mm)
+        r.append(math.sqrt((strip / MM + 0.204) * 2.5) * MM)  # power lines at 15 mm -/+ strip/2 (R = 2.6 mm)
     return vgcm.from_circles(c, r, [(0, 0), (0.02, 0), (0.02, 0.01), (0, 0.01)], snap=snap)
 
 
@@ -222,15 +256,19 @@ def test_nano_edge_is_refused_with_mass_scaling():
     asm = grid(grow=1 + 5e-8)
     assert asm.edges["length"].min() < 1e-10
     mat = vgcm.material(**UNBREAKABLE)
-    with pytest.raises(ValueError, match=r"body \d+ \(flexible\) has an edge \d+ of 9\.\d+e-11 m, 1\.8\d*e-08 x its circle "
-                                         r"diameter, below minEdgeRatio = 1e-06: .*snap > 9\.\d+e-11 m"):
+    with pytest.raises(
+        ValueError,
+        match=r"body \d+ \(flexible\) has an edge \d+ of 9\.\d+e-11 m, 1\.8\d*e-08 x its circle "
+        r"diameter, below minEdgeRatio = 1e-06: .*snap > 9\.\d+e-11 m",
+    ):
         vgcm.build(asm, mat)
     cdt = vgcm.build(asm, mat, mass_scaling=False).integrator.criticalDt
-    ref_asm = grid(grow=1 + 1e-3)                              # the same grid with an edge of 1.9 um
+    ref_asm = grid(grow=1 + 1e-3)  # the same grid with an edge of 1.9 um
     ref = vgcm.build(ref_asm, mat, mass_scaling=False).integrator.criticalDt
     # the needle's stiffness grows as 1/edge at a fixed mass: the critical step as sqrt(edge) (measured 8.0e-11 s)
     assert cdt / ref == pytest.approx(math.sqrt(asm.edges["length"].min() / ref_asm.edges["length"].min()), rel=0.05)
     from yade.wrapper import VgcmIntegrator
+
     with pytest.raises(ValueError, match=r"minEdgeRatio must lie in \[0, 1\)"):
         VgcmIntegrator(minEdgeRatio=1.0).refreshMasses()
 
@@ -262,11 +300,15 @@ def test_snap_that_cannot_join_is_refused():
     """Edges labelled with a collapsed cell that do not face each other (other end points), or a pair of cells
     that would share two edges: refused naming snap (vgcm.mesh joins only edge pairs with the same end points)."""
     from vgcm.mesh import _join_across_collapsed
+
     sq = lambda x0, y0: np.array([[x0, y0], [x0 + 1, y0], [x0 + 1, y0 + 1], [x0, y0 + 1]], float)
-    verts, labels = [sq(0, 0), sq(1, 0.5), np.zeros((0, 2))], [np.array([-1, 2, -1, -1]), np.array([-1, -1, -1, 2]), np.array([])]
+    verts, labels = (
+        [sq(0, 0), sq(1, 0.5), np.zeros((0, 2))],
+        [np.array([-1, 2, -1, -1]), np.array([-1, -1, -1, 2]), np.array([])],
+    )
     with pytest.raises(ValueError, match=r"snap=1e-05 m collapses the cell of seed 2 .*cannot be joined.*lower snap"):
         _join_across_collapsed(verts, labels, [2], 1e-5)
-    verts[1], labels[1] = sq(1, 0), np.array([0, -1, -1, 2])        # facing edges, but 0 and 1 are neighbours already
+    verts[1], labels[1] = sq(1, 0), np.array([0, -1, -1, 2])  # facing edges, but 0 and 1 are neighbours already
     with pytest.raises(ValueError, match=r"second common edge"):
         _join_across_collapsed(verts, labels, [2], 1e-5)
     labels[1] = np.array([-1, -1, -1, 2])
@@ -292,8 +334,9 @@ def test_biaxial_200MPa_axial_phase(block):
     applied lateral pressure at p within 1 % and the mean sxx at -p within 2 %; q > 0."""
     p, mat = 200e6, vgcm.material(**UNBREAKABLE)
     scene = vgcm.build(block, mat)
-    r = protocols.compression(scene, confinement=p,
-                              load=loading.Loading(progress=0, iso_steps=1000, max_strain=3e-4, ramp_steps=200))
+    r = protocols.compression(
+        scene, confinement=p, load=loading.Loading(progress=0, iso_steps=1000, max_strain=3e-4, ramp_steps=200)
+    )
     c = r.curves
     assert r.stop.startswith("strain limit") and np.all(np.isfinite(c["sigma_a"]))
     assert c["sigma_a"][0] == pytest.approx(p, rel=0.02)
@@ -313,7 +356,9 @@ def stored_energy(scene):
     for i in omega().interactions:
         if i.isReal:
             p = i.phys
-            e += sum(0.5 * f * f / k for f, k in zip(p.fn, p.kn)) + sum(0.5 * f * f / (p.eta * k) for f, k in zip(p.fs, p.kn))
+            e += sum(0.5 * f * f / k for f, k in zip(p.fn, p.kn)) + sum(
+                0.5 * f * f / (p.eta * k) for f, k in zip(p.fs, p.kn)
+            )
     return e
 
 
@@ -326,8 +371,9 @@ def test_rate_100x_faster(block):
     scene = vgcm.build(block, mat)
     slow = protocols.compression(scene, load=loading.Loading(progress=0))
     scene = vgcm.build(block, mat)
-    r = protocols.compression(scene, load=loading.Loading(progress=0, rate=100 * loading.RATE, ramp_steps=100,
-                                                          sample_every=1))
+    r = protocols.compression(
+        scene, load=loading.Loading(progress=0, rate=100 * loading.RATE, ramp_steps=100, sample_every=1)
+    )
     c = r.curves
     assert r.stop.why is stops.Why.STRAIN_LIMIT and np.all(np.isfinite(c["sigma_a"]))
     assert 0 < stored_energy(scene) <= energy_in(r, mat.thickness)
@@ -359,9 +405,11 @@ def test_real_masses_dt_above_critical_is_refused(block):
     crit, it = I.criticalDt, O.iter
     nodes = np.array(O.bodies[3].shape.nodes)
     O.dt = 2 * crit
-    with pytest.raises(RuntimeError, match=rf"O\.dt = {2 * crit:.6g} is above dtSafety x critical step = 0\.8 x {crit:.6g}"):
+    with pytest.raises(
+        RuntimeError, match=rf"O\.dt = {2 * crit:.6g} is above dtSafety x critical step = 0\.8 x {crit:.6g}"
+    ):
         vgcm.run(10)
-    assert O.iter == it and np.array_equal(np.array(O.bodies[3].shape.nodes), nodes)   # nothing moved
+    assert O.iter == it and np.array_equal(np.array(O.bodies[3].shape.nodes), nodes)  # nothing moved
 
 
 def inject_nan(asm, c, k):
@@ -373,7 +421,7 @@ def inject_nan(asm, c, k):
 
 def test_nan_velocity_of_a_corner_node_names_body_and_node(block):
     vgcm.build(block, vgcm.material())
-    n = int(np.argmin(np.hypot(*block.nodes.T)))            # the node at (0, 0): in no contact's triangle
+    n = int(np.argmin(np.hypot(*block.nodes.T)))  # the node at (0, 0): in no contact's triangle
     c = int(block.node_cell[n])
     inject_nan(block, c, n - int(block.cells["first_node"][c]))
     with pytest.raises(RuntimeError, match=rf"body {c} \(node {n - block.cells['first_node'][c]}\) has a non-finite"):
@@ -383,7 +431,7 @@ def test_nan_velocity_of_a_corner_node_names_body_and_node(block):
 def test_nan_velocity_of_an_inner_node_names_body_and_node(block):
     vgcm.build(block, vgcm.material())
     c = 7
-    k = int(block.cells["n_vertices"][c])                   # the inner node: in every triangle of the cell
+    k = int(block.cells["n_vertices"][c])  # the inner node: in every triangle of the cell
     inject_nan(block, c, k)
     with pytest.raises(RuntimeError, match=rf"body {c} \(node {k}\)"):
         vgcm.run(5)
@@ -396,6 +444,7 @@ def test_an_error_yade_loses_is_still_raised(block):
     import re
     import time
     from yade.wrapper import VgcmIntegrator
+
     vgcm.build(block, vgcm.material())
     inject_nan(block, 7, 0)
     O = omega()
@@ -403,11 +452,11 @@ def test_an_error_yade_loses_is_still_raised(block):
     t0 = time.time()
     while O.running and time.time() - t0 < 60:
         time.sleep(0.01)
-    O.wait()                                                  # the error is lost here: no exception
+    O.wait()  # the error is lost here: no exception
     I = next(e for e in O.engines if isinstance(e, VgcmIntegrator))
     assert O.iter == 0 and re.search(r"body 7 \(node 0\) has a non-finite", I.lastError)
     with pytest.raises(RuntimeError, match=r"body 7 \(node 0\) has a non-finite"):
-        vgcm.run(5)                                           # the same scene again: raised, every time
+        vgcm.run(5)  # the same scene again: raised, every time
     assert I.lastError.startswith("VgcmIntegrator: body 7")
 
 
@@ -424,6 +473,7 @@ def test_run_stopped_early_by_another_engine_raises_unless_intended(block):
     engines): an error naming the steps taken, unless the caller says the stop was intended (as the protocols'
     sampler does); then the steps taken (1: the runner pauses in the first step)."""
     from yade.wrapper import PyRunner
+
     vgcm.build(block, vgcm.material())
     O = omega()
     O.engines = O.engines + [PyRunner(iterPeriod=1, command="from yade import O\nif O.iter >= 3: O.pause()")]
@@ -445,8 +495,9 @@ def compress_with_new_contacts(asm, factor, mass_scaling=True):
     scene = vgcm.build(asm, mat, mass_scaling=mass_scaling)
     masses = {c: np.array(omega().bodies[c].shape.nodeMass) for c in range(len(asm.cells))}
     mat.kn *= factor
-    r = protocols.compression(scene, load=loading.Loading(progress=0, max_strain=1e-3, ramp_steps=200,
-                                                          peak_drop=0.5, sample_every=1))
+    r = protocols.compression(
+        scene, load=loading.Loading(progress=0, max_strain=1e-3, ramp_steps=200, peak_drop=0.5, sample_every=1)
+    )
     return scene, r, masses, mat
 
 
@@ -466,8 +517,8 @@ def test_new_contacts_mass_scaling_adapts(factor):
     work, stored = energy_in(r, mat.thickness), stored_energy(scene)
     Faces(asm, mat.thickness).prescribe(TOP, "y", 0.0)
     omega().run(2000, True)
-    assert stored_energy(scene) <= 1.01 * stored            # measured +0.2 % (1 and 1e6): the energy balance closes to 1 %
-    if factor == 1.0:        # energy balance closes: measured 0.99996
+    assert stored_energy(scene) <= 1.01 * stored  # measured +0.2 % (1 and 1e6): the energy balance closes to 1 %
+    if factor == 1.0:  # energy balance closes: measured 0.99996
         assert stored == pytest.approx(work, rel=0.01)
 
 
@@ -501,7 +552,7 @@ def test_real_masses_new_contact_lowers_the_step():
         dt0 = O.dt
         f = Faces(asm, mat.thickness)
         f.prescribe(BOTTOM, "y", 0.0)
-        f.prescribe(TOP, "y", -0.1)                             # 0.1 m/s: contact after ~160 steps
+        f.prescribe(TOP, "y", -0.1)  # 0.1 m/s: contact after ~160 steps
         if adapt:
             O.run(2000, True)
             assert any(i.isReal and not i.geom.laguerre for i in O.interactions)
@@ -523,7 +574,7 @@ def jump_existing_contact(block, factor):
     f.prescribe(TOP, "y", -1e-9)
     O = omega()
     O.run(300, True)
-    mid = np.array((0.005, 0.01))                  # the contact nearest the centre of the 10 x 20 mm block
+    mid = np.array((0.005, 0.01))  # the contact nearest the centre of the 10 x 20 mm block
     i = min((i for i in O.interactions if i.isReal), key=lambda i: np.hypot(*(np.array(i.geom.refPoint) - mid)))
     i.phys.kn = [k * factor for k in i.phys.kn]
     return O, scene

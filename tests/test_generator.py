@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """Laguerre assembly generator (formulation §2), and the contact geometry the C++ side computes on its
 edges (formulation §3-4)."""
+
 import math
 
 import numpy as np
@@ -25,18 +26,25 @@ def contact_geometry(rect):
     Laguerre contacts of the default specimen, per Lobatto point count n: arrays over the edges of
     rect.edges of normal (E, 2), overlap, dv, ref (the reference point x0, (E, 2)), offsets (E, n), width."""
     from yade.wrapper import Omega
+
     O = Omega()
     out = {}
     for n in vgcm.lobatto.COUNTS:
         vgcm.build(rect, vgcm.material(), points=n, new_contacts=False)
         geoms = [O.interactions[int(a), int(b)].geom for a, b in zip(rect.edges["a"], rect.edges["b"])]
-        out[n] = {"normal": np.array([tuple(g.normal) for g in geoms]), "overlap": np.array([g.overlap for g in geoms]),
-                  "dv": np.array([g.dv for g in geoms]), "ref": np.array([tuple(g.refPoint) for g in geoms]),
-                  "offsets": np.array([list(g.offsets) for g in geoms]), "width": np.array([g.width for g in geoms])}
+        out[n] = {
+            "normal": np.array([tuple(g.normal) for g in geoms]),
+            "overlap": np.array([g.overlap for g in geoms]),
+            "dv": np.array([g.dv for g in geoms]),
+            "ref": np.array([tuple(g.refPoint) for g in geoms]),
+            "offsets": np.array([list(g.offsets) for g in geoms]),
+            "width": np.array([g.width for g in geoms]),
+        }
     return out
 
 
 # --- areas ---------------------------------------------------------------------
+
 
 def test_rectangle_cell_areas_sum_to_specimen_area(rect):
     assert rect.area() == pytest.approx(0.08 * 0.16, rel=1e-9)
@@ -48,7 +56,7 @@ def test_disc_cell_areas_sum_to_outline_and_circle(disc):
     assert disc.area() == pytest.approx(disc.outline_area(), rel=1e-9)
     # ... and the inscribed M-gon differs from the circle by ~ (2 pi / M)^2 / 6
     m = len(disc.outline)
-    circle = math.pi * 0.04 ** 2
+    circle = math.pi * 0.04**2
     expected = 1 - m / (2 * math.pi) * math.sin(2 * math.pi / m)
     assert (circle - disc.area()) / circle == pytest.approx(expected, rel=1e-6)
     assert expected < 1e-4
@@ -62,6 +70,7 @@ def test_cell_area_field_matches_polygons(rect):
 
 
 # --- topology ------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("name", ["rect", "disc"])
 def test_interior_edges_shared_by_exactly_two_cells(name, request):
@@ -106,8 +115,8 @@ def test_cells_convex_ccw_and_triangles_positive(name, request):
     for v in cell_polys(a):
         e = np.roll(v, -1, 0) - v
         cross = e[:, 0] * np.roll(e[:, 1], -1) - e[:, 1] * np.roll(e[:, 0], -1)
-        assert np.all(cross > -1e-14)          # convex (collinear at worst)
-        assert cross.sum() > 0                  # counter-clockwise
+        assert np.all(cross > -1e-14)  # convex (collinear at worst)
+        assert cross.sum() > 0  # counter-clockwise
     t = a.triangles
     x = a.nodes
     area = 0.5 * np.cross(x[t[:, 1]] - x[t[:, 0]], x[t[:, 2]] - x[t[:, 0]])
@@ -135,10 +144,11 @@ def test_inner_node_rule(rect):
     np.testing.assert_array_equal(c["inner"][~moved], c["center"][~moved])
     np.testing.assert_array_equal(c["inner"][moved], c["centroid"][moved])
     assert rect.info["inner_moved"] == int(moved.sum())
-    assert moved.sum() < 0.05 * len(c)       # a rare repair, not the rule
+    assert moved.sum() < 0.05 * len(c)  # a rare repair, not the rule
 
 
 # --- the power-distance property ---------------------------------------------------
+
 
 @pytest.mark.parametrize("name", ["rect", "disc"])
 def test_power_distance_property(name, request):
@@ -148,7 +158,7 @@ def test_power_distance_property(name, request):
     probes, owner = [], []
     for c in range(len(a.cells)):
         v = a.cell_vertices(c)
-        w = rng.dirichlet(np.ones(len(v)), size=3)     # random points inside the convex cell
+        w = rng.dirichlet(np.ones(len(v)), size=3)  # random points inside the convex cell
         probes.append(w @ v)
         owner += [a.cells["seed"][c]] * 3
     probes = np.vstack(probes)
@@ -161,9 +171,10 @@ def test_power_distance_property(name, request):
 
 # --- counts --------------------------------------------------------------------
 
+
 def test_default_rectangle_has_about_1630_cells(rect):
     assert 0.9 * 1630 <= len(rect.cells) <= 1.1 * 1630
-    assert rect.info["n_circles"] == 1630          # N = (1 - n) A / (pi r_mean^2)
+    assert rect.info["n_circles"] == 1630  # N = (1 - n) A / (pi r_mean^2)
     assert len(rect.cells) == rect.info["n_circles"] - len(rect.info["hidden"])
 
 
@@ -181,6 +192,7 @@ def test_packing_relaxed_and_inside(rect):
 
 # --- contact edge geometry (formulation §3) ---------------------------------------
 
+
 def test_edge_geometry(rect, contact_geometry):
     """The edge table (normal, overlap, length) and the contact geometry on it (reference point x0 and
     d_v, as the C++ side computes them at creation)."""
@@ -192,8 +204,8 @@ def test_edge_geometry(rect, contact_geometry):
     d = np.linalg.norm(xb - xa, axis=1)
     n = e["normal"]
     np.testing.assert_allclose(n, (xb - xa) / d[:, None], atol=1e-15)
-    np.testing.assert_allclose(e["overlap"], ra + rb - d, atol=1e-15)                      # (F8)
-    np.testing.assert_allclose(g["normal"], n, atol=1e-15)                                 # (F7) the same in C++
+    np.testing.assert_allclose(e["overlap"], ra + rb - d, atol=1e-15)  # (F8)
+    np.testing.assert_allclose(g["normal"], n, atol=1e-15)  # (F7) the same in C++
     np.testing.assert_allclose(g["overlap"], e["overlap"], atol=1e-15)
     # the Laguerre edge is perpendicular to the centre line and passes through x0
     chord = e["p2"] - e["p1"]
@@ -202,8 +214,8 @@ def test_edge_geometry(rect, contact_geometry):
     # (F9): x0 = x_a + (R_a - U/2 - d_v) n
     np.testing.assert_allclose(x0, xa + (ra - e["overlap"] / 2 - dv)[:, None] * n, atol=1e-15)
     # power equality on the edge: |x0 - x_a|^2 - R_a^2 = |x0 - x_b|^2 - R_b^2
-    pa = ((x0 - xa) ** 2).sum(1) - ra ** 2
-    pb = ((x0 - xb) ** 2).sum(1) - rb ** 2
+    pa = ((x0 - xa) ** 2).sum(1) - ra**2
+    pb = ((x0 - xb) ** 2).sum(1) - rb**2
     assert np.abs(pa - pb).max() < 1e-12
     np.testing.assert_allclose(e["length"], np.linalg.norm(chord, axis=1), rtol=1e-12)
     np.testing.assert_array_equal(e["thickness"], 0.08)
@@ -214,7 +226,7 @@ def test_lobatto_offsets_on_the_edge(rect, contact_geometry):
     e = rect.edges
     w1, w2, w3, w5 = (contact_geometry[n]["offsets"] for n in (1, 2, 3, 5))
     x0, n = contact_geometry[3]["ref"], contact_geometry[3]["normal"]
-    tangent = np.column_stack([-n[:, 1], n[:, 0]])                  # t = n rotated by +90 degrees
+    tangent = np.column_stack([-n[:, 1], n[:, 0]])  # t = n rotated by +90 degrees
     w = w5
     np.testing.assert_allclose(np.abs(w[:, -1] - w[:, 0]), e["length"], rtol=1e-9)
     np.testing.assert_allclose(w3[:, 1], 0.5 * (w3[:, 0] + w3[:, 2]), atol=1e-16)
@@ -234,13 +246,15 @@ def test_lobatto_rotational_stiffness(npts, factor, contact_geometry):
     assert a.sum() == pytest.approx(1.0, rel=1e-15)
     for off, wbar in zip(g["offsets"], g["width"]):
         centre = (a * off).sum() if npts > 1 else 0.0
-        assert (a * (off - centre) ** 2).sum() == pytest.approx(factor * wbar ** 2, rel=1e-12, abs=1e-30)
+        assert (a * (off - centre) ** 2).sum() == pytest.approx(factor * wbar**2, rel=1e-12, abs=1e-30)
 
 
 # --- hidden points, determinism, files --------------------------------------------
 
+
 def test_hidden_point_is_reported_and_dropped():
     from yade.wrapper import VgcmLaguerre
+
     x, y, r = [0.3, 0.7, 0.5], [0.5, 0.5, 0.5], [0.4, 0.4, 0.01]
     out = VgcmLaguerre.tessellate(x, y, r, [0, 1, 1, 0], [0, 0, 1, 1], 0.0)
     assert list(out["hidden"]) == [2]
@@ -250,11 +264,12 @@ def test_hidden_point_is_reported_and_dropped():
     for v in out["vertices"][:2]:
         v = np.array(v)
         areas.append(0.5 * (v[:, 0] * np.roll(v[:, 1], -1) - np.roll(v[:, 0], -1) * v[:, 1]).sum())
-    assert areas == pytest.approx([0.5, 0.5], rel=1e-12)   # equal weights: the bisector x = 0.5
+    assert areas == pytest.approx([0.5, 0.5], rel=1e-12)  # equal weights: the bisector x = 0.5
 
 
 def test_unequal_weights_shift_the_edge():
     from yade.wrapper import VgcmLaguerre
+
     # power line between (0.25, R=0.2) and (0.75, R=0.1): x = 0.5 + (0.2^2 - 0.1^2) / (2 * 0.5) = 0.53
     out = VgcmLaguerre.tessellate([0.25, 0.75], [0.5, 0.5], [0.2, 0.1], [0, 1, 1, 0], [0, 0, 1, 1], 0.0)
     xs = sorted({round(p[0], 12) for p in out["vertices"][0]})
@@ -297,10 +312,27 @@ def test_plot_and_vtk(small, tmp_path):
 def test_spatial_order_is_the_morton_curve():
     """vgcm.packing.spatial_order on a 4 x 4 grid: the Z-order (x bit first), ties stable."""
     from vgcm.packing import spatial_order
-    g = np.array([(x, y) for y in range(4) for x in range(4)], float)      # row by row
+
+    g = np.array([(x, y) for y in range(4) for x in range(4)], float)  # row by row
     order = spatial_order(g, bits=2)
-    z = [(0, 0), (1, 0), (0, 1), (1, 1), (2, 0), (3, 0), (2, 1), (3, 1),
-         (0, 2), (1, 2), (0, 3), (1, 3), (2, 2), (3, 2), (2, 3), (3, 3)]
+    z = [
+        (0, 0),
+        (1, 0),
+        (0, 1),
+        (1, 1),
+        (2, 0),
+        (3, 0),
+        (2, 1),
+        (3, 1),
+        (0, 2),
+        (1, 2),
+        (0, 3),
+        (1, 3),
+        (2, 2),
+        (3, 2),
+        (2, 3),
+        (3, 3),
+    ]
     assert [tuple(int(v) for v in g[i]) for i in order] == z
     assert list(spatial_order(np.zeros((3, 2)))) == [0, 1, 2]
 

@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """No import circles in py/vgcm, lazy imports (inside functions) included: the modules form a layered graph."""
+
 import ast
 from pathlib import Path
 
@@ -20,7 +21,7 @@ def import_graph():
         deps = set()
         for n in ast.walk(ast.parse(p.read_text())):
             if isinstance(n, ast.ImportFrom):
-                base = pkg.split(".")[:len(pkg.split(".")) - (n.level - 1)] if n.level else []
+                base = pkg.split(".")[: len(pkg.split(".")) - (n.level - 1)] if n.level else []
                 target = ".".join(base + ([n.module] if n.module else [])) if n.level else (n.module or "")
                 named = [f"{target}.{a.name}" for a in n.names if f"{target}.{a.name}" in mods]
                 deps.update(named or ([target] if target in mods else []))
@@ -38,13 +39,14 @@ def cycle(graph):
         state[m] = "open"
         for d in sorted(graph.get(m, ())):
             if state.get(d) == "open":
-                return path[path.index(d):] + [d]
+                return path[path.index(d) :] + [d]
             if d not in state:
                 found = visit(d, path + [d])
                 if found:
                     return found
         state[m] = "done"
         return None
+
     for m in sorted(graph):
         if m not in state:
             found = visit(m, [m])
@@ -56,7 +58,7 @@ def cycle(graph):
 def test_the_reader_finds_lazy_imports_and_cycles():
     g = import_graph()
     assert "vgcm.loading" in g["vgcm.protocols"] and "vgcm.controls" in g["vgcm.protocols"]
-    assert "vgcm.jobs" in g["vgcm.executors"]                   # `from . import jobs as _jobs`
+    assert "vgcm.jobs" in g["vgcm.executors"]  # `from . import jobs as _jobs`
     assert cycle({"a": {"b"}, "b": {"c"}, "c": {"a"}}) == ["a", "b", "c", "a"]
     assert cycle({"a": {"b"}, "b": set()}) is None
 

@@ -2,6 +2,7 @@
 """vgcm.jobs and vgcm.executors with a fake yade (tests/fake_yade.py): subprocesses, the journal,
 resume, failures, timeouts, the executors' agreement, the Slurm job script; and one
 reduced-specimen campaign with the real yade through LocalCluster and yade-batch."""
+
 import json
 import os
 import textwrap
@@ -32,19 +33,24 @@ def test_job_key_arguments_and_refusals():
     a = jobs.Job("uniaxial", {"mu": 0.1 + 0.2, "model": "rigid"}, seed=3)
     b = jobs.Job("uniaxial", {"model": "rigid", "mu": 0.30000000000000004}, seed=3)
     assert a.key == b.key and len(a.key) == 12
-    assert a.key != jobs.Job("uniaxial", {"mu": 0.3, "model": "rigid"}, seed=3).key     # every bit counts
+    assert a.key != jobs.Job("uniaxial", {"mu": 0.3, "model": "rigid"}, seed=3).key  # every bit counts
     assert a.key != jobs.Job("uniaxial", a.params, seed=4).key != jobs.Job("tension", a.params, seed=3).key
     assert a.arguments() == ["model='rigid'", "mu=0.30000000000000004", "seed=3"]
-    for bad, msg in ((dict(test="uniaxial", params={"seed": 2}), "seed is a field"),
-                     (dict(test="uniaxial", params={"OUT": "x"}), "OUT is a field"),
-                     (dict(test="../x", params={}), "test must be"), (dict(test="uniaxial", seed=1.5), "seed must be")):
+    for bad, msg in (
+        (dict(test="uniaxial", params={"seed": 2}), "seed is a field"),
+        (dict(test="uniaxial", params={"OUT": "x"}), "OUT is a field"),
+        (dict(test="../x", params={}), "test must be"),
+        (dict(test="uniaxial", seed=1.5), "seed must be"),
+    ):
         with pytest.raises(ValueError, match=msg):
             jobs.Job(**bad)
     for bad, msg in ((dict(threads=0), "threads must be"), (dict(timeout=-1), "timeout must be")):
         with pytest.raises(ValueError, match=msg):
             jobs.Settings(**bad)
-    for bad, msg in ((dict(name="cloud"), "executor must be one of local, slurm, batch, serial"),
-                     (dict(name="local", workers=0), "workers must be")):
+    for bad, msg in (
+        (dict(name="cloud"), "executor must be one of local, slurm, batch, serial"),
+        (dict(name="local", workers=0), "workers must be"),
+    ):
         with pytest.raises(ValueError, match=msg):
             executors.make(**bad)
 
@@ -73,8 +79,9 @@ def test_resume_after_an_interrupt_repeats_no_job(tmp_path, monkeypatch):
 
     def interrupt(line):
         seen.append(line)
-        if len(seen) == 4:                  # two jobs finished (two lines each): Ctrl-C
+        if len(seen) == 4:  # two jobs finished (two lines each): Ctrl-C
             raise KeyboardInterrupt
+
     with pytest.raises(KeyboardInterrupt):
         jobs.run_jobs(some_jobs(5), str(tmp_path / "w"), executors.Serial(), fake(), write=interrupt)
     assert len(log_lines(tmp_path / "calls")) == 2
@@ -98,8 +105,13 @@ def test_failures_are_recorded_and_the_campaign_goes_on(tmp_path, monkeypatch):
     # failed jobs stay failed on a rerun unless retry_failed
     monkeypatch.delenv("FAKE_YADE_FAIL")
     monkeypatch.delenv("FAKE_YADE_NOPEAK")
-    assert jobs.run_jobs(some_jobs(5), str(tmp_path / "w"), executors.Serial(), fake(), write=out.append)[2]["status"] == "failed"
-    again = jobs.run_jobs(some_jobs(5), str(tmp_path / "w"), executors.Serial(), fake(), write=out.append, retry_failed=True)
+    assert (
+        jobs.run_jobs(some_jobs(5), str(tmp_path / "w"), executors.Serial(), fake(), write=out.append)[2]["status"]
+        == "failed"
+    )
+    again = jobs.run_jobs(
+        some_jobs(5), str(tmp_path / "w"), executors.Serial(), fake(), write=out.append, retry_failed=True
+    )
     assert all(r["status"] == "ok" for r in again)
 
 
@@ -110,7 +122,10 @@ def test_missing_json_and_non_finite_results(tmp_path):
     (tmp_path / "uniaxial.json").write_text('{"E": NaN, "stop": "load below 0.8 x peak"}')
     assert jobs.finish(job, str(tmp_path), 0, 1.0, "")["message"] == "E = nan (not finite)"
     (tmp_path / "uniaxial.json").write_text('{"E": 1.0, "runs": [{"confinement": 5e6, "stop": "strain limit 0.02"}]}')
-    assert jobs.finish(job, str(tmp_path), 0, 1.0, "")["message"] == "no peak at confinement 5 MPa: the run ended on 'strain limit 0.02'"
+    assert (
+        jobs.finish(job, str(tmp_path), 0, 1.0, "")["message"]
+        == "no peak at confinement 5 MPa: the run ended on 'strain limit 0.02'"
+    )
 
 
 def test_timeout(tmp_path, monkeypatch):
@@ -133,11 +148,12 @@ def test_local_cluster_and_yade_batch_agree(tmp_path, monkeypatch):
     assert [r["results"] for r in a] == [r["results"] for r in b]
     assert a[3]["message"] == b[3]["message"] == "exit status 1: ValueError: injected failure (FAKE_YADE_FAIL)"
     assert len(log_lines(tmp_path / "calls")) == 12
-    assert (tmp_path / "batch" / "batch").is_dir()            # the yade-batch table and its job logs
+    assert (tmp_path / "batch" / "batch").is_dir()  # the yade-batch table and its job logs
 
 
 def test_slurm_job_script_from_the_config(tmp_path):
-    (tmp_path / "slurm.cfg").write_text(textwrap.dedent("""\
+    (tmp_path / "slurm.cfg").write_text(
+        textwrap.dedent("""\
         # a cluster
         cores = 4
         memory = 8GB
@@ -145,11 +161,13 @@ def test_slurm_job_script_from_the_config(tmp_path):
         queue = long     # partition
         account = rock-lab
         jobs = 3
-        """))
+        """)
+    )
     cfg = executors.slurm_config(str(tmp_path / "slurm.cfg"), walltime="05:00:00")
     assert (cfg["cores"], cfg["jobs"], cfg["walltime"], cfg["queue"]) == (4, 3, "05:00:00", "long")
-    ex = executors.make("slurm", config=str(tmp_path / "slurm.cfg"), walltime="05:00:00",
-                        log_directory=str(tmp_path / "logs"))
+    ex = executors.make(
+        "slurm", config=str(tmp_path / "slurm.cfg"), walltime="05:00:00", log_directory=str(tmp_path / "logs")
+    )
     assert ex.workers == 12
     cluster = executors.slurm_cluster(ex.config)
     try:
@@ -157,12 +175,21 @@ def test_slurm_job_script_from_the_config(tmp_path):
     finally:
         cluster.close()
     sbatch = [l for l in script.splitlines() if l.startswith("#SBATCH")]
-    for want in ("#SBATCH -p long", "#SBATCH -A rock-lab", "#SBATCH -n 1", "#SBATCH --cpus-per-task=4",
-                 "#SBATCH --mem=", "#SBATCH -t 05:00:00"):
+    for want in (
+        "#SBATCH -p long",
+        "#SBATCH -A rock-lab",
+        "#SBATCH -n 1",
+        "#SBATCH --cpus-per-task=4",
+        "#SBATCH --mem=",
+        "#SBATCH -t 05:00:00",
+    ):
         assert any(l.startswith(want) for l in sbatch), (want, sbatch)
     assert "--nthreads 4" in script and "export PYTHONPATH=" in script and "distributed.cli.dask_worker" in script
-    for bad, msg in (({"cores": 0}, "cores must be >= 1"), ({"gpus": 1}, "unknown Slurm setting 'gpus'"),
-                     ({"jobs": "many"}, "jobs must be int")):
+    for bad, msg in (
+        ({"cores": 0}, "cores must be >= 1"),
+        ({"gpus": 1}, "unknown Slurm setting 'gpus'"),
+        ({"jobs": "many"}, "jobs must be int"),
+    ):
         with pytest.raises(ValueError, match=msg):
             executors.slurm_config(None, **bad)
 
@@ -191,9 +218,15 @@ def test_campaign_local_cluster_equals_yade_batch_real_yade(tmp_path):
     settings = jobs.Settings(str(root), yade=str(BUILD / "bin" / "yade"))
     got = {}
     for name in ("local", "batch"):
-        todo = [jobs.Job(j.test, j.params, j.seed, j.script, j.out.replace("runs/t", f"runs/{name}"))
-                for j in jobs.table_jobs(str(tmp_path / "t.txt"))]
-        ex = executors.Batch(2, batch=str(BUILD / "bin" / "yade-batch")) if name == "batch" else executors.make("local", 2)
+        todo = [
+            jobs.Job(j.test, j.params, j.seed, j.script, j.out.replace("runs/t", f"runs/{name}"))
+            for j in jobs.table_jobs(str(tmp_path / "t.txt"))
+        ]
+        ex = (
+            executors.Batch(2, batch=str(BUILD / "bin" / "yade-batch"))
+            if name == "batch"
+            else executors.make("local", 2)
+        )
         with ex:
             got[name] = jobs.run_jobs(todo, str(tmp_path / name), ex, settings, write=print)
     for a, b in zip(got["local"], got["batch"]):

@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """Macro-property extraction (vgcm.macro) and the script parameters (vgcm.config), without a run."""
+
 import math
 
 import numpy as np
@@ -44,10 +45,10 @@ def test_elastic_moduli_regression_range():
     peak = s.max()
     assert peak == pytest.approx(90e6)
     el = -0.2 * e
-    E, nu = macro.elastic_moduli(e, s, el, lo=0.1, hi=0.5)   # 9-45 MPa: the first branch only
+    E, nu = macro.elastic_moduli(e, s, el, lo=0.1, hi=0.5)  # 9-45 MPa: the first branch only
     assert E == pytest.approx(30e9, rel=1e-9)
     assert nu == pytest.approx(0.2, rel=1e-9)
-    E2, _ = macro.elastic_moduli(e, s, el, lo=0.7, hi=0.9)   # the second branch
+    E2, _ = macro.elastic_moduli(e, s, el, lo=0.7, hi=0.9)  # the second branch
     assert E2 == pytest.approx(10e9, rel=1e-9)
     with pytest.raises(ValueError, match="samples"):
         macro.elastic_moduli(e[:3], s[:3])
@@ -61,17 +62,27 @@ def test_brazilian_strength_formula():
 
 
 def test_loading_input_is_checked():
-    for kw, name in ((dict(rate=0), "rate"), (dict(stop_fraction=1.0), "stop_fraction"), (dict(max_strain=-1), "max_strain"),
-                     (dict(sample_every=0), "sample_every"), (dict(ramp_steps=0), "ramp_steps"),
-                     (dict(iso_tolerance=2), "iso_tolerance"), (dict(rate=float("nan")), "rate")):
+    for kw, name in (
+        (dict(rate=0), "rate"),
+        (dict(stop_fraction=1.0), "stop_fraction"),
+        (dict(max_strain=-1), "max_strain"),
+        (dict(sample_every=0), "sample_every"),
+        (dict(ramp_steps=0), "ramp_steps"),
+        (dict(iso_tolerance=2), "iso_tolerance"),
+        (dict(rate=float("nan")), "rate"),
+    ):
         with pytest.raises(ValueError, match=name):
             Loading(**kw)
 
 
 def test_table1_selection_by_model_and_law():
     base = dict(config.PARAMETERS)
-    for model, law, kn, mu in (("flexible", "brittle", 211.56e11, 0.40), ("rigid", "bilinear", 109.83e11, 0.50),
-                               ("pcm-rigid", "brittle", 109.83e11, 0.40), ("pcm-flexible", "bilinear", 211.56e11, 0.50)):
+    for model, law, kn, mu in (
+        ("flexible", "brittle", 211.56e11, 0.40),
+        ("rigid", "bilinear", 109.83e11, 0.50),
+        ("pcm-rigid", "brittle", 109.83e11, 0.40),
+        ("pcm-flexible", "bilinear", 211.56e11, 0.50),
+    ):
         m, kw = config.make_material(dict(base, model=model, law=law))
         assert m.kn == pytest.approx(kn, rel=1e-12)
         assert m.mu == mu
@@ -109,7 +120,7 @@ def test_no_peak_during_the_start_up():
     """A start-up wobble (here in the first 50 samples, the velocity ramp) is no peak."""
     e = np.linspace(0, 1, 501)
     load = 100 * e
-    load[20:30] = 0.5 * load[20:30]                 # a dip early on
+    load[20:30] = 0.5 * load[20:30]  # a dip early on
     assert macro.peak(e, load, skip=5)[0] == pytest.approx(load[19])
     assert macro.peak(e, load, skip=50)[0] == pytest.approx(100)
     assert loading.peak_skip(Loading(ramp_steps=1000, sample_every=20)) == 50
@@ -118,8 +129,13 @@ def test_no_peak_during_the_start_up():
 
 def test_script_parameters_are_checked_before_any_work():
     base = dict(config.PARAMETERS, **lab.TESTS["envelope"].parameters)
-    for key, bad in (("modulus_range", (0.5, 0.2)), ("modulus_range", 0.3), ("confinements", (0,)),
-                     ("confinements", (0, -5e6)), ("rate", -1.0)):
+    for key, bad in (
+        ("modulus_range", (0.5, 0.2)),
+        ("modulus_range", 0.3),
+        ("confinements", (0,)),
+        ("confinements", (0, -5e6)),
+        ("rate", -1.0),
+    ):
         with pytest.raises(ValueError, match=key):
             config.check(dict(base, **{key: bad}))
     config.check(base)
@@ -129,31 +145,49 @@ def test_rate_table_means_changes_and_seed_one():
     """vgcm.studies.tables.rate_table: per rate the mean and sample std over seeds, the change of the mean from
     the next faster rate, and seed 1's own change; the strength key follows the test."""
     from vgcm.studies import tables
+
     R = 6.25e-7
     runs = []
     for rate, vals in ((R / 64, (100e6, 110e6, 120e6)), (R / 128, (99e6, 108e6, 117e6))):
         for seed, v in zip((1, 2, 3), vals):
             runs.append(dict(test="uniaxial", peak_stress=v, steps=1000 * seed, params=dict(rate=rate, seed=seed)))
-    runs.append(dict(test="brazilian", tensile_strength_indirect=8e6, peak_stress=1.0, steps=10, params=dict(rate=R / 64, seed=1)))
+    runs.append(
+        dict(
+            test="brazilian", tensile_strength_indirect=8e6, peak_stress=1.0, steps=10, params=dict(rate=R / 64, seed=1)
+        )
+    )
     rows = [r.split("|")[1:-1] for r in tables.rate_table(runs).splitlines()[2:]]
     rows = [[c.strip() for c in r] for r in rows]
-    assert rows[0][:4] == ["brazilian", "1/64", "1", "8.00"]          # sigma_t,ind, not peak_stress
+    assert rows[0][:4] == ["brazilian", "1/64", "1", "8.00"]  # sigma_t,ind, not peak_stress
     assert rows[1][:6] == ["uniaxial", "1/64", "3", "110.00", "10.00", ""]
     assert rows[2][:8] == ["uniaxial", "1/128", "3", "108.00", "9.00", "-1.8 %", "99.00", "-1.0 %"]
-    assert rows[2][8] == "2000"                                       # mean steps over the seeds
-
+    assert rows[2][8] == "2000"  # mean steps over the seeds
 
 
 def test_rate_table_groups_by_model_and_law_when_they_vary():
     """Two models (the law from the material record): one row group per (model, law, test), the change per model."""
     from vgcm.studies import tables
+
     R = 6.25e-7
-    runs = [dict(test="tension", tensile_strength_direct=v, steps=1, material=dict(law="bilinear"),
-                 params=dict(model=m, rate=r, seed=1)) for m, r, v in (("rigid", R / 64, 10e6), ("rigid", R / 128, 9.9e6),
-                                                                     ("flexible", R / 64, 11e6), ("flexible", R / 128, 11.22e6))]
+    runs = [
+        dict(
+            test="tension",
+            tensile_strength_direct=v,
+            steps=1,
+            material=dict(law="bilinear"),
+            params=dict(model=m, rate=r, seed=1),
+        )
+        for m, r, v in (
+            ("rigid", R / 64, 10e6),
+            ("rigid", R / 128, 9.9e6),
+            ("flexible", R / 64, 11e6),
+            ("flexible", R / 128, 11.22e6),
+        )
+    ]
     rows = [[c.strip() for c in r.split("|")[1:-1]] for r in tables.rate_table(runs).splitlines()[2:]]
     assert [r[0] for r in rows] == ["flexible bilinear tension"] * 2 + ["rigid bilinear tension"] * 2
     assert rows[1][7] == "+2.0 %" and rows[3][7] == "-1.0 %"
+
 
 def test_post_peak_ratio_of_a_piecewise_linear_curve():
     """Peak 10 at strain 1, then down 30 per unit strain: 7 at 1.1, 5 at 1 + 1/6."""
@@ -163,17 +197,19 @@ def test_post_peak_ratio_of_a_piecewise_linear_curve():
     assert macro.post_peak_ratio(e, load, fraction=0.5) == pytest.approx(1 / 6, rel=1e-9)
     # between samples: the crossing is interpolated (samples at 1.05 and 1.15, crossing at 1.1)
     coarse = np.array([0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.05, 1.15, 1.3])
-    assert macro.post_peak_ratio(coarse, np.interp(coarse, [0, 1, 1.2, 2], [0, 10, 4, 4])) == pytest.approx(0.1, rel=1e-9)
+    assert macro.post_peak_ratio(coarse, np.interp(coarse, [0, 1, 1.2, 2], [0, 10, 4, 4])) == pytest.approx(
+        0.1, rel=1e-9
+    )
     # tension: the strain's sign does not matter
     assert macro.post_peak_ratio(-e, load) == pytest.approx(0.1, rel=1e-9)
 
 
 def test_post_peak_ratio_none_when_the_load_stays_up_or_never_peaks():
     e = np.linspace(0, 2, 201)
-    plateau = np.interp(e, [0, 1, 1.1, 2], [0, 10, 8, 8])          # a confirmed peak, never below 7
+    plateau = np.interp(e, [0, 1, 1.1, 2], [0, 10, 8, 8])  # a confirmed peak, never below 7
     assert macro.post_peak_ratio(e, plateau) is None
     assert macro.post_peak_ratio(e, plateau, fraction=0.85) == pytest.approx(0.075, rel=1e-9)
-    assert macro.post_peak_ratio(e, 10 * e) is None                 # no peak
+    assert macro.post_peak_ratio(e, 10 * e) is None  # no peak
     with pytest.raises(ValueError, match="fraction"):
         macro.post_peak_ratio(e, plateau, fraction=1.0)
     with pytest.raises(ValueError, match="strain at the peak"):
@@ -190,5 +226,5 @@ def test_post_peak_ratio_follows_the_first_peak_rule():
     assert macro.post_peak_ratio(e, load, peak_drop=0.2) == pytest.approx((4.2 / 18) / 2, rel=1e-9)
     # a maximum during the start-up samples is no peak
     early = np.interp(e, [0, 0.02, 0.04, 1, 1.3], [0, 5, 1, 10, 1])
-    assert macro.post_peak_ratio(e, early, skip=1) == pytest.approx(0.0075 / 0.02, rel=1e-9)   # 3.5 at 0.0275
+    assert macro.post_peak_ratio(e, early, skip=1) == pytest.approx(0.0075 / 0.02, rel=1e-9)  # 3.5 at 0.0275
     assert macro.post_peak_ratio(e, early, skip=5) == pytest.approx(0.1, rel=1e-9)

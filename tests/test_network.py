@@ -3,6 +3,7 @@
 behind YADE_REMOTE=1, then on 127.0.0.1 with a 128-bit cookie kept out of the logs), the campaign driver's
 Dask cluster listens nowhere, and the job layer's folders and logs are their owner's only
 (tools/patches/yade-remote-localhost.patch, docs/design.md)."""
+
 import os
 import re
 import socket
@@ -19,8 +20,20 @@ ROOT = Path(__file__).resolve().parents[1]
 BUILD = Path(os.environ.get("VGCM_BUILD_DIR", ROOT / "build"))
 FAKE = str(Path(__file__).with_name("fake_yade.py"))
 # a reduced uniaxial test that runs for several seconds
-SCRIPT = [str(BUILD / "bin" / "yade"), "-n", "-x", str(ROOT / "scripts" / "uniaxial.py"), "width=0.02", "height=0.04",
-          "progress=0", "vtk=False", "plots=False", "rate=3.90625e-8", "ramp_steps=200", "sample_every=5"]
+SCRIPT = [
+    str(BUILD / "bin" / "yade"),
+    "-n",
+    "-x",
+    str(ROOT / "scripts" / "uniaxial.py"),
+    "width=0.02",
+    "height=0.04",
+    "progress=0",
+    "vtk=False",
+    "plots=False",
+    "rate=3.90625e-8",
+    "ramp_steps=200",
+    "sample_every=5",
+]
 
 
 def _hex_address(text):
@@ -29,7 +42,7 @@ def _hex_address(text):
     raw = bytes.fromhex(host)
     if len(raw) == 4:
         return socket.inet_ntop(socket.AF_INET, raw[::-1]), int(port, 16)
-    words = b"".join(raw[i:i + 4][::-1] for i in range(0, 16, 4))
+    words = b"".join(raw[i : i + 4][::-1] for i in range(0, 16, 4))
     return socket.inet_ntop(socket.AF_INET6, words), int(port, 16)
 
 
@@ -51,7 +64,7 @@ def listening(pid):
         with open(table) as f:
             for line in f.readlines()[1:]:
                 cols = line.split()
-                if cols[3] == "0A" and cols[9] in inodes:      # 0A: TCP_LISTEN
+                if cols[3] == "0A" and cols[9] in inodes:  # 0A: TCP_LISTEN
                     out.append(_hex_address(cols[1]))
     return out
 
@@ -79,8 +92,14 @@ def test_a_lab_script_listens_on_no_socket(tmp_path):
 
 def test_remote_switch_loopback_only_and_the_cookie_not_printed(tmp_path):
     env = dict(os.environ, YADE_REMOTE="1", XDG_RUNTIME_DIR=str(tmp_path))
-    proc = subprocess.Popen(SCRIPT + ["max_steps=400000", f"OUT={tmp_path}/o"], cwd=tmp_path, env=env,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        SCRIPT + ["max_steps=400000", f"OUT={tmp_path}/o"],
+        cwd=tmp_path,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     try:
         t0 = time.time()
         while len(listening(proc.pid)) < 2 and time.time() - t0 < 120 and proc.poll() is None:
@@ -121,8 +140,13 @@ def test_the_campaign_drivers_local_cluster_listens_nowhere(tmp_path):
     before = set(listening(os.getpid()))
     with executors.make("local", 2) as ex:
         ex.start()
-        recs = jobs.run_jobs([jobs.Job("uniaxial", {"mu": 0.3}, seed=1)], str(tmp_path / "w"), ex,
-                             jobs.Settings(str(ROOT), yade=FAKE), write=lambda s: None)
+        recs = jobs.run_jobs(
+            [jobs.Job("uniaxial", {"mu": 0.3}, seed=1)],
+            str(tmp_path / "w"),
+            ex,
+            jobs.Settings(str(ROOT), yade=FAKE),
+            write=lambda s: None,
+        )
         during = set(listening(os.getpid()))
     assert recs[0]["status"] == "ok"
     assert during - before == set()
@@ -139,26 +163,38 @@ def test_slurm_cluster_tls_and_no_http_listening(tmp_path):
         keys = [stat.S_IMODE(k.stat().st_mode) for k in (tmp_path / "logs").glob(".dask-jobqueue.worker.*")]
     finally:
         cluster.close()
-    assert address.startswith("tls://")                   # only workers with this campaign's credentials get in
-    assert during and {p for _, p in during} == {int(address.rsplit(":", 1)[1])}   # the scheduler's port (IPv4, IPv6), no HTTP
+    assert address.startswith("tls://")  # only workers with this campaign's credentials get in
+    assert during and {p for _, p in during} == {
+        int(address.rsplit(":", 1)[1])
+    }  # the scheduler's port (IPv4, IPv6), no HTTP
     assert "--tls-key" in script and "--no-dashboard" in script and "umask 077" in script
-    assert keys and set(keys) == {0o600}                  # the workers' temporary credentials: owner-only files
+    assert keys and set(keys) == {0o600}  # the workers' temporary credentials: owner-only files
 
 
 def test_job_folders_and_logs_are_private(tmp_path):
-    recs = jobs.run_jobs([jobs.Job("uniaxial", {"mu": 0.3}, seed=1)], str(tmp_path / "w"), executors.Serial(),
-                         jobs.Settings(str(ROOT), yade=FAKE), write=lambda s: None)
+    recs = jobs.run_jobs(
+        [jobs.Job("uniaxial", {"mu": 0.3}, seed=1)],
+        str(tmp_path / "w"),
+        executors.Serial(),
+        jobs.Settings(str(ROOT), yade=FAKE),
+        write=lambda s: None,
+    )
     out = Path(recs[0]["out"])
     mode = lambda p: stat.S_IMODE(p.stat().st_mode)
     assert mode(tmp_path / "w") == 0o700 and mode(out) == 0o700
     assert mode(out / "job.log") == 0o600 and mode(tmp_path / "w" / jobs.JOURNAL) == 0o600
-    assert mode(out / "uniaxial.json") == 0o600                 # written by the job under UMASK
+    assert mode(out / "uniaxial.json") == 0o600  # written by the job under UMASK
 
 
 def test_yade_batch_executor_starts_no_status_page(tmp_path):
     with executors.make("batch", 1) as ex:
-        recs = jobs.run_jobs([jobs.Job("uniaxial", {"mu": 0.3}, seed=1)], str(tmp_path / "w"), ex,
-                             jobs.Settings(str(ROOT), yade=FAKE), write=lambda s: None)
+        recs = jobs.run_jobs(
+            [jobs.Job("uniaxial", {"mu": 0.3}, seed=1)],
+            str(tmp_path / "w"),
+            ex,
+            jobs.Settings(str(ROOT), yade=FAKE),
+            write=lambda s: None,
+        )
     assert recs[0]["status"] == "ok"
     logs = list((tmp_path / "w" / "batch").glob("*.out"))
     assert logs and all("batch summary" not in p.read_text() for p in logs)

@@ -2,6 +2,7 @@
 """A peak without a crack is no strength: the lab JSON says why (`not_a_strength`) and vgcm.jobs keeps such a run
 out of the results.  Frictionless platens on a small disc let it turn between them (two vertical forces at the
 ends of a slightly tilted chord): the load rises and falls with no broken contact."""
+
 import json
 
 import pytest
@@ -22,7 +23,7 @@ def test_frictionless_platens_turn_a_small_disc(tmp_path, friction):
         assert n == 0 and d["cracks"]["tensile"] + d["cracks"]["shear"] == 0
         assert d["not_a_strength"].startswith("no crack at the peak nor after it: the disc turned or slid")
         assert "WARNING: no crack at the peak" in text
-        assert d["tensile_strength_indirect"] < 0.2 * 11e6         # far below the strength with friction
+        assert d["tensile_strength_indirect"] < 0.2 * 11e6  # far below the strength with friction
         assert jobs.failure(d).startswith("no crack at the peak")
     else:
         assert n > 10 and d["not_a_strength"] == "" and jobs.failure(d) == ""
@@ -34,15 +35,24 @@ def test_a_softening_peak_before_the_first_break_is_a_strength():
     cracks after it make it a fracture (a Brazilian disc of the calibration: 0 at the peak, 73 at the end)."""
     import numpy as np
     from vgcm.summary import _cracks_at_peak
+
     c = {"cracks_tensile": np.array([0, 0, 0, 40, 73]), "cracks_shear": np.zeros(5, int)}
     assert _cracks_at_peak(c, 2, "x") == {"cracks_at_peak": {"tensile": 0, "shear": 0}, "not_a_strength": ""}
     c["cracks_tensile"][:] = 0
-    assert _cracks_at_peak(c, 2, "x")["not_a_strength"] == "no crack at the peak nor after it: x; the peak is not a strength"
+    assert (
+        _cracks_at_peak(c, 2, "x")["not_a_strength"]
+        == "no crack at the peak nor after it: x; the peak is not a strength"
+    )
 
 
 def test_failure_names_the_confinement_of_an_envelope_run():
-    d = {"stop": "load below 0.7 x peak", "runs": [{"confinement": 0.0, "not_a_strength": ""},
-                                                     {"confinement": 20e6, "not_a_strength": "no crack at the peak: x"}]}
+    d = {
+        "stop": "load below 0.7 x peak",
+        "runs": [
+            {"confinement": 0.0, "not_a_strength": ""},
+            {"confinement": 20e6, "not_a_strength": "no crack at the peak: x"},
+        ],
+    }
     assert jobs.failure(d) == "no crack at the peak: x at confinement 20 MPa"
     assert jobs.failure({"stop": "load below 0.7 x peak", "not_a_strength": ""}) == ""
 
@@ -56,12 +66,15 @@ def test_a_strain_limit_after_the_peak_keeps_the_peak():
     from vgcm import stops
     from vgcm.loading import Sampler
     from vgcm.macro import FirstPeak
+
     assert jobs.failure(stops.as_json(stops.strain_limit(0.04, True))) == ""
     assert jobs.failure(stops.as_json(stops.strain_limit(0.04, False))).startswith("no peak")
     assert jobs.failure({"stop": "reworded", "stop_reason": "strain_limit", "stop_after_peak": True}) == ""
-    assert jobs.failure({"stop": "reworded", "stop_reason": "step_budget", "stop_after_peak": False}).startswith("no peak")
+    assert jobs.failure({"stop": "reworded", "stop_reason": "step_budget", "stop_after_peak": False}).startswith(
+        "no peak"
+    )
     assert jobs.failure({"stop": "reworded", "stop_reason": "load_drop", "stop_after_peak": True}) == ""
-    assert jobs.failure({"stop": stops.AFTER_PEAK + "strain limit 0.04"}) == ""          # older results
+    assert jobs.failure({"stop": stops.AFTER_PEAK + "strain limit 0.04"}) == ""  # older results
     assert jobs.failure({"stop": "strain limit 0.04"}).startswith("no peak")
     fp = FirstPeak(0.05, 0)
     for v in (1.0, 2.0, 3.0):
@@ -69,10 +82,14 @@ def test_a_strain_limit_after_the_peak_keeps_the_peak():
     s = SimpleNamespace(peak=fp, stop="", observers=())
     stop = Sampler.finish(s, 10)
     assert (stop, stop.why, stop.after_peak, stop.no_peak) == ("step budget 10", stops.Why.STEP_BUDGET, False, True)
-    fp.add(2.5, 4.0)                                  # a drop of more than 5 %: the peak is confirmed
+    fp.add(2.5, 4.0)  # a drop of more than 5 %: the peak is confirmed
     s.stop = ""
     stop = Sampler.finish(s, 10)
     assert (stop, stop.after_peak, stop.no_peak) == (stops.AFTER_PEAK + "step budget 10", True, False)
     import json
     import pickle
-    assert json.loads(json.dumps({"stop": stop})) == {"stop": str(stop)} and pickle.loads(pickle.dumps(stop)).why is stop.why
+
+    assert (
+        json.loads(json.dumps({"stop": stop})) == {"stop": str(stop)}
+        and pickle.loads(pickle.dumps(stop)).why is stop.why
+    )

@@ -10,6 +10,7 @@ Pinned per case: the figures of its JSON (`FIGURES`, where present, and those of
 compared with ==) and a digest of
 each column of every CSV it writes (sha256 of the column's text as written, 12 hex digits; a column
 added later is not compared until the pins are rewritten)."""
+
 import csv
 import hashlib
 import json
@@ -25,12 +26,44 @@ REFERENCE = ROOT / "tests" / "reference"
 UPDATE = os.environ.get("VGCM_UPDATE_PINS") == "1"
 
 #: the figures compared, where a case's JSON has them
-FIGURES = ("cells", "steps", "stop", "cracks", "cracks_at_peak", "E", "nu", "peak_stress", "peak_strain", "peak_deviator",
-           "peak_load", "tensile_strength_direct", "tensile_strength_indirect", "iso_steps", "flexible_cells", "control",
-           "sigma_c", "sigma1", "c", "phi_deg", "hb_m", "mc_anchored", "runs", "holds")
+FIGURES = (
+    "cells",
+    "steps",
+    "stop",
+    "cracks",
+    "cracks_at_peak",
+    "E",
+    "nu",
+    "peak_stress",
+    "peak_strain",
+    "peak_deviator",
+    "peak_load",
+    "tensile_strength_direct",
+    "tensile_strength_indirect",
+    "iso_steps",
+    "flexible_cells",
+    "control",
+    "sigma_c",
+    "sigma1",
+    "c",
+    "phi_deg",
+    "hb_m",
+    "mc_anchored",
+    "runs",
+    "holds",
+)
 #: the small specimen of the lab scripts' tests (tests/test_lab_scripts.py: a quarter of the height, 4 x the rate)
-SMALL = ["width=0.02", "height=0.04", "diameter=0.03", "progress=0", "vtk=False", "plots=False", "rate=3.90625e-8",
-         "ramp_steps=200", "sample_every=5"]
+SMALL = [
+    "width=0.02",
+    "height=0.04",
+    "diameter=0.03",
+    "progress=0",
+    "vtk=False",
+    "plots=False",
+    "rate=3.90625e-8",
+    "ramp_steps=200",
+    "sample_every=5",
+]
 
 #: case -> (script, arguments, threads)
 CASES = {
@@ -49,8 +82,10 @@ def _digest(path):
     with open(path, newline="") as f:
         rows = list(csv.reader(f))
     cols = list(zip(*rows[1:])) if len(rows) > 1 else [()] * len(rows[0])
-    return {"rows": len(rows) - 1,
-            "columns": {k: hashlib.sha256("\n".join(c).encode()).hexdigest()[:12] for k, c in zip(rows[0], cols)}}
+    return {
+        "rows": len(rows) - 1,
+        "columns": {k: hashlib.sha256("\n".join(c).encode()).hexdigest()[:12] for k, c in zip(rows[0], cols)},
+    }
 
 
 def pinned(out, test):
@@ -94,8 +129,12 @@ def _run(cmd, cwd):
 @pytest.mark.parametrize("case", sorted(CASES))
 def test_small_run_pinned(tmp_path, case):
     script, args, threads = CASES[case]
-    _run([str(BUILD / "bin" / "yade"), "-j", str(threads), "-n", "-x", str(ROOT / "scripts" / f"{script}.py")] + args
-         + [f"OUT={tmp_path}/o"], tmp_path)
+    _run(
+        [str(BUILD / "bin" / "yade"), "-j", str(threads), "-n", "-x", str(ROOT / "scripts" / f"{script}.py")]
+        + args
+        + [f"OUT={tmp_path}/o"],
+        tmp_path,
+    )
     check(case, pinned(tmp_path / "o", script))
 
 

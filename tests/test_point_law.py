@@ -1,15 +1,17 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """The contact law at one local point (formulation §4), against its analytic values."""
+
 import numpy as np
 import pytest
 
 import vgcm
 
-A = 1e-4          # contact area of the point [m^2]
+A = 1e-4  # contact area of the point [m^2]
 
 
 def path(mat, dxn, dxs):
     from yade.wrapper import VgcmPointLaw
+
     r = VgcmPointLaw.path(mat, A, list(map(float, dxn)), list(map(float, dxs)))
     return {k: np.array(v) for k, v in r.items()}
 
@@ -20,11 +22,11 @@ def ramp(total, n):
 
 def test_brittle_tension_peak_then_nothing():
     m = vgcm.material()
-    up = m.sigmaT / m.kn                          # opening at the peak
+    up = m.sigmaT / m.kn  # opening at the peak
     r = path(m, ramp(2 * up, 2000), np.zeros(2000))
-    assert (-r["fn"]).max() == pytest.approx(m.sigmaT * A, rel=1e-3)   # F_n,max = sigma_t A (F29)
+    assert (-r["fn"]).max() == pytest.approx(m.sigmaT * A, rel=1e-3)  # F_n,max = sigma_t A (F29)
     k = np.argmax(r["broken"])
-    assert r["crack"][k] == 1 and (r["crack"] != 0).sum() == 1           # one tensile crack
+    assert r["crack"][k] == 1 and (r["crack"] != 0).sum() == 1  # one tensile crack
     assert np.all(r["fn"][k:] == 0)
     # slope before the peak: k_n = K_n A
     assert -r["fn"][9] / (10 * up / 1000) == pytest.approx(m.kn * A, rel=1e-12)
@@ -51,24 +53,24 @@ def test_bilinear_unload_reload_dissipates_nothing_extra():
     n = 4000
     dxn = np.r_[ramp(0.5 * uf, n), ramp(-0.3 * uf, n), ramp(1.0 * uf, 2 * n)]
     r = path(m, dxn, np.zeros_like(dxn))
-    assert np.all(np.diff(r["damage"]) >= 0)                               # damage never decreases
-    assert np.ptp(r["damage"][n:2 * n]) == 0                               # closing does not damage
+    assert np.all(np.diff(r["damage"]) >= 0)  # damage never decreases
+    assert np.ptp(r["damage"][n : 2 * n]) == 0  # closing does not damage
     assert r["dissipatedDamage"][-1] == pytest.approx(m.gfn * A, rel=2e-2)
 
 
 def test_shear_peak_is_cohesion_plus_friction_then_friction():
     m = vgcm.material()
-    fn = 2e3                                                               # N, compression
+    fn = 2e3  # N, compression
     n0, n1 = 1000, 20000
     dxn = np.r_[ramp(-fn / (m.kn * A), n0), np.zeros(n1)]
     us = 3 * (m.tau * A + m.mu * fn) / (m.eta * m.kn * A)
     dxs = np.r_[np.zeros(n0), ramp(us, n1)]
     r = path(m, dxn, dxs)
     assert r["fn"][n0] == pytest.approx(fn, rel=1e-12)
-    assert np.abs(r["fs"]).max() == pytest.approx(m.tau * A + m.mu * fn, rel=1e-2)     # (F30)
+    assert np.abs(r["fs"]).max() == pytest.approx(m.tau * A + m.mu * fn, rel=1e-2)  # (F30)
     k = np.argmax(r["broken"])
-    assert r["crack"][k] == 2                                                # shear crack (compression)
-    np.testing.assert_allclose(np.abs(r["fs"][k + 1:]), m.mu * fn, rtol=1e-12)           # pure friction
+    assert r["crack"][k] == 2  # shear crack (compression)
+    np.testing.assert_allclose(np.abs(r["fs"][k + 1 :]), m.mu * fn, rtol=1e-12)  # pure friction
     assert r["dissipatedFriction"][-1] > 0
 
 
@@ -94,13 +96,13 @@ def test_brittle_is_the_elastic_energy_limit_of_bilinear():
 
 def test_tension_lowers_shear_strength_mohr_coulomb():
     m = vgcm.material()
-    ft = 0.5 * m.sigmaT * A                                                 # tension below the cut-off
+    ft = 0.5 * m.sigmaT * A  # tension below the cut-off
     n0, n1 = 1000, 20000
     dxn = np.r_[ramp(ft / (m.kn * A), n0), np.zeros(n1)]
     dxs = np.r_[np.zeros(n0), ramp(3 * m.tau * A / (m.eta * m.kn * A), n1)]
     r = path(m, dxn, dxs)
     assert np.abs(r["fs"]).max() == pytest.approx(m.tau * A - m.mu * ft, rel=1e-2)
-    assert r["crack"][np.argmax(r["broken"])] == 1                          # tension/shear: tensile crack
+    assert r["crack"][np.argmax(r["broken"])] == 1  # tension/shear: tensile crack
 
 
 @pytest.mark.parametrize("law", ["brittle", "bilinear"])
@@ -114,11 +116,11 @@ def test_open_crack_must_close_before_it_pushes(law):
     n = 1000
     opening = np.concatenate([ramp(1.5 * uf, n), ramp(5 * uf, n)])
     G = path(m, opening, np.zeros_like(opening))["gap"][-1]
-    assert G > 5 * uf                                                   # the opening beyond the break
+    assert G > 5 * uf  # the opening beyond the break
     e = 0.1 * uf
     dxn = np.concatenate([opening, ramp(-G / 2, n), ramp(-(G / 2 + e), n)])
     r = path(m, dxn, np.zeros_like(dxn))
-    assert r["broken"][2 * n - 1] and np.all(r["fn"][n:] >= 0)         # no tension once broken
-    assert np.all(r["fn"][n:3 * n] == 0)                                # open, then half-closed: free
+    assert r["broken"][2 * n - 1] and np.all(r["fn"][n:] >= 0)  # no tension once broken
+    assert np.all(r["fn"][n : 3 * n] == 0)  # open, then half-closed: free
     assert r["gap"][3 * n - 1] == pytest.approx(G / 2, rel=1e-9)
     assert r["fn"][-1] == pytest.approx(k * e, rel=1e-6)

@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """The lab-test protocols on small specimens: boundary conditions hold what they claim,
 and the elastic Brazilian test matches the analytic disc solution."""
+
 import math
 
 import numpy as np
@@ -31,8 +32,9 @@ def test_uniaxial_elastic_response_of_a_stiff_specimen_is_the_mesh(block):
     scene = vgcm.build(block, mat, model="flexible")
     # an elastic run has no peak: only the strain limit may stop it (peak_drop 0.5: a start-up wobble of
     # the heavy scaled masses is no peak)
-    r = protocols.compression(scene, load=loading.Loading(progress=0, max_strain=1.5e-3, rate=5e-9, ramp_steps=200,
-                                                          peak_drop=0.5))
+    r = protocols.compression(
+        scene, load=loading.Loading(progress=0, max_strain=1.5e-3, rate=5e-9, ramp_steps=200, peak_drop=0.5)
+    )
     c = r.curves
     assert r.stop.startswith("strain limit")
     E, nu = macro.elastic_moduli(c["eps_a"], c["sigma_a"], c["eps_l"], lo=0.3, hi=0.9, drop=0.5)
@@ -52,13 +54,16 @@ def test_biaxial_holds_the_lateral_pressure(block, model):
     p = 10e6
     mat = vgcm.material(**vgcm.TABLE1[f"{'rigid' if model == 'rigid' else 'flexible'}-brittle"])
     scene = vgcm.build(block, mat, model=model)
-    r = protocols.compression(scene, confinement=p,
-                              load=loading.Loading(progress=0, max_strain=1e-3, iso_steps=1000, rate=1e-7, ramp_steps=200))
+    r = protocols.compression(
+        scene,
+        confinement=p,
+        load=loading.Loading(progress=0, max_strain=1e-3, iso_steps=1000, rate=1e-7, ramp_steps=200),
+    )
     c = r.curves
     assert r.extra["iso_steps"] >= 1000
-    assert c["sigma_a"][0] == pytest.approx(p, rel=0.02)       # start of the axial phase: isotropic state
+    assert c["sigma_a"][0] == pytest.approx(p, rel=0.02)  # start of the axial phase: isotropic state
     assert np.all(np.abs(c["sigma_l"] / p - 1) < 0.01)
-    assert c["q"].max() > 2 * p                                 # the axial load really grew meanwhile
+    assert c["q"].max() > 2 * p  # the axial load really grew meanwhile
     if model == "flexible":
         sxx = macro.mean_triangle_stress(block)[0]
         assert -sxx == pytest.approx(p, rel=0.02)
@@ -67,13 +72,14 @@ def test_biaxial_holds_the_lateral_pressure(block, model):
 def test_tension_breaks_in_tension(block):
     mat = vgcm.material()
     scene = vgcm.build(block, mat, model="flexible")
-    r = protocols.compression(scene, tension=True,
-                              load=loading.Loading(progress=0, max_strain=5e-3, rate=1e-7, ramp_steps=200))
+    r = protocols.compression(
+        scene, tension=True, load=loading.Loading(progress=0, max_strain=5e-3, rate=1e-7, ramp_steps=200)
+    )
     c = r.curves
     s = -c["sigma_a"]
-    assert r.stop.startswith(("load below", "strain 1.5 x"))     # a post-peak rule, not the strain limit
+    assert r.stop.startswith(("load below", "strain 1.5 x"))  # a post-peak rule, not the strain limit
     assert s[-1] < 0.95 * s.max()
-    assert 0 < s.max() < 13.7e6                                 # below the contact tensile strength
+    assert 0 < s.max() < 13.7e6  # below the contact tensile strength
     assert c["cracks_tensile"][-1] > 10 * max(1, c["cracks_shear"][-1])
 
 
@@ -81,7 +87,7 @@ def _flamant_sxx(x, y, P, D, t):
     """Horizontal stress (tension > 0) of a disc under two diametral point loads P (plane stress)."""
     R = D / 2
     r1, r2 = x * x + (R - y) ** 2, x * x + (R + y) ** 2
-    return -2 * P / (math.pi * t) * (x * x * (R - y) / r1 ** 2 + x * x * (R + y) / r2 ** 2 - 1 / D)
+    return -2 * P / (math.pi * t) * (x * x * (R - y) / r1**2 + x * x * (R + y) / r2**2 - 1 / D)
 
 
 def test_elastic_brazilian_centre_stress(disc):
@@ -94,23 +100,24 @@ def test_elastic_brazilian_centre_stress(disc):
     plat = boundary.add_platens(scene)
     r = protocols.brazilian(scene, loading.Loading(progress=0, max_strain=2e-4, rate=5e-8, ramp_steps=500))
     from yade.wrapper import Omega
+
     O = Omega()
-    O.bodies[plat[0]].state.vel = (0, 0, 0)      # hold, let it settle
+    O.bodies[plat[0]].state.vel = (0, 0, 0)  # hold, let it settle
     O.run(4000, True)
     P = 0.5 * (O.forces.f(plat[0])[1] - O.forces.f(plat[1])[1])
     D, t = r.extra["diameter"], mat.thickness
     assert P > 0 and r.curves["P"].max() > 0
-    assert O.forces.f(plat[0])[1] == pytest.approx(-O.forces.f(plat[1])[1], rel=0.02)   # settled
+    assert O.forces.f(plat[0])[1] == pytest.approx(-O.forces.f(plat[1])[1], rel=0.02)  # settled
     centre = disc.outline.mean(axis=0)
     rho = D / 10
     sxx = macro.mean_triangle_stress(disc, centre, rho)[0]
     g = np.linspace(-rho, rho, 401)
     X, Y = np.meshgrid(g, g)
-    inside = X ** 2 + Y ** 2 <= rho ** 2
+    inside = X**2 + Y**2 <= rho**2
     analytic = _flamant_sxx(X[inside], Y[inside], P, D, t).mean()
     assert analytic == pytest.approx(2 * P / (math.pi * D * t), rel=0.05)
     assert sxx == pytest.approx(analytic, rel=0.05)
-    assert sxx > 0                                               # tension
+    assert sxx > 0  # tension
 
 
 def test_platen_contacts_are_one_point_and_cohesionless(disc):
@@ -118,6 +125,7 @@ def test_platen_contacts_are_one_point_and_cohesionless(disc):
     scene = vgcm.build(disc, mat, model="flexible")
     plat = boundary.add_platens(scene)
     from yade.wrapper import Omega
+
     O = Omega()
     O.bodies[plat[0]].state.vel = (0, -1e-6, 0)
     O.run(400, True)

@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """bench/reference.py: the error against a bracket, the curves kept small, the narrowest bracket chosen, and
 the committed reference itself (bench/reference/): every bracket consistent with its holds."""
+
 import json
 import sys
 from pathlib import Path
@@ -28,12 +29,13 @@ def test_overlapping_holds_give_the_interval_between():
 
 
 def test_downsampled_curves_stay_small(tmp_path):
-    rows = ["step,eps_a,eps_l,load,unbalanced"] + [f"{20 * i},{i * 1e-7:.10g},{-i * 2e-8:.10g},{(1000 - abs(i - 700)) * 1e5:.10g},0.1"
-                                                    for i in range(12000)]
+    rows = ["step,eps_a,eps_l,load,unbalanced"] + [
+        f"{20 * i},{i * 1e-7:.10g},{-i * 2e-8:.10g},{(1000 - abs(i - 700)) * 1e5:.10g},0.1" for i in range(12000)
+    ]
     (tmp_path / "u.csv").write_text("\n".join(rows) + "\n")
     c = reference.downsample(tmp_path / "u.csv")
     assert set(c) == {"step", "eps_a", "eps_l", "load"}
-    assert len(c["load"]) <= reference.MAX_ROWS + 2 and max(c["load"]) == 1000 * 1e5      # the peak row kept
+    assert len(c["load"]) <= reference.MAX_ROWS + 2 and max(c["load"]) == 1000 * 1e5  # the peak row kept
     assert c["step"][-1] == 20 * 11999 and len(json.dumps(c)) < 20_000
 
 
@@ -42,8 +44,15 @@ def _job(work, name, test, params, data, seed=1):
     out.mkdir(parents=True)
     (out / f"{test}.json").write_text(json.dumps(data))
     (out / f"{test}.csv").write_text("step,eps_a,eps_l,load\n0,0,0,0\n20,1e-4,-2e-5,1e6\n")
-    return {"key": name, "test": test, "seed": seed, "params": {k: repr(v) for k, v in params.items()}, "out": str(out),
-            "status": "ok", "message": ""}
+    return {
+        "key": name,
+        "test": test,
+        "seed": seed,
+        "params": {k: repr(v) for k, v in params.items()},
+        "out": str(out),
+        "status": "ok",
+        "message": "",
+    }
 
 
 def test_collect_takes_the_bracket_of_the_slowest_base(tmp_path, monkeypatch):
@@ -52,14 +61,43 @@ def test_collect_takes_the_bracket_of_the_slowest_base(tmp_path, monkeypatch):
     common = {"steps": 100, "peak_strain": 3e-4, "E": 2e10, "nu": 0.2, "cracks": {"tensile": 1, "shear": 0}}
 
     def bracket_run(rate, lo, hi):
-        return dict(common, params={"rate": rate}, tensile_strength_direct=hi,
-                    control={"bracket": {"lower": lo, "upper": hi, "width": (hi - lo) / (0.5 * (hi + lo)), "why": ""},
-                             "end": "x", "base_steps": 90, "hold_steps": 10, "base_peak": [hi, 3e-4],
-                             "holds": [{"level": 3e-4, "strain": 3e-4, "outcome": "stable", "start_load": lo, "end_load": lo}]})
-    recs = [_job(work, "b128", "tension", {"control": "bracket", "rate": 4.8828125e-9}, bracket_run(4.8828125e-9, 8.5e6, 8.77e6)),
-            _job(work, "b512", "tension", {"control": "bracket", "rate": 1.220703125e-9}, bracket_run(1.220703125e-9, 8.5e6, 8.6e6)),
-            _job(work, "d", "tension", {"control": "constant", "rate": 9.765625e-9},
-                 dict(common, params={"rate": 9.765625e-9}, tensile_strength_direct=8.9e6))]
+        return dict(
+            common,
+            params={"rate": rate},
+            tensile_strength_direct=hi,
+            control={
+                "bracket": {"lower": lo, "upper": hi, "width": (hi - lo) / (0.5 * (hi + lo)), "why": ""},
+                "end": "x",
+                "base_steps": 90,
+                "hold_steps": 10,
+                "base_peak": [hi, 3e-4],
+                "holds": [{"level": 3e-4, "strain": 3e-4, "outcome": "stable", "start_load": lo, "end_load": lo}],
+            },
+        )
+
+    recs = [
+        _job(
+            work,
+            "b128",
+            "tension",
+            {"control": "bracket", "rate": 4.8828125e-9},
+            bracket_run(4.8828125e-9, 8.5e6, 8.77e6),
+        ),
+        _job(
+            work,
+            "b512",
+            "tension",
+            {"control": "bracket", "rate": 1.220703125e-9},
+            bracket_run(1.220703125e-9, 8.5e6, 8.6e6),
+        ),
+        _job(
+            work,
+            "d",
+            "tension",
+            {"control": "constant", "rate": 9.765625e-9},
+            dict(common, params={"rate": 9.765625e-9}, tensile_strength_direct=8.9e6),
+        ),
+    ]
     (work / "journal.jsonl").write_text("\n".join(json.dumps(r) for r in recs) + "\n")
     cases = reference.collect(str(work), "v1")
     c = cases["tension-flexible-brittle-s1"]
@@ -77,11 +115,14 @@ def test_the_committed_reference_is_consistent():
         pytest.skip("no committed reference in bench/reference/")
     for c in cases:
         b = c.get("bracket")
-        if not b or b.get("base_peak") is None:      # no bracket, or a base run without a confirmed peak
+        if not b or b.get("base_peak") is None:  # no bracket, or a base run without a confirmed peak
             continue
         lo, hi, width, why = bracket(b["holds"], b["base_peak"] - b["load_shift"])
-        assert (lo, hi, why) == ((b["lower"] - b["load_shift"]) if b["lower"] is not None else None,
-                                 b["upper"] - b["load_shift"], b["why"]), c["case"]
+        assert (lo, hi, why) == (
+            (b["lower"] - b["load_shift"]) if b["lower"] is not None else None,
+            b["upper"] - b["load_shift"],
+            b["why"],
+        ), c["case"]
         assert hi <= b["base_peak"] - b["load_shift"]
         assert c["base"]["strength"] is None or abs(b["base_peak"] / c["base"]["strength"] - 1) < 1e-3
         assert len(json.dumps(c["base"]["curves"])) < 20_000, c["case"]

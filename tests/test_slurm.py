@@ -11,6 +11,7 @@ Where Slurm cannot start here (not root, slurm-wlm or munge not installed, a dae
 tests are skipped with the reason; with VGCM_REQUIRE_SLURM=1 (.ci/run) that is an error instead.
 VGCM_SLURM_DIR: the cluster's folder (default: a new /tmp/vgcm-slurm.*, removed at the end).  The
 scheduler and the workers use the loopback interface (dask-jobqueue's `interface`, set to lo)."""
+
 import json
 import os
 import re
@@ -36,7 +37,6 @@ SLURM = dict(memory="1GB", walltime="00:10:00", queue="debug")
 PER_RUN = ("wall_time_s", "finished", "out")
 #: the entries of a lab test's JSON that are timings
 TIMING = re.compile(r".*(time|cpu)_s$")
-
 
 
 def _unavailable(reason):
@@ -122,13 +122,16 @@ def slurm():
     dask_config = None
     try:
         if p.returncode != 0:
-            _unavailable(f"a local Slurm cannot start here (tools/local-slurm.sh start: exit {p.returncode}): "
-                         f"{p.stderr.strip()[-1500:]}")
+            _unavailable(
+                f"a local Slurm cannot start here (tools/local-slurm.sh start: exit {p.returncode}): "
+                f"{p.stderr.strip()[-1500:]}"
+            )
         # this process (the scheduler) and its subprocesses (scripts/campaign.py): the cluster, the loopback interface
         os.environ["SLURM_CONF"] = cluster.conf
         os.environ["DASK_JOBQUEUE__SLURM__INTERFACE"] = "lo"
         executors.pydeps()
         import dask
+
         dask_config = dask.config.set({"jobqueue.slurm.interface": "lo"})
         yield cluster
     finally:
@@ -194,7 +197,9 @@ def registered(log_directory):
 
 TABLE = "!SCRIPT model seed width height progress vtk plots rate ramp_steps sample_every\n" + "".join(
     f"scripts/uniaxial.py '{model}' {seed} 0.01 0.02 0 False False 3.90625e-8 200 5\n"
-    for model in ("rigid", "flexible") for seed in (1, 2, 3))
+    for model in ("rigid", "flexible")
+    for seed in (1, 2, 3)
+)
 
 
 @pytest.mark.slurm
@@ -204,20 +209,40 @@ def test_campaign_through_slurm_equals_local_bit_for_bit(slurm, tmp_path):
     run's own fields (wall time, finish time, output folder) and the timings in the results."""
     (tmp_path / "t.txt").write_text(TABLE)
     logs = tmp_path / "slurm-logs"
-    argv = {"slurm": ["executor=slurm", "cores=2", "jobs=1", f"log_directory={logs}",
-                      f"local_directory={tmp_path / 'scratch'}"] + [f"{k}={v}" for k, v in SLURM.items()],
-            "local": ["executor=local", "workers=2"]}
+    argv = {
+        "slurm": [
+            "executor=slurm",
+            "cores=2",
+            "jobs=1",
+            f"log_directory={logs}",
+            f"local_directory={tmp_path / 'scratch'}",
+        ]
+        + [f"{k}={v}" for k, v in SLURM.items()],
+        "local": ["executor=local", "workers=2"],
+    }
     for name, args in argv.items():
-        r = subprocess.run([str(BUILD / "bin" / "yade"), "-n", "-x", str(ROOT / "scripts" / "campaign.py"),
-                            str(tmp_path / "t.txt"), f"work={tmp_path / name}"] + args, cwd=tmp_path,
-                           capture_output=True, text=True, timeout=900)
+        r = subprocess.run(
+            [
+                str(BUILD / "bin" / "yade"),
+                "-n",
+                "-x",
+                str(ROOT / "scripts" / "campaign.py"),
+                str(tmp_path / "t.txt"),
+                f"work={tmp_path / name}",
+            ]
+            + args,
+            cwd=tmp_path,
+            capture_output=True,
+            text=True,
+            timeout=900,
+        )
         assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
         assert "6 ok, 0 failed" in r.stdout
     a, b = journal(tmp_path / "slurm"), journal(tmp_path / "local")
     assert len(a) == len(b) == 6 and all(r["status"] == "ok" for r in a + b)
     assert sorted(map(comparable, a), key=lambda r: r["key"]) == sorted(map(comparable, b), key=lambda r: r["key"])
     assert all(isinstance(r["results"]["E"], float) and r["results"]["steps"] > 0 for r in a)
-    for ra in a:                                              # the JSON files too, but their timings and paths
+    for ra in a:  # the JSON files too, but their timings and paths
         rb = next(r for r in b if r["key"] == ra["key"])
         da, db = (json.loads((Path(r["out"]) / "uniaxial.json").read_text()) for r in (ra, rb))
         drop = lambda d: {k: v for k, v in d.items() if not TIMING.match(k) and k != "params"}
@@ -234,8 +259,11 @@ def test_failures_through_slurm_equal_the_local_executor(slurm, tmp_path):
     yade = wrapper(tmp_path / "yade", FAKE_YADE_FAIL="mu > 0.35 and mu < 0.45")
     got = {}
     for name in ("slurm", "local"):
-        ex = (executors.make("slurm", cores=2, jobs=1, **folders(tmp_path), **SLURM)
-              if name == "slurm" else executors.make("local", 2))
+        ex = (
+            executors.make("slurm", cores=2, jobs=1, **folders(tmp_path), **SLURM)
+            if name == "slurm"
+            else executors.make("local", 2)
+        )
         with ex:
             got[name] = jobs.run_jobs(some_jobs(), str(tmp_path / name), ex, fake(yade), write=lambda s: None)
     a, b = got["slurm"], got["local"]
@@ -257,21 +285,22 @@ def test_cancelled_worker_job_mid_campaign_loses_no_job(slurm, tmp_path):
     def write(line):
         lines.append(line)
         if line.startswith("[1/6]") and not cancelled:
-            time.sleep(0.7)                       # the next two jobs are running
+            time.sleep(0.7)  # the next two jobs are running
             running = slurm.queued()
             assert len(running) == 2, running
             subprocess.run(["scancel", running[0]], check=True, timeout=60)
             cancelled.append((running[0], sum(l.startswith("[") for l in lines)))
+
     with ex:
         ex.start().wait_for_workers(2, timeout=120)
         t0 = time.time()
         recs = jobs.run_jobs(some_jobs(), str(tmp_path / "w"), ex, fake(yade), write=write)
         wall = time.time() - t0
-    assert cancelled and cancelled[0][1] == 1                   # cancelled after the first of six
+    assert cancelled and cancelled[0][1] == 1  # cancelled after the first of six
     assert slurm.state(cancelled[0][0]) == "CANCELLED"
     assert [r["status"] for r in recs] == ["ok"] * 6, [r["message"] for r in recs]
     keys = [r["key"] for r in journal(tmp_path / "w")]
-    assert sorted(keys) == sorted(j.key for j in some_jobs())     # each job once
+    assert sorted(keys) == sorted(j.key for j in some_jobs())  # each job once
     assert all((Path(r["out"]) / "uniaxial.json").exists() for r in recs)
     assert len(calls(tmp_path / "yade")) >= 6 and wall < 120
     slurm.wait_empty()
@@ -285,7 +314,7 @@ def test_job_over_its_timeout_is_failed(slurm, tmp_path):
     assert rec["status"] == "failed" and rec["message"] == "timed out after 2 s" and rec["wall_time_s"] < 20
     assert rec["results"] is None and journal(tmp_path / "w")[0]["status"] == "failed"
     pid = int(calls(tmp_path / "yade")[0].split()[0])
-    assert not _alive(pid)                                       # the run was killed on the node
+    assert not _alive(pid)  # the run was killed on the node
     slurm.wait_empty()
 
 
@@ -295,22 +324,35 @@ def test_unknown_partition_refused_before_any_job(slurm, tmp_path):
     submitted (sbatch --test-only); scripts/campaign.py ends on the same message."""
     before = slurm.known()
     yade = wrapper(tmp_path / "yade")
-    ex = executors.make("slurm", cores=1, jobs=1, **folders(tmp_path),
-                        **dict(SLURM, queue="no-such-partition"))
+    ex = executors.make("slurm", cores=1, jobs=1, **folders(tmp_path), **dict(SLURM, queue="no-such-partition"))
     t0 = time.time()
     with pytest.raises(ValueError, match=r"Slurm setting.*queue='no-such-partition'") as e, ex:
         jobs.run_jobs(some_jobs(2), str(tmp_path / "w"), ex, fake(yade), write=lambda s: None)
     assert "invalid partition specified: no-such-partition" in str(e.value) and time.time() - t0 < 30
     assert not calls(tmp_path / "yade") and not slurm.queued()
     (tmp_path / "t.txt").write_text("!SCRIPT mu\nscripts/uniaxial.py 0.3\n")
-    r = subprocess.run([str(BUILD / "bin" / "yade"), "-n", "-x", str(ROOT / "scripts" / "campaign.py"),
-                        str(tmp_path / "t.txt"), f"work={tmp_path / 'cli'}", "executor=slurm", "queue=nosuch",
-                        "memory=1GB",
-                        f"log_directory={tmp_path / 'logs'}"], cwd=tmp_path, capture_output=True, text=True,
-                       timeout=120, env=dict(os.environ, VGCM_YADE=yade))
+    r = subprocess.run(
+        [
+            str(BUILD / "bin" / "yade"),
+            "-n",
+            "-x",
+            str(ROOT / "scripts" / "campaign.py"),
+            str(tmp_path / "t.txt"),
+            f"work={tmp_path / 'cli'}",
+            "executor=slurm",
+            "queue=nosuch",
+            "memory=1GB",
+            f"log_directory={tmp_path / 'logs'}",
+        ],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env=dict(os.environ, VGCM_YADE=yade),
+    )
     assert r.returncode != 0 and "queue='nosuch'" in r.stdout + r.stderr, r.stdout[-2000:] + r.stderr[-2000:]
     assert not calls(tmp_path / "yade")
-    assert slurm.known() == before and not slurm.queued()        # no Slurm job was submitted
+    assert slurm.known() == before and not slurm.queued()  # no Slurm job was submitted
 
 
 @pytest.mark.slurm
@@ -318,15 +360,25 @@ def test_calibration_through_slurm(slurm, tmp_path):
     """A calibration (gp, 4 evaluations in batches of 2, the best set over 2 seeds) through executor=slurm
     with the settings in a slurm= file; the fake yade on reduced specimens."""
     from vgcm import calibrate
-    (tmp_path / "slurm.cfg").write_text("".join(f"{k} = {v}\n" for k, v in dict(
-        SLURM, cores=2, jobs=1, **folders(tmp_path)).items()))
-    spec = dict(targets={"E": 25.8e9, "sigma_c": 122.1e6}, free={"mu": {"bounds": [0.2, 0.8]},
-                "tau": {"bounds": [20e6, 50e6]}}, fixed={"model": "flexible", "width": 0.02, "height": 0.04},
-                budget=4, batch=2, final_seeds=[1, 2], executor="slurm", slurm=str(tmp_path / "slurm.cfg"),
-                work=str(tmp_path / "w"), search_seed=0)
+
+    (tmp_path / "slurm.cfg").write_text(
+        "".join(f"{k} = {v}\n" for k, v in dict(SLURM, cores=2, jobs=1, **folders(tmp_path)).items())
+    )
+    spec = dict(
+        targets={"E": 25.8e9, "sigma_c": 122.1e6},
+        free={"mu": {"bounds": [0.2, 0.8]}, "tau": {"bounds": [20e6, 50e6]}},
+        fixed={"model": "flexible", "width": 0.02, "height": 0.04},
+        budget=4,
+        batch=2,
+        final_seeds=[1, 2],
+        executor="slurm",
+        slurm=str(tmp_path / "slurm.cfg"),
+        work=str(tmp_path / "w"),
+        search_seed=0,
+    )
     res = calibrate.calibrate(spec, str(ROOT), fake(), write=lambda s: None)
     assert res["evaluations"] == 4 and res["failed"] == 0 and res["misfit"] < 1
-    assert len(journal(tmp_path / "w")) == 5          # 4 evaluations + the best set on seed 2 (seed 1: one of the 4)
+    assert len(journal(tmp_path / "w")) == 5  # 4 evaluations + the best set on seed 2 (seed 1: one of the 4)
     assert (tmp_path / "w" / "calibration.json").exists() and registered(tmp_path / "logs")
     slurm.wait_empty()
 
@@ -347,20 +399,23 @@ def test_slurm_check_names_the_refused_setting(tmp_path):
     """slurm_check without a cluster: a stand-in sbatch answering as Slurm 22.05 does."""
     cfg = executors.slurm_config(None, queue="short", walltime="99:00:00", memory="900GB", cores=4)
     sbatch = tmp_path / "sbatch"
-    for said, names in (("sbatch: error: invalid partition specified: short", "queue='short'"),
-                        ("sbatch: error: Requested time limit is invalid (missing or exceeds some limit)",
-                         "walltime='99:00:00'"),
-                        ("sbatch: error: Memory specification can not be satisfied", "memory='900GB'"),
-                        ("sbatch: error: Requested node configuration is not available", "cores=4, memory='900GB'")):
+    for said, names in (
+        ("sbatch: error: invalid partition specified: short", "queue='short'"),
+        ("sbatch: error: Requested time limit is invalid (missing or exceeds some limit)", "walltime='99:00:00'"),
+        ("sbatch: error: Memory specification can not be satisfied", "memory='900GB'"),
+        ("sbatch: error: Requested node configuration is not available", "cores=4, memory='900GB'"),
+    ):
         sbatch.write_text(f"#!/bin/sh\ncat > /dev/null\necho '{said}' >&2\nexit 1\n")
         sbatch.chmod(0o755)
         with pytest.raises(ValueError, match=re.escape(f"Slurm settings: {names} (sbatch --test-only: {said})")):
             executors.slurm_check("#!/bin/sh\n", cfg, sbatch=str(sbatch))
-    sbatch.write_text("#!/bin/sh\necho 'sbatch: error: Batch job submission failed: Unable to contact slurm "
-                      "controller (connect failure)' >&2\nexit 1\n")
+    sbatch.write_text(
+        "#!/bin/sh\necho 'sbatch: error: Batch job submission failed: Unable to contact slurm "
+        "controller (connect failure)' >&2\nexit 1\n"
+    )
     with pytest.raises(RuntimeError, match="Slurm cannot be asked"):
         executors.slurm_check("#!/bin/sh\n", cfg, sbatch=str(sbatch))
     with pytest.raises(RuntimeError, match="needs Slurm's /no/sbatch on PATH"):
         executors.slurm_check("#!/bin/sh\n", cfg, sbatch="/no/sbatch")
     sbatch.write_text("#!/bin/sh\ncat > /dev/null\necho 'sbatch: Job 3 to start at now' >&2\n")
-    executors.slurm_check("#!/bin/sh\n", cfg, sbatch=str(sbatch))           # accepted: no error
+    executors.slurm_check("#!/bin/sh\n", cfg, sbatch=str(sbatch))  # accepted: no error

@@ -2,6 +2,7 @@
 """At 2 threads: save/load/continue matches the uninterrupted run
 to rel. 1e-9 with 2 OpenMP threads (bit for bit is asserted at 1 thread elsewhere);
 the launcher's OpenMP wait policy and the same numbers under any policy."""
+
 import os
 import re
 import subprocess
@@ -10,9 +11,20 @@ from conftest import BUILD, ROOT
 
 
 def run(threads):
-    r = subprocess.run([str(BUILD / "bin" / "yade"), "-j", str(threads), "-n", "-x",
-                        str(ROOT / "tests" / "scripts" / "save_load_threads.py")],
-                       capture_output=True, text=True, timeout=600, cwd=ROOT)
+    r = subprocess.run(
+        [
+            str(BUILD / "bin" / "yade"),
+            "-j",
+            str(threads),
+            "-n",
+            "-x",
+            str(ROOT / "tests" / "scripts" / "save_load_threads.py"),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=600,
+        cwd=ROOT,
+    )
     m = re.search(r"RESULT threads=(\d+) dx=(\S+) df=(\S+) fmax=(\S+)", r.stdout)
     assert m, r.stdout[-2000:] + r.stderr[-2000:]
     return int(m.group(1)), float(m.group(2)), float(m.group(3)), float(m.group(4))
@@ -29,8 +41,14 @@ def run_policy(launcher, policy, threads=2):
     env = {k: v for k, v in os.environ.items() if k != "OMP_WAIT_POLICY"}
     if policy is not None:
         env["OMP_WAIT_POLICY"] = policy
-    r = subprocess.run([str(launcher), "-j", str(threads), "-n", "-x", str(ROOT / "tests" / "scripts" / "wait_policy.py")],
-                       capture_output=True, text=True, timeout=600, cwd=ROOT, env=env)
+    r = subprocess.run(
+        [str(launcher), "-j", str(threads), "-n", "-x", str(ROOT / "tests" / "scripts" / "wait_policy.py")],
+        capture_output=True,
+        text=True,
+        timeout=600,
+        cwd=ROOT,
+        env=env,
+    )
     m = re.search(r"RESULT threads=(\d+) policy=(\S+) warned=(\S+) digest=(\S+) fmax=(\S+)", r.stdout)
     assert m, r.stdout[-2000:] + r.stderr[-2000:]
     assert int(m.group(1)) == threads and float(m.group(5)) > 0

@@ -2,6 +2,7 @@
 """The validation page (vgcm.studies.validation, docs/validation.md) on synthetic campaign folders: the seed
 statistics, the envelope fits, the post-peak ratios and slopes measured on the CSV curves, the verdicts of the
 source's findings (and that they flip with the numbers), missing runs counted, and the page and script."""
+
 import csv
 import json
 import math
@@ -18,10 +19,12 @@ ROOT = Path(__file__).resolve().parents[1]
 LOADING = dict(peak_drop=0.05, ramp_steps=100, sample_every=20, stop_fraction=0.7, post_peak_strain=1.5)
 K = {"flexible-brittle": 4.5, "rigid-brittle": 4.5, "flexible-bilinear-current": 5.0, "rigid-bilinear-current": 4.0}
 #: per folder: E, slope change, sigma_c, sigma_t,dir, sigma_t,ind, post-peak ratio (seed 1; seed s: x (1 + 0.01 (s - 1)))
-BASE = {"flexible-brittle": dict(E=25e9, change=-0.02, sc=130e6, dir=8e6, ind=6e6, pp=0.20),
-        "rigid-brittle": dict(E=26e9, change=-0.10, sc=120e6, dir=8e6, ind=5e6, pp=0.05),
-        "flexible-bilinear-current": dict(E=25e9, change=-0.02, sc=180e6, dir=11e6, ind=13e6, pp=0.08),
-        "rigid-bilinear-current": dict(E=26e9, change=-0.10, sc=150e6, dir=10e6, ind=10.5e6, pp=0.03)}
+BASE = {
+    "flexible-brittle": dict(E=25e9, change=-0.02, sc=130e6, dir=8e6, ind=6e6, pp=0.20),
+    "rigid-brittle": dict(E=26e9, change=-0.10, sc=120e6, dir=8e6, ind=5e6, pp=0.05),
+    "flexible-bilinear-current": dict(E=25e9, change=-0.02, sc=180e6, dir=11e6, ind=13e6, pp=0.08),
+    "rigid-bilinear-current": dict(E=26e9, change=-0.10, sc=150e6, dir=10e6, ind=10.5e6, pp=0.03),
+}
 
 
 def curve(peak, E1, change, ratio, censored=False):
@@ -39,10 +42,21 @@ def curve(peak, E1, change, ratio, censored=False):
 
 
 def job(root, campaign, folder, seed, test, model, law, damage, result, crv=None):
-    d = root / campaign / folder / f"s{seed}" / (test if campaign == "damage-readings" else f"biaxial-{result['confinement'] / 1e6:g}")
+    d = (
+        root
+        / campaign
+        / folder
+        / f"s{seed}"
+        / (test if campaign == "damage-readings" else f"biaxial-{result['confinement'] / 1e6:g}")
+    )
     d.mkdir(parents=True)
-    out = dict(result, test=test, loading=LOADING, wall_time_s=100.0,
-               params=dict(model=model, law=law, damage=damage, seed=seed, OUT=str(d)))
+    out = dict(
+        result,
+        test=test,
+        loading=LOADING,
+        wall_time_s=100.0,
+        params=dict(model=model, law=law, damage=damage, seed=seed, OUT=str(d)),
+    )
     if crv is not None:
         strain, load, ep = crv
         out["peak_strain"] = ep
@@ -65,10 +79,12 @@ def make_runs(root, over=None, missing=(), censored=(), seeds=(1, 2, 3), envelop
         for s in seeds:
             g = 1 + 0.01 * (s - 1)
             s1 = (b["sc"] + K[current] * 10e6) * g * f
-            vals = {"uniaxial": (dict(E=b["E"] * g, nu=0.24 * g, peak_stress=b["sc"] * g * f), b["sc"] * g * f),
-                    "biaxial": (dict(peak_stress=s1, confinement=10e6), s1 - 10e6),
-                    "tension": (dict(tensile_strength_direct=b["dir"] * g * f), b["dir"] * g * f),
-                    "brazilian": (dict(tensile_strength_indirect=b["ind"] * g * f), 1e5 * g)}
+            vals = {
+                "uniaxial": (dict(E=b["E"] * g, nu=0.24 * g, peak_stress=b["sc"] * g * f), b["sc"] * g * f),
+                "biaxial": (dict(peak_stress=s1, confinement=10e6), s1 - 10e6),
+                "tension": (dict(tensile_strength_direct=b["dir"] * g * f), b["dir"] * g * f),
+                "brazilian": (dict(tensile_strength_indirect=b["ind"] * g * f), 1e5 * g),
+            }
             for test, (res, pk) in vals.items():
                 if (folder, s, test) in missing:
                     continue
@@ -78,8 +94,17 @@ def make_runs(root, over=None, missing=(), censored=(), seeds=(1, 2, 3), envelop
         for model, law, folder in V.SETS:
             for mpa in V.ENVELOPE_MPA:
                 if (f"{model}-{law}", 1, mpa) not in missing:
-                    job(root, "validation-envelopes", f"{model}-{law}", 1, "biaxial", model, law, "current",
-                        dict(peak_stress=sets[folder]["sc"] + K[folder] * mpa * 1e6, confinement=mpa * 1e6))
+                    job(
+                        root,
+                        "validation-envelopes",
+                        f"{model}-{law}",
+                        1,
+                        "biaxial",
+                        model,
+                        law,
+                        "current",
+                        dict(peak_stress=sets[folder]["sc"] + K[folder] * mpa * 1e6, confinement=mpa * 1e6),
+                    )
     return V.collect(str(root))
 
 
@@ -96,7 +121,7 @@ def test_seed_statistics_and_missing_runs(tmp_path):
     assert V.stats(V.quantity(v, "rigid-brittle", "sigma_c"))[2] == 2
     table = V.properties_table(v)
     assert "| flexible, brittle | 25.25 ± 0.25 (3) | 0.242 ± 0.002 (3) | 131.3 ± 1.3 (3) |" in table
-    assert "| rigid, brittle | 26.13 ± 0.18 (2) |" in table                       # seeds 1, 2: 26, 26.26
+    assert "| rigid, brittle | 26.13 ± 0.18 (2) |" in table  # seeds 1, 2: 26, 26.26
     assert V.stats(V.quantity(v, "rigid-bilinear-current", "sigma_t_dir"))[2] == 2
     assert len(v.runs) == 6 * 12 - 2 + 12 and len(v.missing) == 2
     assert str(tmp_path / "damage-readings/rigid-brittle/s3/uniaxial/uniaxial.json") in v.missing
@@ -109,7 +134,7 @@ def test_envelope_fits_use_the_confinements_that_exist(tmp_path):
     pts = V.envelope_points(v, "flexible", "bilinear", "flexible-bilinear-current")
     assert [p[0] for p in pts] == [0, 5e6, 10e6, 20e6, 30e6]
     fits = V.envelope_fits(pts)
-    sphi = (5 - 1) / (5 + 1)                                  # sigma_1 = 180 MPa + 5 sigma_3
+    sphi = (5 - 1) / (5 + 1)  # sigma_1 = 180 MPa + 5 sigma_3
     assert fits["free"]["phi_deg"] == pytest.approx(math.degrees(math.asin(sphi)))
     assert fits["free"]["c"] == pytest.approx(180e6 * (1 - sphi) / (2 * math.cos(math.asin(sphi))))
     assert fits["anchored"]["k"] == pytest.approx(5.0)
@@ -119,7 +144,6 @@ def test_envelope_fits_use_the_confinements_that_exist(tmp_path):
     assert "* rigid, bilinear: σ_3 = 0, 5, 10 MPa (3 peaks)" in table
     one = V.envelope_fits([(0.0, 1e8)])
     assert "two or more" in one["free"] and "sigma_3 > 0" in one["anchored"]
-
 
 
 def test_a_run_without_a_peak_is_a_lower_bound_outside_the_fits(tmp_path):
@@ -148,6 +172,7 @@ def test_a_run_without_a_peak_is_a_lower_bound_outside_the_fits(tmp_path):
     assert V.envelope_bounds(v, "rigid", "bilinear", "rigid-bilinear-current") == {}
     assert dict(V.envelope_points(v, "rigid", "bilinear", "rigid-bilinear-current"))[30e6] == 300e6
 
+
 def test_post_peak_ratios_and_slopes_from_the_curves(tmp_path):
     v = make_runs(tmp_path, censored={("flexible-brittle", 2, "biaxial")})
     m, sd, n, cens, above = V.post_peak(v, "rigid-brittle", "tension")
@@ -160,13 +185,17 @@ def test_post_peak_ratios_and_slopes_from_the_curves(tmp_path):
     assert r.slopes == (pytest.approx(26e9), pytest.approx(26e9 * 0.9))
     assert V.slope_change(v, "rigid-brittle")[0] == pytest.approx(-0.10)
     inc, bound = V.post_peak_increment(v, "rigid-brittle", "uniaxial")
-    assert not bound and inc == pytest.approx(np.mean([r.post_peak * r.result["peak_strain"]
-                                                       for r in v.select("rigid-brittle", "uniaxial")]))
+    assert not bound and inc == pytest.approx(
+        np.mean([r.post_peak * r.result["peak_strain"] for r in v.select("rigid-brittle", "uniaxial")])
+    )
 
 
 def test_findings_follow_the_numbers(tmp_path):
     vd = verdicts(make_runs(tmp_path / "a"))
-    assert vd["Rigid model: two slightly different slopes before the uniaxial peak; flexible model: a single one"] == "reproduced"
+    assert (
+        vd["Rigid model: two slightly different slopes before the uniaxial peak; flexible model: a single one"]
+        == "reproduced"
+    )
     assert vd["Brittle law: the flexible model is less brittle after the peak than the rigid one"] == "reproduced"
     assert vd["Brittle law: σ_t,ind < σ_t,dir (both models)"] == "reproduced"
     assert vd["Bilinear law: σ_t,ind ≥ σ_t,dir (both models; rock-like)"] == "reproduced"
@@ -174,29 +203,52 @@ def test_findings_follow_the_numbers(tmp_path):
     assert vd["Bilinear law: still a sudden drop after the peak (compression, biaxial, tension)"] == "reproduced"
     assert vd["Flexible model's E much less sensitive to K_n and η than the rigid model's"] == "not checked here"
     assert vd["Bilinear law: slightly more localised final crack pattern"] == "not checked here"
-    flipped = verdicts(make_runs(tmp_path / "b", over={
-        "flexible-brittle": dict(change=-0.10, pp=0.02), "rigid-bilinear-current": dict(ind=9e6, sc=205e6),
-        "flexible-bilinear-current": dict(pp=0.3)}))
-    assert flipped["Rigid model: two slightly different slopes before the uniaxial peak; flexible model: a single one"] == \
-        "reproduced (bilinear law); not reproduced (brittle law)"
-    assert flipped["Brittle law: the flexible model is less brittle after the peak than the rigid one"] == "not reproduced"
-    assert flipped["Bilinear law: σ_t,ind ≥ σ_t,dir (both models; rock-like)"] == "reproduced (flexible); not reproduced (rigid)"
-    assert flipped["Bilinear law, same fracture energies: the flexible envelope lies above the rigid one"] == \
-        "reproduced (30 MPa); not reproduced (σ_c, σ_1 at 10 MPa, 5 MPa, 20 MPa)"
-    assert flipped["Bilinear law: still a sudden drop after the peak (compression, biaxial, tension)"] == \
-        "reproduced (rigid uniaxial, rigid biaxial, rigid tension); not reproduced (flexible uniaxial, flexible biaxial, flexible tension)"
+    flipped = verdicts(
+        make_runs(
+            tmp_path / "b",
+            over={
+                "flexible-brittle": dict(change=-0.10, pp=0.02),
+                "rigid-bilinear-current": dict(ind=9e6, sc=205e6),
+                "flexible-bilinear-current": dict(pp=0.3),
+            },
+        )
+    )
+    assert (
+        flipped["Rigid model: two slightly different slopes before the uniaxial peak; flexible model: a single one"]
+        == "reproduced (bilinear law); not reproduced (brittle law)"
+    )
+    assert (
+        flipped["Brittle law: the flexible model is less brittle after the peak than the rigid one"] == "not reproduced"
+    )
+    assert (
+        flipped["Bilinear law: σ_t,ind ≥ σ_t,dir (both models; rock-like)"]
+        == "reproduced (flexible); not reproduced (rigid)"
+    )
+    assert (
+        flipped["Bilinear law, same fracture energies: the flexible envelope lies above the rigid one"]
+        == "reproduced (30 MPa); not reproduced (σ_c, σ_1 at 10 MPa, 5 MPa, 20 MPa)"
+    )
+    assert (
+        flipped["Bilinear law: still a sudden drop after the peak (compression, biaxial, tension)"]
+        == "reproduced (rigid uniaxial, rigid biaxial, rigid tension); not reproduced (flexible uniaxial, flexible biaxial, flexible tension)"
+    )
     # without the envelope runs (one seed): the verdicts say what was not checked
     partial = verdicts(make_runs(tmp_path / "c", envelopes=False, seeds=(1,)))
-    assert partial["Bilinear law, same fracture energies: the flexible envelope lies above the rigid one"] == \
-        "reproduced (σ_c, σ_1 at 10 MPa); not checked here (5 MPa, 20 MPa, 30 MPa)"
+    assert (
+        partial["Bilinear law, same fracture energies: the flexible envelope lies above the rigid one"]
+        == "reproduced (σ_c, σ_1 at 10 MPa); not checked here (5 MPa, 20 MPa, 30 MPa)"
+    )
 
 
 def test_verdict_and_bounds():
     assert V.verdict([("a", True), ("b", True)]) == "reproduced"
     assert V.verdict([("a", None)]) == "not checked here"
-    assert V.verdict([("a", True), ("b", False), ("c", None)]) == "reproduced (a); not reproduced (b); not checked here (c)"
-    assert V.greater((0.3, True), (0.2, False)) is True           # a lower bound above: decided
-    assert V.greater((0.1, True), (0.2, False)) is None           # a lower bound below: undecided
+    assert (
+        V.verdict([("a", True), ("b", False), ("c", None)])
+        == "reproduced (a); not reproduced (b); not checked here (c)"
+    )
+    assert V.greater((0.3, True), (0.2, False)) is True  # a lower bound above: decided
+    assert V.greater((0.1, True), (0.2, False)) is None  # a lower bound below: undecided
     assert V.greater((0.1, False), (0.2, True)) is False
     assert V.greater((0.3, False), (0.2, True)) is None
     assert V.greater((None, False), (0.2, False)) is None
@@ -204,13 +256,23 @@ def test_verdict_and_bounds():
 
 def test_sweep_findings_from_the_study_page(tmp_path):
     page = tmp_path / "table1-campaign.md"
-    rows = [("flexible-kn0.25", "flexible", 8.61, 0.234), ("flexible-kn1", "flexible", 24.50, 0.236),
-            ("flexible-kn4", "flexible", 39.59, 0.237), ("rigid-kn0.25", "rigid", 6.63, 0.225), ("rigid-kn4", "rigid", 106.13, 0.225),
-            ("flexible-eta0.1", "flexible", 22.63, 0.288), ("flexible-eta1.0", "flexible", 27.89, 0.131),
-            ("rigid-eta0.1", "rigid", 23.55, 0.312), ("rigid-eta1.0", "rigid", 34.27, 0.002),
-            ("flexible-nufe0.15", "flexible", 24.87, 0.195), ("flexible-nufe0.35", "flexible", 23.98, 0.298)]
-    page.write_text("| OUT | model | K_n [Pa/m] | eta | nu_fe | E [GPa] | nu |\n|---|---|---|---|---|---|---|\n"
-                    + "".join(f"| {n} | {m} | 1e13 | 0.285 | 0.23 | {e:.2f} | {nu:.3f} |\n" for n, m, e, nu in rows))
+    rows = [
+        ("flexible-kn0.25", "flexible", 8.61, 0.234),
+        ("flexible-kn1", "flexible", 24.50, 0.236),
+        ("flexible-kn4", "flexible", 39.59, 0.237),
+        ("rigid-kn0.25", "rigid", 6.63, 0.225),
+        ("rigid-kn4", "rigid", 106.13, 0.225),
+        ("flexible-eta0.1", "flexible", 22.63, 0.288),
+        ("flexible-eta1.0", "flexible", 27.89, 0.131),
+        ("rigid-eta0.1", "rigid", 23.55, 0.312),
+        ("rigid-eta1.0", "rigid", 34.27, 0.002),
+        ("flexible-nufe0.15", "flexible", 24.87, 0.195),
+        ("flexible-nufe0.35", "flexible", 23.98, 0.298),
+    ]
+    page.write_text(
+        "| OUT | model | K_n [Pa/m] | eta | nu_fe | E [GPa] | nu |\n|---|---|---|---|---|---|---|\n"
+        + "".join(f"| {n} | {m} | 1e13 | 0.285 | 0.23 | {e:.2f} | {nu:.3f} |\n" for n, m, e, nu in rows)
+    )
     sweeps = V.parse_sweeps(str(page))
     assert sweeps["rigid-kn4"] == (106.13, 0.225) and len(sweeps) == len(rows)
     assert V.parse_sweeps(str(tmp_path / "none.md")) is None
@@ -237,7 +299,7 @@ def test_readings_comparison_and_the_json_check(tmp_path):
         V.collect(str(bad))
     d["params"]["model"] = "rigid"
     p.write_text(json.dumps(d))
-    p.with_suffix(".csv").write_text("eps_a,load\n")                # a curve without samples: no ratio, no error
+    p.with_suffix(".csv").write_text("eps_a,load\n")  # a curve without samples: no ratio, no error
     r = V.collect(str(bad)).select("rigid-brittle", "tension")[0]
     assert (r.post_peak, r.post_peak_above, r.slopes) == (None, None, None)
     p = bad / "damage-readings/rigid-bilinear-current/s1/uniaxial/uniaxial.json"
@@ -251,14 +313,30 @@ def test_page_and_script(tmp_path):
     out = tmp_path / "docs" / "validation.md"
     dest, text = V.write_page(str(tmp_path / "runs"), str(out))
     assert out.read_text(encoding="utf-8") == text and "$" not in text
-    for head in ("## Macro-properties", "## Strength envelope", "## After the peak", "## The source's findings",
-                 "## The two damage readings", "## Runs", "Missing (1):"):
+    for head in (
+        "## Macro-properties",
+        "## Strength envelope",
+        "## After the peak",
+        "## The source's findings",
+        "## The two damage readings",
+        "## Runs",
+        "Missing (1):",
+    ):
         assert head in text
     assert V.parse_args(["runs=x", "out=y.md"]) == {"runs": "x", "out": "y.md"}
     with pytest.raises(SystemExit):
         V.parse_args(["folder=x"])
-    res = subprocess.run([sys.executable, str(ROOT / "scripts" / "validation.py"), f"runs={tmp_path / 'runs'}",
-                          f"out={tmp_path / 'page.md'}"], capture_output=True, text=True, cwd=tmp_path)
+    res = subprocess.run(
+        [
+            sys.executable,
+            str(ROOT / "scripts" / "validation.py"),
+            f"runs={tmp_path / 'runs'}",
+            f"out={tmp_path / 'page.md'}",
+        ],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+    )
     assert res.returncode == 0, res.stderr
     assert (tmp_path / "page.md").read_text(encoding="utf-8") == text.replace(str(out), str(tmp_path / "page.md"))
 

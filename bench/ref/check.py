@@ -15,6 +15,7 @@ positions are compared: the figure is max |x_kernel - x_yade| / max |x_yade(M) -
 the result does not depend on it).  A: damping set after the build (masses kept), to see how the
 local damping amplifies round-off in a kernel built with FMA (-march=native -DVGCM_REF_FMA).  What the kernel cannot
 follow is reported: contacts created by the collider (they also refresh YADE's masses), cracks."""
+
 import argparse
 import glob
 import os
@@ -23,14 +24,14 @@ import sys
 
 import numpy as np
 
-HERE = os.path.dirname(os.path.abspath(sys.argv[0]))   # yade -x sets __file__ to yade itself
+HERE = os.path.dirname(os.path.abspath(sys.argv[0]))  # yade -x sets __file__ to yade itself
 sys.path.insert(0, HERE)
 from export_flat import compile_kernel, default_scene, export, node_positions, read_diag  # noqa: E402
 
 
 def kernel_exe(path):
     src = os.path.join(HERE, "kernel.cpp")
-    headers = glob.glob(os.path.join(HERE, "..", "..", "pkg", "vgcm", "*.hpp"))     # the math it includes
+    headers = glob.glob(os.path.join(HERE, "..", "..", "pkg", "vgcm", "*.hpp"))  # the math it includes
     if not os.path.exists(path) or os.path.getmtime(path) < max(os.path.getmtime(f) for f in [src] + headers):
         print("check: compiling:", " ".join(compile_kernel(path)), flush=True)
     return path
@@ -43,6 +44,7 @@ def counts(O):
 
 def masses():
     from yade.wrapper import Omega
+
     return np.array([m for b in Omega().bodies for m in b.shape.nodeMass])
 
 
@@ -59,10 +61,11 @@ def main(argv):
     a = ap.parse_args(argv)
     from yade.wrapper import Omega
     from vgcm.boundary import Faces, BOTTOM, TOP, LEFT, RIGHT, bottom_anchor
+
     exe = kernel_exe(a.kernel)
     O = Omega()
     asm, mat = default_scene()
-    if a.damping is not None:     # the masses stay those of the default damping (refreshMasses not called)
+    if a.damping is not None:  # the masses stay those of the default damping (refreshMasses not called)
         O.engines[-1].damping = a.damping
     faces = Faces(asm, mat.thickness)
     faces.prescribe(BOTTOM, "y", 0.0)
@@ -76,7 +79,7 @@ def main(argv):
     law = [e for e in O.engines if type(e).__name__ == "InteractionLoop"][0].lawDispatcher.functors[0]
     cr0 = sum(law.crackCounts())
     print(f"check: exported after {a.warmup} YADE steps: {info}", flush=True)
-    env = dict(os.environ, OMP_NUM_THREADS=str(a.threads))   # yade sets it to its own -j count
+    env = dict(os.environ, OMP_NUM_THREADS=str(a.threads))  # yade sets it to its own -j count
     out = subprocess.run([exe, a.file, str(a.steps), "1"], check=True, capture_output=True, text=True, env=env).stdout
     print(out.strip())
     xk = np.fromfile(a.file + ".out", np.float64).reshape(-1, 2)
@@ -85,16 +88,23 @@ def main(argv):
     cr1 = sum(law.crackCounts())
     disp = np.abs(xy - x0).max()
     diff = np.abs(xk - xy)
-    print(f"check: {a.steps} steps; YADE max node displacement {disp:.6e} m; interactions real/total "
-          f"{c0[0]}/{c0[1]} -> {c1[0]}/{c1[1]}; cracks {cr1 - cr0}; "
-          f"node masses {'changed (mass refresh)' if not np.array_equal(m0, m1) else 'unchanged'}")
+    print(
+        f"check: {a.steps} steps; YADE max node displacement {disp:.6e} m; interactions real/total "
+        f"{c0[0]}/{c0[1]} -> {c1[0]}/{c1[1]}; cracks {cr1 - cr0}; "
+        f"node masses {'changed (mass refresh)' if not np.array_equal(m0, m1) else 'unchanged'}"
+    )
     integ = O.engines[-1]
     diag = read_diag(a.file)
     rel = {k: abs(diag[k] - getattr(integ, k)) / abs(getattr(integ, k)) for k in ("kinetic", "elastic", "unbalanced")}
-    print("check: diagnostics of the last step, relative difference to YADE's: "
-          + ", ".join(f"{k} {v:.1e}" for k, v in rel.items()), flush=True)
-    print(f"check: max |x_kernel - x_yade| = {diff.max():.3e} m, relative to the max displacement "
-          f"{diff.max() / disp:.3e}; bit-identical coordinates {np.count_nonzero(diff == 0)}/{diff.size}")
+    print(
+        "check: diagnostics of the last step, relative difference to YADE's: "
+        + ", ".join(f"{k} {v:.1e}" for k, v in rel.items()),
+        flush=True,
+    )
+    print(
+        f"check: max |x_kernel - x_yade| = {diff.max():.3e} m, relative to the max displacement "
+        f"{diff.max() / disp:.3e}; bit-identical coordinates {np.count_nonzero(diff == 0)}/{diff.size}"
+    )
     return diff.max() / disp
 
 

@@ -28,6 +28,7 @@ another with no padding, in this order):
   per cell  i32 ccOff[C+1], i32 cc[L]: the cell's real contacts in YADE's Body::intrs order
             (by the other body's id), encoded 2 k + (1 if the cell is body 1 of contact k)
 """
+
 import os
 import sys
 
@@ -39,6 +40,7 @@ MAGIC = b"VGCMREF2"
 def export(path):
     """Write the current scene (all bodies flexible VgcmCells, brittle law) to `path`."""
     from yade.wrapper import Omega, VgcmIntegrator
+
     O = Omega()
     integ = [e for e in O.engines if isinstance(e, VgcmIntegrator)]
     if len(integ) != 1:
@@ -67,10 +69,16 @@ def export(path):
         if len(s.nodeMass) != nn:
             raise ValueError(f"export: body {i} has no node masses (call VgcmIntegrator.refreshMasses())")
         for k in range(nn):
-            nx.append(s.nodes[k][0]); ny.append(s.nodes[k][1])
-            nvx.append(s.nodeVel[k][0]); nvy.append(s.nodeVel[k][1])
-            nm.append(s.nodeMass[k]); fex.append(ext[k][0]); fey.append(ext[k][1]); blk.append(bl[k])
-            rx.append(s.refNodes[k][0]); ry.append(s.refNodes[k][1])
+            nx.append(s.nodes[k][0])
+            ny.append(s.nodes[k][1])
+            nvx.append(s.nodeVel[k][0])
+            nvy.append(s.nodeVel[k][1])
+            nm.append(s.nodeMass[k])
+            fex.append(ext[k][0])
+            fey.append(ext[k][1])
+            blk.append(bl[k])
+            rx.append(s.refNodes[k][0])
+            ry.append(s.refNodes[k][1])
         for k in range(nv):
             tn += [o + k, o + (k + 1) % nv, o + nv]
     ids, trin, ptoff, flags = [], [], [0], []
@@ -91,9 +99,18 @@ def export(path):
         npt = len(g.offsets)
         ptoff.append(ptoff[-1] + npt)
         flags.append(int(g.laguerre) | (int(p.cohesive) << 1))
-        dv.append(g.dv); eta.append(p.eta); mu.append(p.mu); sig.append(p.sigmaT); tau.append(p.tau)
-        off += list(g.offsets); kn += list(p.kn); parea += list(p.areas)
-        fn += list(p.fn); fs += list(p.fs); gap += list(p.gap); broken += [int(x) for x in p.broken]
+        dv.append(g.dv)
+        eta.append(p.eta)
+        mu.append(p.mu)
+        sig.append(p.sigmaT)
+        tau.append(p.tau)
+        off += list(g.offsets)
+        kn += list(p.kn)
+        parea += list(p.areas)
+        fn += list(p.fn)
+        fs += list(p.fs)
+        gap += list(p.gap)
+        broken += [int(x) for x in p.broken]
         per_cell[I.id1].append((I.id2, 2 * k + 1))
         per_cell[I.id2].append((I.id1, 2 * k))
     cc_off, cc = [0], []
@@ -102,16 +119,57 @@ def export(path):
         cc_off.append(len(cc))
     K = len(ids) // 2
     counts = np.array([C, node_off[-1], tri_off[-1], K, ptoff[-1], len(cc), integ.blowupWindow, O.iter], np.int64)
-    params = np.array([mat.feYoung, mat.fePoisson, mat.thickness, integ.damping, O.dt, integ.massSafety,
-                       float(integ.massScaling), integ.blowupFactor], np.float64)
+    params = np.array(
+        [
+            mat.feYoung,
+            mat.fePoisson,
+            mat.thickness,
+            integ.damping,
+            O.dt,
+            integ.massSafety,
+            float(integ.massScaling),
+            integ.blowupFactor,
+        ],
+        np.float64,
+    )
     i32 = lambda a: np.asarray(a, np.int32)
     f64 = lambda a: np.asarray(a, np.float64)
-    arrays = [i32(node_off), i32(tri_off), f64(radius), f64(cox), f64(coy),
-              f64(nx), f64(ny), f64(nvx), f64(nvy), f64(nm), f64(fex), f64(fey), f64(rx), f64(ry), i32(blk),
-              i32(tn),
-              i32(ids), i32(trin), i32(ptoff), i32(flags), f64(dv), f64(eta), f64(mu), f64(sig), f64(tau),
-              f64(off), f64(kn), f64(parea), f64(fn), f64(fs), f64(gap), i32(broken),
-              i32(cc_off), i32(cc)]
+    arrays = [
+        i32(node_off),
+        i32(tri_off),
+        f64(radius),
+        f64(cox),
+        f64(coy),
+        f64(nx),
+        f64(ny),
+        f64(nvx),
+        f64(nvy),
+        f64(nm),
+        f64(fex),
+        f64(fey),
+        f64(rx),
+        f64(ry),
+        i32(blk),
+        i32(tn),
+        i32(ids),
+        i32(trin),
+        i32(ptoff),
+        i32(flags),
+        f64(dv),
+        f64(eta),
+        f64(mu),
+        f64(sig),
+        f64(tau),
+        f64(off),
+        f64(kn),
+        f64(parea),
+        f64(fn),
+        f64(fs),
+        f64(gap),
+        i32(broken),
+        i32(cc_off),
+        i32(cc),
+    ]
     with open(path, "wb") as f:
         f.write(MAGIC)
         f.write(counts.astype("<i8").tobytes())
@@ -128,6 +186,7 @@ KERNEL_CXX = ["g++", "-O3", "-fopenmp"]
 def compile_kernel(exe, defines=()):
     """Compile bench/ref/kernel.cpp to `exe` (KERNEL_CXX; `defines`: e.g. ["VGCM_REF_BARE"])."""
     import subprocess
+
     src = os.path.join(os.path.dirname(os.path.abspath(__file__)), "kernel.cpp")
     cmd = KERNEL_CXX + [f"-D{d}" for d in defines] + [src, "-o", exe]
     subprocess.run(cmd, check=True)
@@ -137,6 +196,7 @@ def compile_kernel(exe, defines=()):
 def node_positions():
     """(N, 2) current node positions of the scene, in the export's global node order."""
     from yade.wrapper import Omega
+
     O = Omega()
     return np.array([(p[0], p[1]) for b in O.bodies for p in b.shape.nodes])
 
@@ -152,6 +212,7 @@ def default_scene(threads=None):
     import vgcm
     from vgcm import config
     from yade.wrapper import Omega
+
     O = Omega()
     asm = config.make_specimen(config.parameters("uniaxial", []))
     mat = vgcm.material(**vgcm.TABLE1["flexible-brittle"])
@@ -161,11 +222,12 @@ def default_scene(threads=None):
 
 if __name__ == "__main__":
     from yade.wrapper import Omega
+
     if len(sys.argv) < 2:
         sys.exit("usage: yade -n -x bench/ref/export_flat.py OUT.bin [WARMUP_STEPS]")
     O = Omega()
     default_scene()
-    rng = np.random.default_rng(0)      # a random velocity field: the contacts carry forces
+    rng = np.random.default_rng(0)  # a random velocity field: the contacts carry forces
     for b in O.bodies:
         b.shape.nodeVel = [tuple(1e-8 * rng.standard_normal(2))] * len(b.shape.nodes)
     O.run(int(sys.argv[2]) if len(sys.argv) > 2 else 100, True)

@@ -62,41 +62,41 @@ using yade::Real;
 using yade::Vector2r;
 using yade::Vector3r;
 namespace vgcm = yade::vgcm;
-using Vd  = std::vector<double>;
-using Vi  = std::vector<int32_t>;
-using V2s = std::vector<Vector2r>;
+using Vd       = std::vector<double>;
+using Vi       = std::vector<int32_t>;
+using V2s      = std::vector<Vector2r>;
 
 struct Scene {
-	int64_t C = 0, N = 0, T = 0, K = 0, P = 0, L = 0;
-	double  E = 0, nu = 0, th = 0, alpha = 0, dt = 0;
-	long    blowupWindow = 0; // the guard's settings (VgcmIntegrator's)
-	double  blowupFactor = 0;
-	long    iter         = 0; // O.iter of the step
-	Vi      nodeOff, triOff; // cells
-	Vd      R;
-	V2s     centerOffset;
-	V2s     x, v, fext; // nodes
-	Vd      m;
-	Vi      blocked;
-	Vi      tn; // triangles: 3 global nodes each
+	int64_t                   C = 0, N = 0, T = 0, K = 0, P = 0, L = 0;
+	double                    E = 0, nu = 0, th = 0, alpha = 0, dt = 0;
+	long                      blowupWindow = 0; // the guard's settings (VgcmIntegrator's)
+	double                    blowupFactor = 0;
+	long                      iter         = 0; // O.iter of the step
+	Vi                        nodeOff, triOff;  // cells
+	Vd                        R;
+	V2s                       centerOffset;
+	V2s                       x, v, fext; // nodes
+	Vd                        m;
+	Vi                        blocked;
+	Vi                        tn; // triangles: 3 global nodes each
 	std::vector<vgcm::CstRef> ref;
-	Vi ids, triNodes, ptOff, flags; // contacts
-	Vd dv, eta, mu, sigmaT, tau;
-	Vd off, kn, parea, fn, fs, gap; // points
-	Vi broken;
-	Vi ccOff, cc; // per-cell contact lists
+	Vi                        ids, triNodes, ptOff, flags; // contacts
+	Vd                        dv, eta, mu, sigmaT, tau;
+	Vd                        off, kn, parea, fn, fs, gap; // points
+	Vi                        broken;
+	Vi                        ccOff, cc; // per-cell contact lists
 	// work arrays, rebuilt every step
-	V2s                   F;      // per point: the force on B (F22)
-	std::vector<Vector3r> NA, NB; // per point: the shape functions in A's and in B's triangle (F13)
-	V2s                   f;      // per node: the total undamped force (F6)
-	Vi                    alive;  // per contact: 0 once a cohesionless contact has ended
+	V2s                   F;              // per point: the force on B (F22)
+	std::vector<Vector3r> NA, NB;         // per point: the shape functions in A's and in B's triangle (F13)
+	V2s                   f;              // per node: the total undamped force (F6)
+	Vi                    alive;          // per contact: 0 once a cohesionless contact has ended
 	Vi                    nonFiniteForce; // per contact: its force was not finite
 	// what the YADE step also computes every step, for its stability guard and unbalanced force (not with
 	// -DVGCM_REF_BARE)
-	std::vector<Vector3r>         stress; // per triangle (sxx, syy, sxy), rotated frame
-	std::vector<vgcm::CellReport> report; // per cell
-	double kinetic = 0, elastic = 0, springs = 0, dampingWork = 0, unbalanced = 0; // as VgcmIntegrator's
-	vgcm::EnergyGuard guard;
+	std::vector<Vector3r>         stress;                                                                 // per triangle (sxx, syy, sxy), rotated frame
+	std::vector<vgcm::CellReport> report;                                                                 // per cell
+	double                        kinetic = 0, elastic = 0, springs = 0, dampingWork = 0, unbalanced = 0; // as VgcmIntegrator's
+	vgcm::EnergyGuard             guard;
 };
 
 template <class V> void readArr(FILE* f, V& v, int64_t n)
@@ -180,7 +180,7 @@ int contactStep(Scene& s, int64_t k)
 	const int                a = s.ids[2 * k], b = s.ids[2 * k + 1];
 	const int32_t *          nA = &s.triNodes[6 * k], *nB = nA + 3;
 	const vgcm::ContactFrame fr = vgcm::contactFrame(circleCenter(s, a), s.R[a], circleCenter(s, b), s.R[b]); // (F7, F8)
-	if (!(s.flags[k] & 1) && fr.overlap < 0) { // a circle contact ends (YADE resets it)
+	if (!(s.flags[k] & 1) && fr.overlap < 0) {                                                                // a circle contact ends (YADE resets it)
 		s.alive[k] = 0;
 		for (int j = s.ptOff[k]; j < s.ptOff[k + 1]; j++)
 			s.F[j] = Vector2r::Zero();
@@ -191,19 +191,22 @@ int contactStep(Scene& s, int64_t k)
 	const bool                cohesive = s.flags[k] & 2;
 	int                       cracks   = 0;
 	for (int j = s.ptOff[k]; j < s.ptOff[k + 1]; j++) {
-		const Vector2r X = fr.point(x0, s.off[j]); // (F10)
-		s.NA[j]          = tA.at(X);               // (F13)
-		s.NB[j]          = tB.at(X);
+		const Vector2r X  = fr.point(x0, s.off[j]); // (F10)
+		s.NA[j]           = tA.at(X);               // (F13)
+		s.NB[j]           = tB.at(X);
 		const Vector2r vr = vgcm::interpolate(s.NB[j], s.v[nB[0]], s.v[nB[1]], s.v[nB[2]])
 		        - vgcm::interpolate(s.NA[j], s.v[nA[0]], s.v[nA[1]], s.v[nA[2]]); // (F12)
 		const Vector2r   dx = vr * s.dt;
 		vgcm::PointState st;
-		st.fn     = s.fn[j];
-		st.fs     = s.fs[j];
-		st.broken = s.broken[j] != 0;
-		st.gap    = s.gap[j];
-		const auto r = vgcm::pointStep(st, vgcm::brittleParams(s.kn[j], s.parea[j], s.eta[k], s.mu[k], s.sigmaT[k], s.tau[k], cohesive),
-		                               dx.dot(fr.normal), dx.dot(fr.tangent)); // (F14-F21, F29, F30)
+		st.fn        = s.fn[j];
+		st.fs        = s.fs[j];
+		st.broken    = s.broken[j] != 0;
+		st.gap       = s.gap[j];
+		const auto r = vgcm::pointStep(
+		        st,
+		        vgcm::brittleParams(s.kn[j], s.parea[j], s.eta[k], s.mu[k], s.sigmaT[k], s.tau[k], cohesive),
+		        dx.dot(fr.normal),
+		        dx.dot(fr.tangent)); // (F14-F21, F29, F30)
 		s.fn[j]     = st.fn;
 		s.fs[j]     = st.fs;
 		s.broken[j] = st.broken;
@@ -226,15 +229,15 @@ void cellStep(Scene& s, int64_t c)
 #else
 	vgcm::CellReport report; // collected, not kept
 #endif
-	report = vgcm::CellReport();
+	report       = vgcm::CellReport();
 	const int n0 = s.nodeOff[c], n1 = s.nodeOff[c + 1];
 	for (int i = n0; i < n1; i++)
 		s.f[i] = s.fext[i];
 	for (int e = s.ccOff[c]; e < s.ccOff[c + 1]; e++) { // contacts in Body::intrs order
 		const int k = s.cc[e] >> 1;
 		if (!s.alive[k]) continue;
-		const bool                   isA = s.cc[e] & 1;
-		const int32_t*               tri = &s.triNodes[6 * k + (isA ? 0 : 3)];
+		const bool                   isA  = s.cc[e] & 1;
+		const int32_t*               tri  = &s.triNodes[6 * k + (isA ? 0 : 3)];
 		const int                    n[3] = { tri[0], tri[1], tri[2] };
 		const std::vector<Vector3r>& N    = isA ? s.NA : s.NB;
 		for (int j = s.ptOff[k]; j < s.ptOff[k + 1]; j++)
@@ -265,8 +268,8 @@ double tContacts = 0, tCells = 0; // accumulated phase times [ms]
 
 long step(Scene& s)
 {
-	using clk     = std::chrono::steady_clock;
-	const auto t0 = clk::now();
+	using clk         = std::chrono::steady_clock;
+	const auto t0     = clk::now();
 	long       cracks = 0;
 	// InteractionLoop: geometry then law per contact, from the positions/velocities of the last step
 #pragma omp parallel for schedule(static) reduction(+ : cracks)
@@ -347,10 +350,19 @@ int main(int argc, char** argv)
 		std::sort(sorted.begin(), sorted.end());
 		const size_t h   = sorted.size() / 2;
 		const double med = sorted.size() % 2 ? sorted[h] : 0.5 * (sorted[h - 1] + sorted[h]);
-		std::printf("ref-kernel: threads %d cells %lld nodes %lld contacts %lld  median %.3f ms/step (min %.3f .. max %.3f)\n", threads,
-		            (long long)s.C, (long long)s.N, (long long)s.K, med, sorted.front(), sorted.back());
-		std::printf("ref-kernel: split: contacts (Ig2 + Law2) %.3f ms/step, cells (gather + CST + integration) %.3f ms/step\n",
-		            tContacts / (double(steps) * blocks), tCells / (double(steps) * blocks));
+		std::printf(
+		        "ref-kernel: threads %d cells %lld nodes %lld contacts %lld  median %.3f ms/step (min %.3f .. max %.3f)\n",
+		        threads,
+		        (long long)s.C,
+		        (long long)s.N,
+		        (long long)s.K,
+		        med,
+		        sorted.front(),
+		        sorted.back());
+		std::printf(
+		        "ref-kernel: split: contacts (Ig2 + Law2) %.3f ms/step, cells (gather + CST + integration) %.3f ms/step\n",
+		        tContacts / (double(steps) * blocks),
+		        tCells / (double(steps) * blocks));
 		long dead = 0;
 		for (int v : s.alive)
 			dead += !v;
@@ -364,8 +376,14 @@ int main(int argc, char** argv)
 		// unbalanced; the law's spring energy; the damping work of the timed steps) and the triangle stresses
 		FILE* d = std::fopen((std::string(argv[1]) + ".diag").c_str(), "w");
 		if (!d) throw std::runtime_error("cannot write " + std::string(argv[1]) + ".diag");
-		std::fprintf(d, "kinetic %.17g\nelastic %.17g\nsprings %.17g\nunbalanced %.17g\ndampingWork %.17g\n", s.kinetic, s.elastic,
-		             s.springs, s.unbalanced, s.dampingWork);
+		std::fprintf(
+		        d,
+		        "kinetic %.17g\nelastic %.17g\nsprings %.17g\nunbalanced %.17g\ndampingWork %.17g\n",
+		        s.kinetic,
+		        s.elastic,
+		        s.springs,
+		        s.unbalanced,
+		        s.dampingWork);
 		std::fclose(d);
 		Vd st;
 		for (const Vector3r& p : s.stress)

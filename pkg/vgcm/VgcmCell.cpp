@@ -10,7 +10,7 @@ YADE_PLUGIN((VgcmCell)(Bo1_VgcmCell_Aabb));
 
 void VgcmCell::check() const
 {
-	const int nv = nVertices();
+	const int nv   = nVertices();
 	auto      fail = [](const std::string& m) { throw std::invalid_argument("VgcmCell: " + m); };
 	if (nv < 3) fail("needs >= 3 vertices, got " + std::to_string(nv));
 	if (!(radius > 0)) fail("radius must be > 0");
@@ -69,7 +69,7 @@ const VgcmCell::NodeSums& VgcmCell::nodeSums(Real E, Real nu, Real t)
 		s.young     = E;
 		s.poisson   = nu;
 		s.thickness = t;
-		sums = std::move(s);
+		sums        = std::move(s);
 	}
 	return sums;
 }
@@ -81,11 +81,11 @@ std::vector<Real> VgcmCell::triangleAngles() const
 	for (int k = 0; k < nVertices(); k++) {
 		int a, b, c;
 		triangleNodes(k, a, b, c);
-		const auto     ref = vgcm::cstReference(refNodes[a], refNodes[b], refNodes[c]);
-		Matrix2r       ds;
-		ds.col(0)          = nodes[b] - nodes[a];
-		ds.col(1)          = nodes[c] - nodes[a];
-		const Matrix2r F   = ds * ref.invDm;
+		const auto ref = vgcm::cstReference(refNodes[a], refNodes[b], refNodes[c]);
+		Matrix2r   ds;
+		ds.col(0)        = nodes[b] - nodes[a];
+		ds.col(1)        = nodes[c] - nodes[a];
+		const Matrix2r F = ds * ref.invDm;
 		out.push_back(std::atan2(F(1, 0) - F(0, 1), F(0, 0) + F(1, 1)));
 	}
 	return out;

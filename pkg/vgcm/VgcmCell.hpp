@@ -15,9 +15,9 @@
 // Engineering 48(2), 535-557 (2015) [rigid cells].
 #pragma once
 #include "VgcmCst.hpp"
-#include <core/Shape.hpp>
 #include <core/Aabb.hpp>
 #include <core/Dispatching.hpp>
+#include <core/Shape.hpp>
 
 namespace yade {
 
@@ -37,7 +37,7 @@ public:
 	const std::vector<vgcm::CstRef>& triangleRefs();
 	//! per node of a flexible cell: Gershgorin row sum of the inner elements (F26) and lumped area sum A/3
 	struct NodeSums {
-		std::vector<Real> rowSum, area;                 // [N/m], [m^2]
+		std::vector<Real> rowSum, area;                             // [N/m], [m^2]
 		Real              young = -1, poisson = -1, thickness = -1; // the material they were computed for
 	};
 	//! the node sums for material (E, nu, t), cached (derived from refNodes)

@@ -25,8 +25,8 @@ Vector3r VgcmIntegrator::stepRigidCell(const CellRef& cr, const std::vector<vgcm
 	if (!vgcm::finiteSum(st.pos[0], st.pos[1], st.vel[0], st.vel[1], st.angVel[2])) report.nonFiniteBefore = -1; // as it came in
 	const Real     dt = scene->dt, alpha = damping;
 	const Vector3r Fe = scene->forces.getForce(cr.body->id), Te = scene->forces.getTorque(cr.body->id);
-	const Vector3r F  = Fe + Vector3r(force[0], force[1], 0);
-	const Vector3r T  = Te + Vector3r(0, 0, moment);
+	const Vector3r F = Fe + Vector3r(force[0], force[1], 0);
+	const Vector3r T = Te + Vector3r(0, 0, moment);
 	if (cr.body->isDynamic()) { // (F1) per free translational component, (F2) the rotation
 		Vector2r fFree = Vector2r::Zero();
 		for (int a = 0; a < 2; a++) {

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // vgcm — VgcmCollider.
 #include "VgcmCollider.hpp"
-#include "VgcmKeptError.hpp"
 #include "VgcmCell.hpp"
+#include "VgcmKeptError.hpp"
 #include <core/Scene.hpp>
 #include <stdexcept>
 

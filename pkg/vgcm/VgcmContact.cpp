@@ -52,18 +52,24 @@ namespace {
 void Ig2_VgcmCell_VgcmCell_VgcmGeom::checkWidths() const
 {
 	if (!(circleWidth > 0 && std::isfinite(circleWidth)))
-		throw std::invalid_argument("Ig2_VgcmCell_VgcmCell_VgcmGeom.circleWidth must be > 0 (the width of a circle contact as a multiple of "
-		                            "the smaller radius; 2: the smaller diameter), got " + number(circleWidth));
+		throw std::invalid_argument(
+		        "Ig2_VgcmCell_VgcmCell_VgcmGeom.circleWidth must be > 0 (the width of a circle contact as a multiple of "
+		        "the smaller radius; 2: the smaller diameter), got "
+		        + number(circleWidth));
 	if (!(platenWidth > 0 && std::isfinite(platenWidth)))
-		throw std::invalid_argument("Ig2_VgcmCell_VgcmCell_VgcmGeom.platenWidth must be > 0 (the width of a platen contact as a multiple of "
-		                            "the disc cell's radius; 2: its diameter), got " + number(platenWidth));
+		throw std::invalid_argument(
+		        "Ig2_VgcmCell_VgcmCell_VgcmGeom.platenWidth must be > 0 (the width of a platen contact as a multiple of "
+		        "the disc cell's radius; 2: its diameter), got "
+		        + number(platenWidth));
 }
 
 void Ip2_VgcmMat_VgcmMat_VgcmPhys::checkFriction() const
 {
 	if (!(platenFriction == -1 || (platenFriction >= 0 && std::isfinite(platenFriction))))
-		throw std::invalid_argument("Ip2_VgcmMat_VgcmMat_VgcmPhys.platenFriction must be -1 (the material's mu) or >= 0 (the friction "
-		                            "coefficient of the platen contacts), got " + number(platenFriction));
+		throw std::invalid_argument(
+		        "Ip2_VgcmMat_VgcmMat_VgcmPhys.platenFriction must be -1 (the material's mu) or >= 0 (the friction "
+		        "coefficient of the platen contacts), got "
+		        + number(platenFriction));
 }
 
 namespace vgcm {
@@ -75,8 +81,8 @@ namespace vgcm {
 		g.refPoint           = f.refPoint(g.dv); // (F9)
 		const size_t np      = g.nPoints();
 		for (size_t j = 0; j < np; j++) {
-			Real*          r = g.pt.row(j);
-			const Vector2r x = f.point(g.refPoint, r[VgcmGeom::OFFSET]); // (F10)
+			Real*          r   = g.pt.row(j);
+			const Vector2r x   = f.point(g.refPoint, r[VgcmGeom::OFFSET]); // (F10)
 			r[VgcmGeom::X]     = x[0];
 			r[VgcmGeom::X + 1] = x[1];
 		}
@@ -108,24 +114,24 @@ bool Ig2_VgcmCell_VgcmCell_VgcmGeom::go(
 	// an existing contact: the law updates the geometry (vgcm::updateGeom) in the same pass as the forces, so the
 	// cells are read once per contact and step; a circle contact ends when the circles part (the law asks YADE)
 	if (I->geom) return true;
-	const VgcmCell& A = *static_cast<const VgcmCell*>(s1.get());
-	const VgcmCell& B = *static_cast<const VgcmCell*>(s2.get());
+	const VgcmCell&          A  = *static_cast<const VgcmCell*>(s1.get());
+	const VgcmCell&          B  = *static_cast<const VgcmCell*>(s2.get());
 	const vgcm::ContactFrame f  = vgcm::contactFrame(vgcm::cellCenter(A, st1), A.radius, vgcm::cellCenter(B, st2), B.radius); // (F7, F8)
 	const Real               un = f.overlap;
 	const int                kA = edgeTo(A, I->getId2()), kB = edgeTo(B, I->getId1());
 	if (!(kA >= 0 && kB >= 0) && !(un > 0 || force)) return false; // circles apart: nothing to create yet
 	checkWidths();
-	auto       geom = shared_ptr<VgcmGeom>(new VgcmGeom);
-	const Real th  = thicknessOf(scene, I->getId1());
+	auto              geom = shared_ptr<VgcmGeom>(new VgcmGeom);
+	const Real        th   = thicknessOf(scene, I->getId1());
 	std::vector<Real> offsets, areas;
 	if (kA >= 0 && kB >= 0) { // a shared Laguerre edge: cohesive contact
 		const vgcm::LobattoRule rule = vgcm::lobatto(points, "Ig2_VgcmCell_VgcmCell_VgcmGeom.points");
-		const Vector2r p1 = vgcm::vertexPosition(A, st1, kA), p2 = vgcm::vertexPosition(A, st1, (kA + 1) % A.nVertices());
-		const Real     s  = (0.5 * (p1 + p2) - f.xa).dot(f.normal); // Laguerre edge: distance from x^A along n
-		geom->laguerre    = true;
-		geom->width       = (p2 - p1).norm();
-		geom->dv          = points == 1 ? Real(0) : A.radius - 0.5 * un - s; // (F9) fixed at creation
-		const Vector2r x0 = f.refPoint(geom->dv);
+		const Vector2r          p1 = vgcm::vertexPosition(A, st1, kA), p2 = vgcm::vertexPosition(A, st1, (kA + 1) % A.nVertices());
+		const Real              s = (0.5 * (p1 + p2) - f.xa).dot(f.normal); // Laguerre edge: distance from x^A along n
+		geom->laguerre            = true;
+		geom->width               = (p2 - p1).norm();
+		geom->dv                  = points == 1 ? Real(0) : A.radius - 0.5 * un - s; // (F9) fixed at creation
+		const Vector2r x0         = f.refPoint(geom->dv);
 		const Real     w1 = (p1 - x0).dot(f.tangent), w2 = (p2 - x0).dot(f.tangent);
 		for (size_t j = 0; j < rule.xi.size(); j++) {
 			offsets.push_back(points == 1 ? Real(0) : 0.5 * (w1 + w2) + 0.5 * (w2 - w1) * rule.xi[j]); // (F10)
@@ -160,28 +166,28 @@ void Ip2_VgcmMat_VgcmMat_VgcmPhys::go(const shared_ptr<Material>& m1, const shar
 	const auto* a = static_cast<const VgcmMat*>(m1.get());
 	const auto* b = static_cast<const VgcmMat*>(m2.get());
 	if (a != b
-	    && (a->kn != b->kn || a->eta != b->eta || a->mu != b->mu || a->sigmaT != b->sigmaT || a->tau != b->tau || a->gfn != b->gfn
-	        || a->gfs != b->gfs || a->law != b->law || a->damage != b->damage || a->thickness != b->thickness))
+	    && (a->kn != b->kn || a->eta != b->eta || a->mu != b->mu || a->sigmaT != b->sigmaT || a->tau != b->tau || a->gfn != b->gfn || a->gfs != b->gfs
+	        || a->law != b->law || a->damage != b->damage || a->thickness != b->thickness))
 		throw std::invalid_argument("Ip2_VgcmMat_VgcmMat_VgcmPhys: the two cells of a contact must have the same VgcmMat parameters");
 	const auto* g = dynamic_cast<const VgcmGeom*>(I->geom.get());
 	if (!g) throw std::logic_error("Ip2_VgcmMat_VgcmMat_VgcmPhys: needs a VgcmGeom");
-	auto p      = shared_ptr<VgcmPhys>(new VgcmPhys);
-	const auto  pp = a->pointParams(1.0); // per unit area
-	p->eta      = a->eta;
-	p->mu       = a->mu;
+	auto       p  = shared_ptr<VgcmPhys>(new VgcmPhys);
+	const auto pp = a->pointParams(1.0); // per unit area
+	p->eta        = a->eta;
+	p->mu         = a->mu;
 	if (platenFriction >= 0 && !g->laguerre && (vgcmIsPlaten(*scene, I->getId1()) || vgcmIsPlaten(*scene, I->getId2())))
 		p->mu = platenFriction; // a contact with a platen: its own friction
-	p->sigmaT   = a->sigmaT;
-	p->tau      = a->tau;
-	p->cohesive = g->laguerre;
-	p->bilinear = pp.bilinear && p->cohesive;
-	p->unf      = p->bilinear ? pp.unf : 0;
-	p->usf      = p->bilinear ? pp.usf : 0;
+	p->sigmaT        = a->sigmaT;
+	p->tau           = a->tau;
+	p->cohesive      = g->laguerre;
+	p->bilinear      = pp.bilinear && p->cohesive;
+	p->unf           = p->bilinear ? pp.unf : 0;
+	p->usf           = p->bilinear ? pp.usf : 0;
 	p->currentDamage = p->bilinear && pp.current;
-	const size_t n = g->nPoints();
+	const size_t n   = g->nPoints();
 	p->pt.resize(n); // forces, gaps 0
 	for (size_t j = 0; j < n; j++) {
-		const Real area = g->pt.at(j, VgcmGeom::AREA);
+		const Real area               = g->pt.at(j, VgcmGeom::AREA);
 		p->pt.at(j, VgcmPhys::AREA)   = area;
 		p->pt.at(j, VgcmPhys::KN)     = a->kn * area; // (F27)
 		p->pt.at(j, VgcmPhys::BROKEN) = p->cohesive ? 0 : 1;

@@ -18,9 +18,9 @@
 #include "VgcmContactFrame.hpp"
 #include "VgcmMat.hpp"
 #include "VgcmPointLaw.hpp"
+#include <lib/base/openmp-accu.hpp>
 #include <core/IGeom.hpp>
 #include <core/IPhys.hpp>
-#include <lib/base/openmp-accu.hpp>
 #include <core/State.hpp>
 
 namespace yade {
@@ -30,12 +30,12 @@ namespace yade {
 //! heap, and the heap of the default specimen is larger than the caches); Python sees one list per quantity
 template <int S> struct VgcmPointRecords {
 	std::vector<Real> data;
-	size_t               size() const { return data.size() / S; }
-	void                 resize(size_t n) { data.assign(n * S, 0); }
-	Real&                at(size_t j, int f) { return data[j * S + f]; }
-	Real                 at(size_t j, int f) const { return data[j * S + f]; }
-	Real*                row(size_t j) { return data.data() + j * S; }
-	const Real*          row(size_t j) const { return data.data() + j * S; }
+	size_t            size() const { return data.size() / S; }
+	void              resize(size_t n) { data.assign(n * S, 0); }
+	Real&             at(size_t j, int f) { return data[j * S + f]; }
+	Real              at(size_t j, int f) const { return data[j * S + f]; }
+	Real*             row(size_t j) { return data.data() + j * S; }
+	const Real*       row(size_t j) const { return data.data() + j * S; }
 	//! field f of every point, as Python gets it (columns: fields f .. f + size of V - 1)
 	std::vector<Real> column(int f) const
 	{
@@ -55,7 +55,8 @@ template <int S> struct VgcmPointRecords {
 	void checkSize(size_t n, const char* what) const
 	{
 		if (n != size())
-			throw std::invalid_argument(std::string(what) + ": got " + std::to_string(n) + " values for " + std::to_string(size()) + " contact points");
+			throw std::invalid_argument(
+			        std::string(what) + ": got " + std::to_string(n) + " values for " + std::to_string(size()) + " contact points");
 	}
 	void setColumn(int f, const std::vector<Real>& v, const char* what)
 	{
@@ -71,9 +72,9 @@ public:
 	//! the point record: offset W^J, area A_c^J, position x^J, shape functions N^J in A's and in B's triangle
 	enum Field { OFFSET = 0, AREA = 1, X = 2, NA = 4, NB = 7, STRIDE = 10 };
 	using Records = VgcmPointRecords<STRIDE>;
-	size_t                   nPoints() const { return pt.size(); }
-	Vector2r                 point(size_t j) const { return Vector2r(pt.at(j, X), pt.at(j, X + 1)); }
-	Vector3r                 shape(size_t j, bool sideA) const
+	size_t   nPoints() const { return pt.size(); }
+	Vector2r point(size_t j) const { return Vector2r(pt.at(j, X), pt.at(j, X + 1)); }
+	Vector3r shape(size_t j, bool sideA) const
 	{
 		const Real* r = pt.row(j) + (sideA ? NA : NB);
 		return Vector3r(r[0], r[1], r[2]);
@@ -115,19 +116,19 @@ public:
 	//! the point record: k_n^J, A_c^J, F^N, F^S, crack opening, broken (0/1), force on body 2
 	enum Field { KN = 0, AREA = 1, FN = 2, FS = 3, GAP = 4, BROKEN = 5, F = 6, STRIDE = 8 };
 	using Records = VgcmPointRecords<STRIDE>;
-	size_t                   nPoints() const { return pt.size(); }
-	Vector2r                 force(size_t j) const { return Vector2r(pt.at(j, F), pt.at(j, F + 1)); }
-	std::vector<Real>     getKn() const { return pt.column(KN); }
-	void                  setKn(const std::vector<Real>& v) { pt.setColumn(KN, v, "VgcmPhys.kn"); }
-	std::vector<Real>     getAreas() const { return pt.column(AREA); }
-	void                  setAreas(const std::vector<Real>& v) { pt.setColumn(AREA, v, "VgcmPhys.areas"); }
-	std::vector<Real>     getFn() const { return pt.column(FN); }
-	void                  setFn(const std::vector<Real>& v) { pt.setColumn(FN, v, "VgcmPhys.fn"); }
-	std::vector<Real>     getFs() const { return pt.column(FS); }
-	void                  setFs(const std::vector<Real>& v) { pt.setColumn(FS, v, "VgcmPhys.fs"); }
-	std::vector<Real>     getGap() const { return pt.column(GAP); }
-	void                  setGap(const std::vector<Real>& v) { pt.setColumn(GAP, v, "VgcmPhys.gap"); }
-	std::vector<int>      getBroken() const
+	size_t            nPoints() const { return pt.size(); }
+	Vector2r          force(size_t j) const { return Vector2r(pt.at(j, F), pt.at(j, F + 1)); }
+	std::vector<Real> getKn() const { return pt.column(KN); }
+	void              setKn(const std::vector<Real>& v) { pt.setColumn(KN, v, "VgcmPhys.kn"); }
+	std::vector<Real> getAreas() const { return pt.column(AREA); }
+	void              setAreas(const std::vector<Real>& v) { pt.setColumn(AREA, v, "VgcmPhys.areas"); }
+	std::vector<Real> getFn() const { return pt.column(FN); }
+	void              setFn(const std::vector<Real>& v) { pt.setColumn(FN, v, "VgcmPhys.fn"); }
+	std::vector<Real> getFs() const { return pt.column(FS); }
+	void              setFs(const std::vector<Real>& v) { pt.setColumn(FS, v, "VgcmPhys.fs"); }
+	std::vector<Real> getGap() const { return pt.column(GAP); }
+	void              setGap(const std::vector<Real>& v) { pt.setColumn(GAP, v, "VgcmPhys.gap"); }
+	std::vector<int>  getBroken() const
 	{
 		std::vector<int> out(nPoints());
 		for (size_t j = 0; j < out.size(); j++)
@@ -187,14 +188,15 @@ REGISTER_SERIALIZABLE(VgcmPhys);
 
 class Ig2_VgcmCell_VgcmCell_VgcmGeom : public IGeomFunctor {
 public:
-	bool go(const shared_ptr<Shape>& s1,
-	        const shared_ptr<Shape>& s2,
-	        const State&             st1,
-	        const State&             st2,
-	        const Vector3r&          shift2,
-	        const bool&              force,
+	bool go(const shared_ptr<Shape>&       s1,
+	        const shared_ptr<Shape>&       s2,
+	        const State&                   st1,
+	        const State&                   st2,
+	        const Vector3r&                shift2,
+	        const bool&                    force,
 	        const shared_ptr<Interaction>& I) override;
-	bool goReverse(const shared_ptr<Shape>&, const shared_ptr<Shape>&, const State&, const State&, const Vector3r&, const bool&, const shared_ptr<Interaction>&)
+	bool
+	goReverse(const shared_ptr<Shape>&, const shared_ptr<Shape>&, const State&, const State&, const Vector3r&, const bool&, const shared_ptr<Interaction>&)
 	        override
 	{
 		throw std::logic_error("Ig2_VgcmCell_VgcmCell_VgcmGeom::goReverse: the functor is symmetric, this should not be called");
@@ -228,9 +230,9 @@ REGISTER_SERIALIZABLE(Ig2_VgcmCell_VgcmCell_VgcmGeom);
 
 class Ip2_VgcmMat_VgcmMat_VgcmPhys : public IPhysFunctor {
 public:
-	void go(const shared_ptr<Material>& m1, const shared_ptr<Material>& m2, const shared_ptr<Interaction>& I) override;
-	OpenMPAccumulator<int>  created; // contacts created: VgcmIntegrator refreshes the masses when it changes
-	long getCreated() const { return long(created.get()); }
+	void                   go(const shared_ptr<Material>& m1, const shared_ptr<Material>& m2, const shared_ptr<Interaction>& I) override;
+	OpenMPAccumulator<int> created; // contacts created: VgcmIntegrator refreshes the masses when it changes
+	long                   getCreated() const { return long(created.get()); }
 	//! throws std::invalid_argument unless platenFriction is -1 (the material's) or >= 0 (finite)
 	void checkFriction() const;
 	void postLoad(Ip2_VgcmMat_VgcmMat_VgcmPhys&) { checkFriction(); }

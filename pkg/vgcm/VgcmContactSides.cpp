@@ -32,7 +32,8 @@ namespace vgcm {
 			const VgcmPhys* p;
 			if (!vgcmContact(*kv.second, g, p)) continue;
 			const bool isA = kv.second->getId1() == b.id;
-			e.sides.push_back({ kv.second->geom, kv.second->phys, g->pt.data.data(), p->pt.data.data(), int(p->nPoints()), isA ? g->triA : g->triB, isA });
+			e.sides.push_back(
+			        { kv.second->geom, kv.second->phys, g->pt.data.data(), p->pt.data.data(), int(p->nPoints()), isA ? g->triA : g->triB, isA });
 		}
 		e.created = created;
 		e.ended   = ended;

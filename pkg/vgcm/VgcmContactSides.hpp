@@ -102,7 +102,7 @@ namespace vgcm {
 		struct Entry {
 			std::vector<ContactSide> sides;
 			long                     created = -1, ended = -1;
-			size_t                   intrs   = 0;
+			size_t                   intrs = 0;
 		};
 		std::vector<Entry> cells;
 	};

@@ -55,16 +55,26 @@ namespace vgcm {
 	};
 
 	//! internal nodal forces f[i] (added to) of one triangle with current nodes x[i]
-	inline CstResult cstForces(const Vector2r& x0, const Vector2r& x1, const Vector2r& x2, const CstRef& ref, Real E, Real nu, Real t, Vector2r& f0, Vector2r& f1, Vector2r& f2)
+	inline CstResult cstForces(
+	        const Vector2r& x0,
+	        const Vector2r& x1,
+	        const Vector2r& x2,
+	        const CstRef&   ref,
+	        Real            E,
+	        Real            nu,
+	        Real            t,
+	        Vector2r&       f0,
+	        Vector2r&       f1,
+	        Vector2r&       f2)
 	{
 		Matrix2r ds;
-		ds.col(0)          = x1 - x0;
-		ds.col(1)          = x2 - x0;
-		const Matrix2r F   = ds * ref.invDm;
+		ds.col(0)        = x1 - x0;
+		ds.col(1)        = x2 - x0;
+		const Matrix2r F = ds * ref.invDm;
 		CstResult      res;
 		// polar rotation of F in 2D: (cos, sin) along (F00 + F11, F10 - F01), no trigonometry
-		Real           c = F(0, 0) + F(1, 1), s = F(1, 0) - F(0, 1);
-		const Real     length = std::sqrt(c * c + s * s);
+		Real       c = F(0, 0) + F(1, 1), s = F(1, 0) - F(0, 1);
+		const Real length = std::sqrt(c * c + s * s);
 		if (length > 0) {
 			c /= length;
 			s /= length;
@@ -72,12 +82,12 @@ namespace vgcm {
 			c = 1;
 			s = 0;
 		}
-		Matrix2r       R;
+		Matrix2r R;
 		R << c, -s, s, c;
-		const Matrix2r U   = R.transpose() * F; // symmetric stretch (up to round-off)
-		res.strain         = Vector3r(U(0, 0) - 1, U(1, 1) - 1, U(0, 1) + U(1, 0));
-		res.stress         = planeStress(E, nu, res.strain);
-		res.energy         = 0.5 * t * ref.area * res.stress.dot(res.strain);
+		const Matrix2r U = R.transpose() * F; // symmetric stretch (up to round-off)
+		res.strain       = Vector3r(U(0, 0) - 1, U(1, 1) - 1, U(0, 1) + U(1, 0));
+		res.stress       = planeStress(E, nu, res.strain);
+		res.energy       = 0.5 * t * ref.area * res.stress.dot(res.strain);
 		Matrix2r sig;
 		sig << res.stress[0], res.stress[2], res.stress[2], res.stress[1];
 		const Matrix2r P = (-t * ref.area) * (R * sig); // f_i = -t A R sigma grad N_i

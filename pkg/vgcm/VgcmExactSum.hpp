@@ -32,7 +32,8 @@ public:
 	{
 		Slot& sl = slots[size_t(thread()) % slots.size()];
 		if (std::abs(x) < LIMIT) sl.units += static_cast<__int128>(double(x) * 0x1p80); // exact scaling by 2^SHIFT
-		else sl.odd += x; // out of range or not finite
+		else
+			sl.odd += x; // out of range or not finite
 	}
 	VgcmExactSum& operator+=(Real x)
 	{
@@ -64,9 +65,9 @@ public:
 
 private:
 	static constexpr double LIMIT = 70368744177664.0; // 2^46
-	struct alignas(64) Slot { // one cache line per thread
-		__int128 units = 0; // the terms in range, in units of 2^-SHIFT
-		Real     odd   = 0; // the terms out of range, or not finite
+	struct alignas(64) Slot {                         // one cache line per thread
+		__int128 units = 0;                       // the terms in range, in units of 2^-SHIFT
+		Real     odd   = 0;                       // the terms out of range, or not finite
 	};
 	std::vector<Slot> slots;
 #ifdef YADE_OPENMP

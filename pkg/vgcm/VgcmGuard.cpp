@@ -14,8 +14,8 @@ void VgcmIntegrator::throwNonFinite(const CellRef& cr, int node, const char* whe
 	std::ostringstream o;
 	o << "VgcmIntegrator: body " << cr.body->id;
 	if (node >= 0) o << " (node " << node << ")";
-	o << " has a non-finite position or velocity " << when << " " << scene->iter << ": the run is unstable (O.dt = " << scene->dt
-	  << ", critical step " << criticalDt << ", massScaling " << massScaling << ")";
+	o << " has a non-finite position or velocity " << when << " " << scene->iter << ": the run is unstable (O.dt = " << scene->dt << ", critical step "
+	  << criticalDt << ", massScaling " << massScaling << ")";
 	throw std::runtime_error(o.str());
 }
 
@@ -44,10 +44,10 @@ void VgcmIntegrator::checkEnergy(const std::vector<CellRef>& cells, Real springs
 	Real       old;
 	if (!energyGuard.grew(long(scene->iter), total, blowupWindow, blowupFactor, old)) return;
 	std::ostringstream o;
-	o << "VgcmIntegrator: the mechanical energy grew geometrically from " << old << " J to " << total << " J (kinetic " << kin
-	  << ", mesh " << elastic << ", contacts " << springs << ") over the last " << vgcm::EnergyGuard::rounded(blowupWindow)
-	  << " steps (blowupFactor = " << blowupFactor << ") at iteration " << scene->iter << ": the run is unstable; the most energetic body is "
-	  << cells[worst].body->id << " (O.dt = " << scene->dt << ", critical step " << criticalDt << ", massScaling " << massScaling << ")";
+	o << "VgcmIntegrator: the mechanical energy grew geometrically from " << old << " J to " << total << " J (kinetic " << kin << ", mesh " << elastic
+	  << ", contacts " << springs << ") over the last " << vgcm::EnergyGuard::rounded(blowupWindow) << " steps (blowupFactor = " << blowupFactor
+	  << ") at iteration " << scene->iter << ": the run is unstable; the most energetic body is " << cells[worst].body->id << " (O.dt = " << scene->dt
+	  << ", critical step " << criticalDt << ", massScaling " << massScaling << ")";
 	throw std::runtime_error(o.str());
 }
 

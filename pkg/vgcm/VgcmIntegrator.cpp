@@ -32,7 +32,8 @@ void VgcmIntegrator::validateAttributes() const
 	if (!(damping >= 0 && damping < 1)) bad("damping must lie in [0, 1)", damping);
 	if (!(massSafety > 0 && massSafety <= 1)) bad("massSafety must lie in (0, 1]", massSafety);
 	if (!(blowupFactor > 1)) bad("blowupFactor must be > 1", blowupFactor);
-	if (!(blowupWindow >= 0)) throw std::invalid_argument("VgcmIntegrator.blowupWindow must be >= 0 (0: no energy check), got " + std::to_string(blowupWindow));
+	if (!(blowupWindow >= 0))
+		throw std::invalid_argument("VgcmIntegrator.blowupWindow must be >= 0 (0: no energy check), got " + std::to_string(blowupWindow));
 	if (!(dtSafety > 0 && dtSafety <= 1)) bad("dtSafety must lie in (0, 1]", dtSafety);
 	if (!(minEdgeRatio >= 0 && minEdgeRatio < 1)) bad("minEdgeRatio must lie in [0, 1) (0: no check)", minEdgeRatio);
 }
@@ -50,7 +51,8 @@ void VgcmIntegrator::step()
 	const auto cells   = cellsOf(scene);
 	const long created = vgcm::contactsCreated(scene);
 	if (massDt != scene->dt || nCells != long(cells.size())) refreshMasses(false);
-	else if (createdSeen >= 0 && created != createdSeen) refreshMasses(adaptDt);
+	else if (createdSeen >= 0 && created != createdSeen)
+		refreshMasses(adaptDt);
 	createdSeen      = created;
 	const long ended = vgcm::contactsEnded(scene);
 	contactSides.resize(scene->bodies->size());
@@ -66,7 +68,8 @@ void VgcmIntegrator::step()
 		const CellRef& cr       = cells[ic];
 		const auto&    contacts = contactSides.of(*cr.body, created, ended);
 		if (cr.cell->flexible) stepFlexibleCell(cr, contacts, reports[ic]);
-		else contactResultants[ic] = stepRigidCell(cr, contacts, reports[ic]);
+		else
+			contactResultants[ic] = stepRigidCell(cr, contacts, reports[ic]);
 	}
 	// the rigid cells' contact resultants into O.forces (serial: YADE's parallel ForceContainer shares a cache line
 	// between threads on every add), so that O.forces shows the whole force after the step
@@ -80,7 +83,7 @@ void VgcmIntegrator::step()
 	}
 	scene->forces.sync(); // moves them out of the per-thread buffers, which ForceResetter leaves to sync() to clear
 	Real kin = 0, el = 0, damp = 0, free = 0, contact = 0, springs = 0; // locals: the compiler keeps them in registers
-	for (size_t ic = 0; ic < nc; ic++) { // serial sums: same numbers for any thread count
+	for (size_t ic = 0; ic < nc; ic++) {                                // serial sums: same numbers for any thread count
 		const vgcm::CellReport& r = reports[ic];
 		kin += r.kinetic;
 		el += r.elastic;

@@ -56,9 +56,9 @@ public:
 	void checkEnergy(const std::vector<CellRef>& cells, Real springs);
 
 	// not serialized: derived from the scene, rebuilt when needed
-	vgcm::ContactSideCache contactSides;  // per body: its real contacts, rebuilt when contacts begin or end
+	vgcm::ContactSideCache contactSides;     // per body: its real contacts, rebuilt when contacts begin or end
 	long                   createdSeen = -1; // contacts created (vgcm::contactsCreated) when the masses were last checked
-	vgcm::EnergyGuard      energyGuard;   // the last blowupWindow mechanical energies
+	vgcm::EnergyGuard      energyGuard;      // the last blowupWindow mechanical energies
 	//! per-cell results of the last step (kept to avoid allocations)
 	std::vector<vgcm::CellReport> reports;
 	std::vector<Vector3r>         contactResultants; // rigid cells: (F_x, F_y, M_z) of their contact points

@@ -62,11 +62,11 @@ namespace {
 	Poly clipHalfPlane(const Poly& in, const Pt& a, const Pt& b, int label)
 	{
 		Poly         out;
-		const size_t n = in.v.size();
+		const size_t n      = in.v.size();
 		auto         inside = [&](const Pt& p) { return (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x) >= 0; };
 		for (size_t i = 0; i < n; i++) {
-			const Pt& p   = in.v[i];
-			const Pt& q   = in.v[(i + 1) % n];
+			const Pt&  p  = in.v[i];
+			const Pt&  q  = in.v[(i + 1) % n];
 			const bool ip = inside(p), iq = inside(q);
 			if (ip) {
 				out.v.push_back(p);
@@ -128,7 +128,7 @@ boost::python::dict VgcmLaguerre::tessellate(
         const boost::python::list& byl,
         double                     snap)
 {
-	namespace py = boost::python;
+	namespace py                = boost::python;
 	const std::vector<double> x = toVec(xl, "x"), y = toVec(yl, "y"), r = toVec(rl, "r");
 	const std::vector<double> bx = toVec(bxl, "bx"), by = toVec(byl, "by");
 	const size_t              n = x.size(), nb = bx.size();
@@ -157,7 +157,7 @@ boost::python::dict VgcmLaguerre::tessellate(
 		ymin = std::min(ymin, by[s]);
 		ymax = std::max(ymax, by[s]);
 	}
-	const double                  L = 10 * std::max(xmax - xmin, ymax - ymin), cx = 0.5 * (xmin + xmax), cy = 0.5 * (ymin + ymax);
+	const double                    L = 10 * std::max(xmax - xmin, ymax - ymin), cx = 0.5 * (xmin + xmax), cy = 0.5 * (ymin + ymax);
 	std::vector<std::pair<WP, int>> pts;
 	pts.reserve(n + 4);
 	for (size_t i = 0; i < n; i++)
@@ -188,7 +188,7 @@ boost::python::dict VgcmLaguerre::tessellate(
 		}
 	}
 
-	py::list        verts, neigh, hidden;
+	py::list          verts, neigh, hidden;
 	std::vector<Poly> cells(n);
 	std::vector<char> present(n, 0);
 	for (auto vit = rt.finite_vertices_begin(); vit != rt.finite_vertices_end(); ++vit) {
@@ -196,9 +196,9 @@ boost::python::dict VgcmLaguerre::tessellate(
 		const int               i = v->info();
 		if (i < 0) continue;
 		present[i] = 1;
-		Poly                  c;
-		RT::Face_circulator   fc = rt.incident_faces(v), done(fc);
-		std::vector<Face>     ring;
+		Poly                c;
+		RT::Face_circulator fc = rt.incident_faces(v), done(fc);
+		std::vector<Face>   ring;
 		do {
 			ring.push_back(fc);
 		} while (++fc != done);
@@ -236,9 +236,9 @@ boost::python::dict VgcmLaguerre::tessellate(
 		if (!present[i] || cells[i].v.empty()) hidden.append(int(i));
 	}
 	py::dict out;
-	out["vertices"]   = verts;
-	out["neighbours"] = neigh;
-	out["hidden"]     = hidden;
+	out["vertices"]      = verts;
+	out["neighbours"]    = neigh;
+	out["hidden"]        = hidden;
 	out["nHiddenPoints"] = int(rt.number_of_hidden_vertices());
 	return out;
 }

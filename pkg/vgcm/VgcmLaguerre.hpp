@@ -19,9 +19,13 @@ public:
 	                     cells entirely outside the outline)
 	   Power vertices closer than `snap` are merged before clipping, so that zero-length
 	   edges (co-circular seeds) disappear consistently from every cell. */
-	static boost::python::dict
-	tessellate(const boost::python::list& x, const boost::python::list& y, const boost::python::list& r,
-	           const boost::python::list& bx, const boost::python::list& by, double snap);
+	static boost::python::dict tessellate(
+	        const boost::python::list& x,
+	        const boost::python::list& y,
+	        const boost::python::list& r,
+	        const boost::python::list& bx,
+	        const boost::python::list& by,
+	        double                     snap);
 	//! the Gauss-Lobatto rule of n points of an edge (VgcmLobatto.hpp): (xi in [-1, 1], weights as fractions of the edge)
 	static boost::python::tuple lobatto(int n);
 

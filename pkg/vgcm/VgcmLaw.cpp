@@ -13,29 +13,29 @@ YADE_PLUGIN((Law2_VgcmGeom_VgcmPhys_CohesiveFrictional));
 
 bool Law2_VgcmGeom_VgcmPhys_CohesiveFrictional::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
-	VgcmGeom&      g  = *static_cast<VgcmGeom*>(ig.get());
-	VgcmPhys&      p  = *static_cast<VgcmPhys*>(ip.get());
-	const Body*    bA = Body::byId(I->getId1(), scene).get();
-	const Body*    bB = Body::byId(I->getId2(), scene).get();
-	const auto&    A  = *static_cast<const VgcmCell*>(bA->shape.get());
-	const auto&    B  = *static_cast<const VgcmCell*>(bB->shape.get());
-	const State &  sA = *bA->state, &sB = *bB->state;
-	vgcm::updateGeom(g, A, sA, B, sB); // (F7-F13) current positions; for a contact created this step the same again
+	VgcmGeom&    g  = *static_cast<VgcmGeom*>(ig.get());
+	VgcmPhys&    p  = *static_cast<VgcmPhys*>(ip.get());
+	const Body*  bA = Body::byId(I->getId1(), scene).get();
+	const Body*  bB = Body::byId(I->getId2(), scene).get();
+	const auto&  A  = *static_cast<const VgcmCell*>(bA->shape.get());
+	const auto&  B  = *static_cast<const VgcmCell*>(bB->shape.get());
+	const State &sA = *bA->state, &sB = *bB->state;
+	vgcm::updateGeom(g, A, sA, B, sB);  // (F7-F13) current positions; for a contact created this step the same again
 	if (!g.laguerre && g.overlap < 0) { // a circle contact ends when the circles part (YADE resets it)
 		ended += 1;
 		return false;
 	}
-	const Vector2r n  = g.normal, t(-n[1], n[0]);
+	const Vector2r n = g.normal, t(-n[1], n[0]);
 	// (F14-F16) a circle contact found during the run counts its displacements from the step after it was found: the
 	// velocities of its first step are the motion that brought the circles together, before the contact existed, and
 	// counting them would store 1/2 k_n dx^2 that no force paid for (docs/studies/implementation-choices.md). The
 	// Laguerre contacts exist from the start: their first step counts.
 	const Real dt = !g.laguerre && I->isFresh(scene) ? Real(0) : scene->dt;
 	for (size_t j = 0; j < g.nPoints(); j++) {
-		const Vector2r x  = g.point(j);
-		const Vector2r vr = vgcm::sideVelocity(B, sB, g.triB, g.shape(j, false), x) - vgcm::sideVelocity(A, sA, g.triA, g.shape(j, true), x); // (F12)
-		const Vector2r dx = vr * dt;
-		Real*          q  = p.pt.row(j);
+		const Vector2r   x  = g.point(j);
+		const Vector2r   vr = vgcm::sideVelocity(B, sB, g.triB, g.shape(j, false), x) - vgcm::sideVelocity(A, sA, g.triA, g.shape(j, true), x); // (F12)
+		const Vector2r   dx = vr * dt;
+		Real*            q  = p.pt.row(j);
 		vgcm::PointState s;
 		s.fn     = q[VgcmPhys::FN];
 		s.fs     = q[VgcmPhys::FS];
@@ -49,7 +49,7 @@ bool Law2_VgcmGeom_VgcmPhys_CohesiveFrictional::go(shared_ptr<IGeom>& ig, shared
 			s.un = p.un[j];
 			s.us = p.us[j];
 		}
-		const auto r = vgcm::pointStep(s, p.params(j), dx.dot(n), dx.dot(t)); // (F14-F21, F29, F30)
+		const auto r        = vgcm::pointStep(s, p.params(j), dx.dot(n), dx.dot(t)); // (F14-F21, F29, F30)
 		q[VgcmPhys::FN]     = s.fn;
 		q[VgcmPhys::FS]     = s.fs;
 		q[VgcmPhys::BROKEN] = s.broken ? 1 : 0;
@@ -73,7 +73,7 @@ bool Law2_VgcmGeom_VgcmPhys_CohesiveFrictional::go(shared_ptr<IGeom>& ig, shared
 				overflow.push_back(c);
 			}
 		}
-		const Vector2r F = vgcm::pointForce(n, t, s.fn, s.fs); // (F22) force on B
+		const Vector2r F   = vgcm::pointForce(n, t, s.fn, s.fs); // (F22) force on B
 		q[VgcmPhys::F]     = F[0];
 		q[VgcmPhys::F + 1] = F[1];
 		if (!std::isfinite(F[0] + F[1])) {

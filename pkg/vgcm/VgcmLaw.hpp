@@ -14,8 +14,8 @@
 #pragma once
 #include "VgcmContact.hpp"
 #include "VgcmExactSum.hpp"
-#include <core/Dispatching.hpp>
 #include <lib/base/openmp-accu.hpp>
+#include <core/Dispatching.hpp>
 
 namespace yade {
 
@@ -29,7 +29,7 @@ public:
 	};
 	bool go(shared_ptr<IGeom>& geom, shared_ptr<IPhys>& phys, Interaction* I) override;
 	//! move the per-thread crack buffers into the log, in a thread-count independent order
-	void mergeCracks();
+	void                mergeCracks();
 	boost::python::list pyCracks();
 	//! (tensile, shear) crack counts so far
 	boost::python::tuple crackCounts();
@@ -38,7 +38,7 @@ public:
 	//! (n, n_compressed): the real circle contacts (VgcmGeom.laguerre false) between two cells that are not platens, and
 	//! those of them whose normal force (summed over the points) is compressive
 	boost::python::tuple circleContacts();
-	void preSave(Law2_VgcmGeom_VgcmPhys_CohesiveFrictional&)
+	void                 preSave(Law2_VgcmGeom_VgcmPhys_CohesiveFrictional&)
 	{
 		mergeCracks();
 		savedDamage   = damageWork.get();
@@ -97,7 +97,7 @@ public:
 private:
 	std::vector<std::vector<Crack>> threadCracks; // one buffer per OpenMP thread
 	std::vector<Crack>              overflow;     // threads beyond the count seen at construction
-	bool                            nonFinite = false;
+	bool                            nonFinite  = false;
 	Body::id_t                      nonFinite1 = -1, nonFinite2 = -1;
 };
 REGISTER_SERIALIZABLE(Law2_VgcmGeom_VgcmPhys_CohesiveFrictional);

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // vgcm — node masses and the critical step of the scene's cells (formulation §7, F25, F26):
 // VgcmMass.hpp's formulas on YADE's cells and contacts, and the checks made before the first step.
-#include "VgcmIntegrator.hpp"
 #include "VgcmMass.hpp"
+#include "VgcmIntegrator.hpp"
 #include <core/Scene.hpp>
 #include <algorithm>
 #include <cmath>
@@ -40,9 +40,11 @@ void VgcmIntegrator::refreshMasses(bool lowerDt)
 				if (massScaling) { // momentum kept on the free components (a heavier mass must not add kinetic energy)
 					if (st.mass > 0 && f * kt > 0) {
 						const Real k = vgcm::momentumFactor(st.mass, f * kt);
-						st.vel       = st.vel.cwiseProduct(Vector3r((st.blockedDOFs & State::DOF_X) ? 1 : k, (st.blockedDOFs & State::DOF_Y) ? 1 : k, 1));
+						st.vel       = st.vel.cwiseProduct(
+                                                        Vector3r((st.blockedDOFs & State::DOF_X) ? 1 : k, (st.blockedDOFs & State::DOF_Y) ? 1 : k, 1));
 					}
-					if (st.inertia[2] > 0 && f * kr > 0 && !(st.blockedDOFs & State::DOF_RZ)) st.angVel[2] *= vgcm::momentumFactor(st.inertia[2], f * kr);
+					if (st.inertia[2] > 0 && f * kr > 0 && !(st.blockedDOFs & State::DOF_RZ))
+						st.angVel[2] *= vgcm::momentumFactor(st.inertia[2], f * kr);
 					st.mass       = f * kt;
 					st.inertia[2] = f * kr;
 				}
@@ -52,9 +54,9 @@ void VgcmIntegrator::refreshMasses(bool lowerDt)
 			continue;
 		}
 		if (massScaling) checkEdges(cr);
-		const int   nn   = c.nVertices() + 1;
-		const auto& sums = c.nodeSums(cr.mat->feYoung, cr.mat->fePoisson, cr.mat->thickness); // (F26) inner elements, cached
-		std::vector<Real> mass(nn), kt(sums.rowSum); // per node: the mass and K_t
+		const int         nn   = c.nVertices() + 1;
+		const auto&       sums = c.nodeSums(cr.mat->feYoung, cr.mat->fePoisson, cr.mat->thickness); // (F26) inner elements, cached
+		std::vector<Real> mass(nn), kt(sums.rowSum);                                                // per node: the mass and K_t
 		for (int i = 0; i < nn; i++)
 			mass[i] = vgcm::lumpedMass(cr.mat->density, cr.mat->thickness, sums.area[i]);
 		// (F26) contacts: 2 (sum_J k_n^J + k_s^J) |N_i^J| on the nodes of the triangle holding the points

@@ -36,8 +36,8 @@ vgcm::PointParams VgcmMat::pointParams(Real area) const
 	vgcm::PointParams p = vgcm::brittleParams(kn * area, area, eta, mu, sigmaT, tau, true); // (F27-F30)
 	p.bilinear          = lawKind() == BILINEAR;
 	if (p.bilinear) { // u_f = 2 G_f / sigma: the bilinear envelope encloses G_f per unit area
-		p.unf = sigmaT > 0 ? 2 * gfn / sigmaT : 0;
-		p.usf = tau > 0 ? 2 * gfs / tau : 0;
+		p.unf     = sigmaT > 0 ? 2 * gfn / sigmaT : 0;
+		p.usf     = tau > 0 ? 2 * gfs / tau : 0;
 		p.current = damageKind() == CURRENT;
 	}
 	return p;

@@ -32,13 +32,13 @@ namespace yade {
 namespace vgcm {
 
 	struct PointParams {
-		Real kn = 0, ks = 0;     // spring stiffnesses k_n^J = K_n A^J, k_s^J = eta k_n^J  (F27, F28)
-		Real fnMax = 0;          // sigma_n,t A^J (F29)
-		Real cMax = 0;           // tau A^J (F30)
-		Real mu = 0;             // mu_c
-		Real unf = 0, usf = 0;   // failure displacements 2 G_f/sigma (bilinear); 0 = brittle
+		Real kn = 0, ks = 0;   // spring stiffnesses k_n^J = K_n A^J, k_s^J = eta k_n^J  (F27, F28)
+		Real fnMax = 0;        // sigma_n,t A^J (F29)
+		Real cMax  = 0;        // tau A^J (F30)
+		Real mu    = 0;        // mu_c
+		Real unf = 0, usf = 0; // failure displacements 2 G_f/sigma (bilinear); 0 = brittle
 		bool bilinear = false;
-		bool current  = false;   // bilinear: damage from the current displacements (else the plastic ones)
+		bool current  = false; // bilinear: damage from the current displacements (else the plastic ones)
 	};
 
 	//! the brittle parameters of a contact point of normal stiffness kn = K_n A^J (F27) and area A^J: k_s = eta k_n
@@ -61,23 +61,23 @@ namespace vgcm {
 	inline Real springEnergy(Real fn, Real fs, Real kn, Real invEta) { return 0.5 * (fn * fn + fs * fs * invEta) / kn; }
 
 	struct PointState {
-		Real fn = 0;     // normal force, compression > 0
-		Real fs = 0;     // shear force along the current tangent
-		Real dn = 0;     // D_n (plastic reading: u_p,n / u_f,n)
-		Real ds = 0;     // D_s (plastic reading: u_p,s / u_f,s)
-		bool broken = false;   // D_c = 1 (or brittle failure): cohesionless, pure friction
-		Real gap = 0;    // broken: opening beyond contact, >= 0 [m]
-		Real un  = 0;    // current reading: total normal opening sum(dxn), > 0 opening [m]
-		Real us  = 0;    // current reading: total shear displacement -sum(dxs), F^S = k_s U_s while elastic [m]
+		Real fn     = 0;     // normal force, compression > 0
+		Real fs     = 0;     // shear force along the current tangent
+		Real dn     = 0;     // D_n (plastic reading: u_p,n / u_f,n)
+		Real ds     = 0;     // D_s (plastic reading: u_p,s / u_f,s)
+		bool broken = false; // D_c = 1 (or brittle failure): cohesionless, pure friction
+		Real gap    = 0;     // broken: opening beyond contact, >= 0 [m]
+		Real un     = 0;     // current reading: total normal opening sum(dxn), > 0 opening [m]
+		Real us     = 0;     // current reading: total shear displacement -sum(dxs), F^S = k_s U_s while elastic [m]
 		Real damage() const { return broken ? Real(1) : std::min(Real(1), dn + ds); }
 	};
 
 	enum CrackType { NO_CRACK = 0, TENSILE_CRACK = 1, SHEAR_CRACK = 2 };
 
 	struct PointStepResult {
-		CrackType crack = NO_CRACK; // set on the step the point breaks
-		Real      dissipatedDamage   = 0; // work of softening this step [J]
-		Real      dissipatedFriction = 0; // frictional sliding work this step [J]
+		CrackType crack              = NO_CRACK; // set on the step the point breaks
+		Real      dissipatedDamage   = 0;        // work of softening this step [J]
+		Real      dissipatedFriction = 0;        // frictional sliding work this step [J]
 	};
 
 	//! G_f at its elastic limit (u_f <= u_e = fMax/k, equality up to rounding): the point breaks at its peak
@@ -132,7 +132,7 @@ namespace vgcm {
 			else {
 				const Real dup = (std::abs(fsTrial) - fsMax) / p.ks;
 				r.dissipatedDamage += p.cMax * (1 - 0.5 * (dcOld + dc)) * dup; // cohesive part
-				r.dissipatedFriction += std::max(Real(0), p.mu * fn) * dup;      // frictional part
+				r.dissipatedFriction += std::max(Real(0), p.mu * fn) * dup;    // frictional part
 				fsTrial = std::copysign(fsMax, fsTrial);
 			}
 		}
@@ -174,7 +174,7 @@ namespace vgcm {
 							const Real dup = (std::abs(fsTrial) - fsMax) / (p.ks - soft);
 							const Real dd  = std::min(dup / p.usf, Real(1) - dc);
 							r.dissipatedDamage += p.cMax * (1 - dc - 0.5 * dd) * dd * p.usf; // cohesive part
-							r.dissipatedFriction += std::max(Real(0), p.mu * fn) * dup;    // frictional part
+							r.dissipatedFriction += std::max(Real(0), p.mu * fn) * dup;      // frictional part
 							s.ds += dd;
 							dc      = std::min(Real(1), s.dn + s.ds);
 							fsTrial = std::copysign(std::max(Real(0), p.cMax * (1 - dc) + p.mu * fn), fsTrial);

@@ -34,19 +34,66 @@ The C++ classes (Vgcm..., Law2_VgcmGeom_VgcmPhys_CohesiveFrictional) live in
 yade.wrapper.  Importing vgcm needs neither YADE nor numpy; the names below
 load their module on first use.
 """
+
 import importlib
 
 from .generation import GenerationParams
 from .material import material, TABLE1
 
-_HOME = {"Assembly": "assembly", "from_circles": "assembly", "generate": "assembly",
-         "build": "scene", "run": "scene", "Scene": "scene", "MODELS": "scene"}
-_MODULES = ("adaptive", "assembly", "boundary", "brackets", "calibrate", "config", "controls", "executors", "generation",
-            "geometry", "jobs", "lab", "loading", "lobatto", "macro", "mesh", "outputs", "packing", "plots", "protocols",
-            "render", "scene", "series", "stops", "studies", "summary")
+_HOME = {
+    "Assembly": "assembly",
+    "from_circles": "assembly",
+    "generate": "assembly",
+    "build": "scene",
+    "run": "scene",
+    "Scene": "scene",
+    "MODELS": "scene",
+}
+_MODULES = (
+    "adaptive",
+    "assembly",
+    "boundary",
+    "brackets",
+    "calibrate",
+    "config",
+    "controls",
+    "executors",
+    "generation",
+    "geometry",
+    "jobs",
+    "lab",
+    "loading",
+    "lobatto",
+    "macro",
+    "mesh",
+    "outputs",
+    "packing",
+    "plots",
+    "protocols",
+    "render",
+    "scene",
+    "series",
+    "stops",
+    "studies",
+    "summary",
+)
 
-__all__ = ["Assembly", "from_circles", "GenerationParams", "MODELS", "Scene", "build", "generate", "lab", "lobatto",
-           "macro", "material", "protocols", "run", "TABLE1"]
+__all__ = [
+    "Assembly",
+    "from_circles",
+    "GenerationParams",
+    "MODELS",
+    "Scene",
+    "build",
+    "generate",
+    "lab",
+    "lobatto",
+    "macro",
+    "material",
+    "protocols",
+    "run",
+    "TABLE1",
+]
 
 
 def __getattr__(name):

@@ -21,6 +21,7 @@
 
 `Adaptive` is the logic one sample at a time, without YADE; `AdaptiveControl` feeds it from the scene
 (the vgcm.loading.Control of this control); `drive` runs the phases on a `vgcm.loading.Sampler`."""
+
 from dataclasses import dataclass
 import math
 import warnings
@@ -53,17 +54,33 @@ class Adaptive:
             raise ValueError(f"Adaptive needs control='adaptive', got {load.control!r}")
         self.load, self.phase, self.factor, self.span = load, "fast", 0.0, load.fast
         self.snapshots = []
-        self.travel, self.last_iteration = 0.0, None     # fast pass: sum of factor x steps (rate x steps = metres)
+        self.travel, self.last_iteration = 0.0, None  # fast pass: sum of factor x steps (rate x steps = metres)
         self.rest_start = self.stopped_at = self.quiet_since = self.cracks_last = None
         self.after_start = None
-        self.record = {"fast_steps": 0, "discarded_steps": 0, "fast_peak": None, "probe_steps": 0, "probe_end": None,
-                       "probe_strain": None, "rewind_strain": None, "hold_strain": None, "hold_steps": 0, "hold_end": None,
-                       "hold_cracks": None, "slow_steps": 0, "after_steps": 0, "fallbacks": [], "late_peak": None,
-                       "peak_from": 0}
+        self.record = {
+            "fast_steps": 0,
+            "discarded_steps": 0,
+            "fast_peak": None,
+            "probe_steps": 0,
+            "probe_end": None,
+            "probe_strain": None,
+            "rewind_strain": None,
+            "hold_strain": None,
+            "hold_steps": 0,
+            "hold_end": None,
+            "hold_cracks": None,
+            "slow_steps": 0,
+            "after_steps": 0,
+            "fallbacks": [],
+            "late_peak": None,
+            "peak_from": 0,
+        }
 
     def target(self):
         L = self.load
-        return {"fast": L.fast, "probe": 0.0, "probed": 0.0, "hold": 0.0, "slow": L.slow, "after": L.after_peak}[self.phase]
+        return {"fast": L.fast, "probe": 0.0, "probed": 0.0, "hold": 0.0, "slow": L.slow, "after": L.after_peak}[
+            self.phase
+        ]
 
     def peak_confirmed(self, iteration):
         """The sampler has confirmed the peak: in the slow pass, go on at after_peak x rate."""
@@ -91,16 +108,22 @@ class Adaptive:
                 self._end_rest(iteration, cracks, f"hold_max {L.hold_max} steps")
         target = self.target()
         step = self.span * L.sample_every / L.ramp_steps
-        self.factor = target if abs(target - self.factor) <= step else self.factor + math.copysign(step, target - self.factor)
+        self.factor = (
+            target if abs(target - self.factor) <= step else self.factor + math.copysign(step, target - self.factor)
+        )
         return self.factor
 
     def _end_rest(self, iteration, cracks, why):
-        if self.phase == "probe":          # its steps: the driver counts them (it runs on to the next sample)
+        if self.phase == "probe":  # its steps: the driver counts them (it runs on to the next sample)
             self.phase = "probed"
             self.record.update(probe_end=why)
             return
         self.phase, self.span = "slow", max(self.factor, self.load.slow)
-        self.record.update(hold_steps=int(iteration - self.rest_start), hold_end=why, hold_cracks=[self.record["hold_cracks"][0], int(cracks)])
+        self.record.update(
+            hold_steps=int(iteration - self.rest_start),
+            hold_end=why,
+            hold_cracks=[self.record["hold_cracks"][0], int(cracks)],
+        )
 
     def _rest(self, snapshot, phase):
         self.phase, self.factor, self.span = phase, snapshot.factor, snapshot.factor
@@ -108,12 +131,16 @@ class Adaptive:
 
     # snapshots of the fast pass ------------------------------------------------
     def wants_snapshot(self, iteration):
-        return self.phase == "fast" and (not self.snapshots or iteration - self.snapshots[-1].iteration >= self.load.snapshot_every)
+        return self.phase == "fast" and (
+            not self.snapshots or iteration - self.snapshots[-1].iteration >= self.load.snapshot_every
+        )
 
     def add_snapshot(self, iteration, rows, strain):
         """Register a snapshot, saved under the name `mark()` gave (every snapshot of the fast pass is kept:
         the probe, the hold and the fallbacks each go back to one)."""
-        self.snapshots.append(Snapshot(self.mark(), int(iteration), int(rows), abs(float(strain)), self.factor, self.travel))
+        self.snapshots.append(
+            Snapshot(self.mark(), int(iteration), int(rows), abs(float(strain)), self.factor, self.travel)
+        )
 
     def mark(self):
         """The name of the next snapshot (O.saveTmp)."""
@@ -139,6 +166,7 @@ class Adaptive:
         """The probe's snapshot: the last from which the face stops where the fast pass's curve (strains,
         loads) was at <= probe x peak_load, and >= 0.4 x that (else None: no elastic state to rest in)."""
         import numpy as np
+
         top = self.load.probe * peak_load
         best = None
         for s in self.snapshots:
@@ -151,9 +179,14 @@ class Adaptive:
         """The scene is back at `snapshot` after the fast pass (iteration_before; start: the loading's first
         iteration; peak: (load, strain) of the fast pass): the hold begins."""
         self._rest(snapshot, "hold")
-        self.record.update(fast_steps=int(iteration_before - start), discarded_steps=int(iteration_before - snapshot.iteration),
-                           rewind_strain=snapshot.strain, hold_strain=self.stop_strain(snapshot),
-                           fast_peak=[float(peak[0]), float(peak[1])], hold_cracks=[int(cracks), None])
+        self.record.update(
+            fast_steps=int(iteration_before - start),
+            discarded_steps=int(iteration_before - snapshot.iteration),
+            rewind_strain=snapshot.strain,
+            hold_strain=self.stop_strain(snapshot),
+            fast_peak=[float(peak[0]), float(peak[1])],
+            hold_cracks=[int(cracks), None],
+        )
 
     def probing(self, snapshot):
         """The scene is back at `snapshot` for the probe: the rest begins."""
@@ -164,17 +197,25 @@ class Adaptive:
         """The slow pass found its peak at the hold (`why`): the scene is back at `snapshot`, after `steps`
         steps of hold and slow pass that no result keeps; the hold begins again."""
         r = self.record
-        r["fallbacks"].append({"hold_strain": r["hold_strain"], "hold_steps": r["hold_steps"], "steps": int(steps), "why": why})
+        r["fallbacks"].append(
+            {"hold_strain": r["hold_strain"], "hold_steps": r["hold_steps"], "steps": int(steps), "why": why}
+        )
         self._rest(snapshot, "hold")
         self.after_start = None
-        r.update(rewind_strain=snapshot.strain, hold_strain=self.stop_strain(snapshot), hold_steps=0, hold_end=None,
-                 hold_cracks=[int(cracks), None])
+        r.update(
+            rewind_strain=snapshot.strain,
+            hold_strain=self.stop_strain(snapshot),
+            hold_steps=0,
+            hold_end=None,
+            hold_cracks=[int(cracks), None],
+        )
 
 
 @dataclass
 class Snapshot:
     """A saved state of the fast pass: O.saveTmp mark, iteration, rows of the curves then, |strain|,
     speed factor, travel (sum of factor x steps so far)."""
+
     mark: str
     iteration: int
     rows: int
@@ -188,6 +229,7 @@ class AdaptiveControl(Control):
 
     def __init__(self, load, scene):
         from yade.wrapper import Omega
+
         super().__init__(load, scene)
         self.O, self.logic = Omega(), Adaptive(load)
 
@@ -205,8 +247,12 @@ class AdaptiveControl(Control):
         elif test == "brazilian" and not scene.flexible.any() and scene.material.law == "brittle":
             case = "the Brazilian test of rigid cells with the brittle law"
         if case:
-            warnings.warn(f"control='adaptive' is not validated for {case} (docs/studies/adaptive-loading.md): "
-                          "use control='constant' for this test", RuntimeWarning, stacklevel=3)
+            warnings.warn(
+                f"control='adaptive' is not validated for {case} (docs/studies/adaptive-loading.md): "
+                "use control='constant' for this test",
+                RuntimeWarning,
+                stacklevel=3,
+            )
 
     @property
     def record(self):
@@ -222,8 +268,12 @@ class AdaptiveControl(Control):
         probe = r.get("probe_row")
         if not probe:
             return None
-        return (r["probe_origin"], probe, f"secants from the start of the loading to the adaptive probe's state at rest "
-                                          f"({100 * probe['load'] / r['fast_peak'][0]:.0f} % of the fast peak load)")
+        return (
+            r["probe_origin"],
+            probe,
+            f"secants from the start of the loading to the adaptive probe's state at rest "
+            f"({100 * probe['load'] / r['fast_peak'][0]:.0f} % of the fast peak load)",
+        )
 
 
 def late_peak(peak_rule, load):
@@ -263,9 +313,10 @@ def drive(sampler, control, restore, probe):
         if ctl.wants_snapshot(O.iter):
             O.saveTmp(ctl.mark())
             ctl.add_snapshot(O.iter, len(sampler.rows), row[sampler.strain_key])
-        if sampler.peak.found is not None:                         # the fast pass ends at its confirmed peak
+        if sampler.peak.found is not None:  # the fast pass ends at its confirmed peak
             sampler.stop = stops.FAST_PEAK
-    O.saveTmp(ctl.mark())                                        # the start: always a snapshot
+
+    O.saveTmp(ctl.mark())  # the start: always a snapshot
     ctl.add_snapshot(O.iter, 0, 0.0)
     sampler.hook = snapshot_hook
     wall = run_sampled(sampler, load.sample_every, load.max_steps)
@@ -276,7 +327,7 @@ def drive(sampler, control, restore, probe):
         return wall, spent
     peak, fast_rows, fast_end = sampler.peak.found, sampler.rows, O.iter
     PeakRule = type(sampler.peak)
-    Never = PeakRule(load.peak_drop, 10 ** 12)         # at rest no peak is sought
+    Never = PeakRule(load.peak_drop, 10**12)  # at rest no peak is sought
 
     def rewind_to(snap, rows):
         O.loadTmp(snap.mark)
@@ -295,14 +346,17 @@ def drive(sampler, control, restore, probe):
             sampler.hook = lambda row: setattr(sampler, "stop", stops.PROBE_SETTLED) if ctl.phase == "probed" else None
             wall += run_sampled(sampler, load.sample_every, max(1, load.max_steps - spent))
             spent += O.iter - snap.iteration
-            ctl.record.update(probe_steps=int(O.iter - snap.iteration), probe_origin=dict(fast_rows[0]),
-                              probe_row=dict(sampler.rows[-1]) if sampler.rows else None)
+            ctl.record.update(
+                probe_steps=int(O.iter - snap.iteration),
+                probe_origin=dict(fast_rows[0]),
+                probe_row=dict(sampler.rows[-1]) if sampler.rows else None,
+            )
     limit = load.rewind * abs(peak[1])
     snap = ctl.choose(limit)
-    rewind_to(snap, fast_rows[:snap.rows])
+    rewind_to(snap, fast_rows[: snap.rows])
     ctl.rewound(snap, fast_end, start, sum(sampler.scene.law.crackCounts()), peak)
     while True:
-        first = [None, None]                           # the rest's first load, the slow pass's first row
+        first = [None, None]  # the rest's first load, the slow pass's first row
 
         def hook(row):
             if ctl.phase == "hold":
@@ -310,7 +364,7 @@ def drive(sampler, control, restore, probe):
                 if collapsed(row[sampler.key], first[0], load):
                     fall_back("the load fell during the hold")
                 return
-            if ctl.phase == "slow" and first[1] is None:   # the peak is sought from the end of the rest on
+            if ctl.phase == "slow" and first[1] is None:  # the peak is sought from the end of the rest on
                 if unsettled(ctl.record["hold_end"]):
                     fall_back("the hold did not settle within hold_max steps")
                     if sampler.stop:
@@ -331,7 +385,8 @@ def drive(sampler, control, restore, probe):
             if snap is not ctl.snapshots[0]:
                 sampler.stop = stops.late_peak(why)
             elif ctl.record["late_peak"] is None:
-                ctl.record["late_peak"] = why                # no snapshot left to fall back to: flagged
+                ctl.record["late_peak"] = why  # no snapshot left to fall back to: flagged
+
         sampler.hook = hook
         wall += run_sampled(sampler, load.sample_every, max(1, load.max_steps - spent))
         if getattr(sampler.stop, "why", None) is not stops.Why.LATE_PEAK:
@@ -340,11 +395,14 @@ def drive(sampler, control, restore, probe):
         spent += used
         limit = load.fallback * min(limit, ctl.stop_strain(snap))
         why, snap = sampler.stop.detail, ctl.choose(limit)
-        rewind_to(snap, fast_rows[:snap.rows])
+        rewind_to(snap, fast_rows[: snap.rows])
         ctl.fell_back(snap, used, why, sum(sampler.scene.law.crackCounts()))
     sampler.hook = None
     spent += O.iter - snap.iteration
     after = O.iter - ctl.after_start if ctl.after_start is not None else 0
-    ctl.record.update(steps_spent=int(spent), after_steps=int(after),
-                      slow_steps=int(O.iter - snap.iteration - ctl.record["hold_steps"] - after))
+    ctl.record.update(
+        steps_spent=int(spent),
+        after_steps=int(after),
+        slow_steps=int(O.iter - snap.iteration - ctl.record["hold_steps"] - after),
+    )
     return wall, spent

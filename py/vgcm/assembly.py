@@ -19,6 +19,7 @@ Arrays (numpy; structured dtypes in `vgcm.mesh`):
   params     dict    the GenerationParams used
   info       dict    hidden seeds, inner nodes moved, relaxation steps, ...
 """
+
 import hashlib
 import json
 import os
@@ -28,8 +29,16 @@ import numpy as np
 from .geometry import polygon_area
 from .mesh import CELL_DTYPE, EDGE_DTYPE, BOUNDARY_DTYPE
 
-_ARRAYS = {"cells": CELL_DTYPE, "nodes": None, "node_cell": None, "triangles": None,
-           "edges": EDGE_DTYPE, "boundary": BOUNDARY_DTYPE, "outline": None, "circles": None}
+_ARRAYS = {
+    "cells": CELL_DTYPE,
+    "nodes": None,
+    "node_cell": None,
+    "triangles": None,
+    "edges": EDGE_DTYPE,
+    "boundary": BOUNDARY_DTYPE,
+    "outline": None,
+    "circles": None,
+}
 
 
 class Assembly:
@@ -59,11 +68,13 @@ class Assembly:
     def cell_vertices(self, c):
         """(k, 2) vertex coordinates of cell c, CCW."""
         f, k = self.cells["first_node"][c], self.cells["n_vertices"][c]
-        return self.nodes[f:f + k]
+        return self.nodes[f : f + k]
 
     def __repr__(self):
-        return (f"<vgcm.Assembly {self.params.get('shape')}: {len(self.cells)} cells, {len(self.nodes)} nodes, "
-                f"{len(self.triangles)} triangles, {len(self.edges)} contacts>")
+        return (
+            f"<vgcm.Assembly {self.params.get('shape')}: {len(self.cells)} cells, {len(self.nodes)} nodes, "
+            f"{len(self.triangles)} triangles, {len(self.edges)} contacts>"
+        )
 
     # files --------------------------------------------------------------------
     def save(self, path):
@@ -86,11 +97,13 @@ class Assembly:
     def plot(self, png_path, **kw):
         """PNG of the Laguerre cells and their inner triangles (see vgcm.plots.plot_assembly)."""
         from .plots import plot_assembly
+
         return plot_assembly(self, png_path, **kw)
 
     def to_vtk(self, path):
         """Legacy VTK unstructured grid (see vgcm.outputs.assembly_vtk)."""
         from .outputs import assembly_vtk
+
         return assembly_vtk(self, path)
 
 
@@ -109,8 +122,9 @@ def _as_dtype(table, dtype):
 GENERATOR_VERSION = 2
 
 
-def generate(shape="rectangle", width=0.08, height=0.16, dmin=0.002, dmax=0.004, porosity=0.10, seed=1,
-             diameter=0.08, **options):
+def generate(
+    shape="rectangle", width=0.08, height=0.16, dmin=0.002, dmax=0.004, porosity=0.10, seed=1, diameter=0.08, **options
+):
     """Generate a specimen (formulation §2): pack, relax in YADE, tessellate, mesh.
 
     generate(shape='rectangle', width=0.08, height=0.16, dmin=0.002, dmax=0.004, porosity=0.10, seed=1)
@@ -123,18 +137,37 @@ def generate(shape="rectangle", width=0.08, height=0.16, dmin=0.002, dmax=0.004,
     import time
     from .generation import GenerationParams, outline
     from . import packing
+
     known = set(GenerationParams.__dataclass_fields__)
     unknown = set(options) - known
     if unknown:
         raise ValueError(f"unknown parameter(s) {sorted(unknown)}; allowed: {sorted(known)}")
-    gp = GenerationParams(shape=shape, width=width, height=height, diameter=diameter, dmin=dmin, dmax=dmax,
-                          porosity=porosity, seed=seed, **options)
+    gp = GenerationParams(
+        shape=shape,
+        width=width,
+        height=height,
+        diameter=diameter,
+        dmin=dmin,
+        dmax=dmax,
+        porosity=porosity,
+        seed=seed,
+        **options,
+    )
     t0 = time.perf_counter()
     circles = packing.pack(gp)
     t1 = time.perf_counter()
-    asm = from_circles(circles.centers, circles.radii, outline(gp), thickness=gp.thickness, inner_margin=gp.inner_margin,
-                       snap=gp.snap * gp.dmin, params=gp.as_dict())
-    asm.info.update({"relax_steps": int(circles.steps), "relax_unbalanced": circles.unbalanced, "time_packing": t1 - t0})
+    asm = from_circles(
+        circles.centers,
+        circles.radii,
+        outline(gp),
+        thickness=gp.thickness,
+        inner_margin=gp.inner_margin,
+        snap=gp.snap * gp.dmin,
+        params=gp.as_dict(),
+    )
+    asm.info.update(
+        {"relax_steps": int(circles.steps), "relax_unbalanced": circles.unbalanced, "time_packing": t1 - t0}
+    )
     return asm
 
 
@@ -170,6 +203,7 @@ def from_circles(centers, radii, outline_pts, thickness=0.08, inner_margin=0.05,
     Bad input raises ValueError naming the parameter and its allowed range."""
     import time
     from . import mesh
+
     centers, radii, ol = _checked_circles(centers, radii, outline_pts, thickness, inner_margin, snap)
     t1 = time.perf_counter()
     verts, labels, hidden, n_hidden_points = mesh.tessellate(centers, radii, ol, snap)
@@ -177,16 +211,31 @@ def from_circles(centers, radii, outline_pts, thickness=0.08, inner_margin=0.05,
     cells, nodes, node_cell, tris, edges, boundary = mesh.build(centers, radii, verts, labels, thickness, inner_margin)
     t3 = time.perf_counter()
     _check_round_off(edges, boundary, ol, snap)
-    info = {"n_circles": int(len(radii)), "hidden": [int(h) for h in hidden],
-            "hidden_points": n_hidden_points, "inner_moved": int(cells["inner_moved"].sum()),
-            "time_tessellation": t2 - t1, "time_mesh": t3 - t2,
-            "min_edge": float(edges["length"].min()) if len(edges) else 0.0}
+    info = {
+        "n_circles": int(len(radii)),
+        "hidden": [int(h) for h in hidden],
+        "hidden_points": n_hidden_points,
+        "inner_moved": int(cells["inner_moved"].sum()),
+        "time_tessellation": t2 - t1,
+        "time_mesh": t3 - t2,
+        "min_edge": float(edges["length"].min()) if len(edges) else 0.0,
+    }
     params = dict(params or {"shape": "custom", "thickness": thickness})
-    return Assembly(params, info, cells=cells, nodes=nodes, node_cell=node_cell, triangles=tris,
-                    edges=edges, boundary=boundary, outline=ol, circles=np.column_stack([centers, radii]))
+    return Assembly(
+        params,
+        info,
+        cells=cells,
+        nodes=nodes,
+        node_cell=node_cell,
+        triangles=tris,
+        edges=edges,
+        boundary=boundary,
+        outline=ol,
+        circles=np.column_stack([centers, radii]),
+    )
 
 
-ROUND_OFF = 1e-12    # relative to the outline size: ~5000 ulp of the coordinates
+ROUND_OFF = 1e-12  # relative to the outline size: ~5000 ulp of the coordinates
 
 
 def _check_round_off(edges, boundary, outline_pts, snap):
@@ -196,12 +245,15 @@ def _check_round_off(edges, boundary, outline_pts, snap):
         if len(e) and e["length"].min() < limit:
             i = int(np.argmin(e["length"]))
             where = f"cells {e['a'][i]} and {e['b'][i]}" if what == "contact" else f"cell {e['cell'][i]}"
-            raise ValueError(f"snap must be >= {limit:.3g} m for these circles, got snap={snap!r}: the {what} edge of {where} "
-                             f"is {e['length'][i]:.3g} m long, below {ROUND_OFF:g} x the outline size (co-circular seeds?)")
+            raise ValueError(
+                f"snap must be >= {limit:.3g} m for these circles, got snap={snap!r}: the {what} edge of {where} "
+                f"is {e['length'][i]:.3g} m long, below {ROUND_OFF:g} x the outline size (co-circular seeds?)"
+            )
 
 
 def _checked_circles(centers, radii, outline_pts, thickness, inner_margin, snap):
     """The inputs of `from_circles` as arrays; ValueError naming the parameter and its allowed range."""
+
     def array(name, value, shape):
         try:
             a = np.asarray(value, float)
@@ -220,13 +272,22 @@ def _checked_circles(centers, radii, outline_pts, thickness, inner_margin, snap)
         raise ValueError(f"outline_pts must have shape (M, 2) with M >= 3 (a convex CCW polygon), got shape {ol.shape}")
     for name, a in (("centers", c), ("outline_pts", ol)):
         if not np.all(np.isfinite(a)):
-            raise ValueError(f"{name} must be finite, got a non-finite value at row {int(np.nonzero(~np.isfinite(a))[0][0])}")
+            raise ValueError(
+                f"{name} must be finite, got a non-finite value at row {int(np.nonzero(~np.isfinite(a))[0][0])}"
+            )
     bad = np.nonzero(~(np.isfinite(r) & (r > 0)))[0]
     if len(bad):
         raise ValueError(f"radii must be finite and > 0, got radii[{int(bad[0])}] = {r[bad[0]]!r}")
-    for name, value, ok, allowed in (("thickness", thickness, lambda v: v > 0, "> 0 [m]"),
-                                     ("inner_margin", inner_margin, lambda v: 0 < v < 0.5, "in (0, 0.5)"),
-                                     ("snap", snap, lambda v: v >= 0, ">= 0 [m]")):
-        if isinstance(value, bool) or not isinstance(value, (int, float, np.number)) or not np.isfinite(value) or not ok(value):
+    for name, value, ok, allowed in (
+        ("thickness", thickness, lambda v: v > 0, "> 0 [m]"),
+        ("inner_margin", inner_margin, lambda v: 0 < v < 0.5, "in (0, 0.5)"),
+        ("snap", snap, lambda v: v >= 0, ">= 0 [m]"),
+    ):
+        if (
+            isinstance(value, bool)
+            or not isinstance(value, (int, float, np.number))
+            or not np.isfinite(value)
+            or not ok(value)
+        ):
             raise ValueError(f"{name} must be a finite number {allowed}, got {value!r}")
     return c, r, ol

@@ -24,6 +24,7 @@ compression and tension tests do; `add_platens` adds the two rigid platens of
 the Brazilian test to a disc (with their contact width and friction).
 
 Body id = cell index (as `vgcm.build` makes them)."""
+
 import numpy as np
 
 from .scene import check_circle_width, vertices_xy
@@ -37,6 +38,7 @@ class Faces:
 
     def __init__(self, asm, thickness):
         from yade.wrapper import Omega
+
         self.O = Omega()
         self.thickness = float(thickness)
         b = asm.boundary
@@ -46,7 +48,9 @@ class Faces:
         self.edges = {}
         for s in self.sides:
             e = b[b["side"] == s]
-            self.edges[s] = [(int(c), int(n1 - first[c]), int(n2 - first[c])) for c, (n1, n2) in zip(e["cell"], e["nodes"])]
+            self.edges[s] = [
+                (int(c), int(n1 - first[c]), int(n2 - first[c])) for c, (n1, n2) in zip(e["cell"], e["nodes"])
+            ]
         self.vertices = {s: sorted({(c, k) for c, k1, k2 in self.edges[s] for k in (k1, k2)}) for s in self.sides}
         self.pressure = {}
         self._pressed = set()
@@ -59,7 +63,7 @@ class Faces:
     def positions(self, side):
         """(n, 2) current positions of the vertices of a face (in the order of `vertices[side]`)."""
         out = []
-        for c, ks in _grouped(self.vertices[side]):   # one read of a cell's nodes for all its face vertices
+        for c, ks in _grouped(self.vertices[side]):  # one read of a cell's nodes for all its face vertices
             out.extend(vertices_xy(self._body(c), ks))
         return np.array(out)
 
@@ -134,7 +138,9 @@ class Faces:
         for s, pressure in self.pressure.items():
             for (c, k1, k2), (p1, p2) in zip(self.edges[s], self._edge_points(s)):
                 chord = p2 - p1
-                f = pressure * self.thickness * np.array((-chord[1], chord[0]))   # p t L along the inward normal (CCW outline)
+                f = (
+                    pressure * self.thickness * np.array((-chord[1], chord[0]))
+                )  # p t L along the inward normal (CCW outline)
                 b = self._body(c)
                 if b.shape.flexible:
                     nf = flex.setdefault(c, np.zeros((len(b.shape.nodes), 2)))
@@ -144,7 +150,7 @@ class Faces:
                     F, T = rigid.setdefault(c, [np.zeros(2), 0.0])
                     r = 0.5 * (p1 + p2) - np.array(b.state.pos)[:2]
                     rigid[c] = [F + f, T + r[0] * f[1] - r[1] * f[0]]
-        for c in self._pressed - set(flex) - set(rigid):     # faces released since the last call
+        for c in self._pressed - set(flex) - set(rigid):  # faces released since the last call
             b = self._body(c)
             if b.shape.flexible:
                 b.shape.nodeExtForce = []
@@ -212,19 +218,24 @@ def add_platens(scene, radius_factor=1e4, width=2.0, friction=None):
     friction  the friction coefficient of the platen contacts, >= 0; None (default): the material's
               mu_c (Ip2_VgcmMat_VgcmMat_VgcmPhys.platenFriction = -1)"""
     from yade.wrapper import Omega, Body, State, VgcmCell
+
     if not radius_factor >= 100:
         raise ValueError(f"radius_factor must be >= 100 (a flat platen), got {radius_factor!r}")
     width = check_circle_width(width, "width", "the disc cell's radius")
     friction = check_platen_friction(friction, "friction")
     if scene.collider is None:
-        raise ValueError("add_platens: the scene was built with new_contacts=False: the platens touch the disc through new "
-                         "(circle) contacts only, which VgcmCollider finds")
+        raise ValueError(
+            "add_platens: the scene was built with new_contacts=False: the platens touch the disc through new "
+            "(circle) contacts only, which VgcmCollider finds"
+        )
     loop = scene.loop
     ig2 = [f for f in loop.geomDispatcher.functors if f.__class__.__name__ == "Ig2_VgcmCell_VgcmCell_VgcmGeom"]
     ip2 = [f for f in loop.physDispatcher.functors if f.__class__.__name__ == "Ip2_VgcmMat_VgcmMat_VgcmPhys"]
     if len(ig2) != 1 or len(ip2) != 1:
-        raise ValueError("add_platens: the scene's InteractionLoop must hold one Ig2_VgcmCell_VgcmCell_VgcmGeom and one "
-                         "Ip2_VgcmMat_VgcmMat_VgcmPhys (as vgcm.build makes it)")
+        raise ValueError(
+            "add_platens: the scene's InteractionLoop must hold one Ig2_VgcmCell_VgcmCell_VgcmGeom and one "
+            "Ip2_VgcmMat_VgcmMat_VgcmPhys (as vgcm.build makes it)"
+        )
     O = Omega()
     asm = scene.assembly
     n = len(asm.cells)
@@ -238,9 +249,17 @@ def add_platens(scene, radius_factor=1e4, width=2.0, friction=None):
     ids = []
     for sign, y in ((1, float((c[:, 1] + r).max())), (-1, float((c[:, 1] - r).min()))):
         b = Body()
-        b.shape = VgcmCell(radius=rp, flexible=False, platen=True,
-                           vertices=[(-half, -sign * rp), (half, -sign * rp), (half, -sign * (rp - 0.05 * diameter)),
-                                     (-half, -sign * (rp - 0.05 * diameter))][::sign])
+        b.shape = VgcmCell(
+            radius=rp,
+            flexible=False,
+            platen=True,
+            vertices=[
+                (-half, -sign * rp),
+                (half, -sign * rp),
+                (half, -sign * (rp - 0.05 * diameter)),
+                (-half, -sign * (rp - 0.05 * diameter)),
+            ][::sign],
+        )
         b.material = scene.material
         b.state = State()
         b.state.pos = (0.5 * float(lo[0] + hi[0]), y + sign * rp, 0.0)
@@ -259,6 +278,7 @@ def check_platen_friction(friction, name="platen friction"):
     if friction is None:
         return None
     import numbers
+
     if isinstance(friction, bool) or not isinstance(friction, numbers.Real) or not (0 <= friction < float("inf")):
         raise ValueError(f"{name} must be None (the material's mu_c) or a friction coefficient >= 0, got {friction!r}")
     return float(friction)

@@ -27,6 +27,7 @@ hold tests; docs/studies/reference.md):
 The scene ends in the base run's final state (the crack pattern and the files are the base run's).
 `Bracket` is the logic one sample at a time, without YADE; `BracketControl` feeds it from the scene; `drive`
 runs the phases on a `vgcm.loading.Sampler`; `bracket` and `next_level` are pure functions of the holds."""
+
 from dataclasses import dataclass
 import math
 
@@ -57,8 +58,14 @@ def bracket(holds, base_peak):
     above = [h["start_load"] for h in holds if h["outcome"] == FAILED and h["strain"] > top["strain"]]
     failed = [v for v in above if v >= lower]
     upper = min([base_peak] + failed)
-    why = "" if len(failed) == len(above) else (f"{len(above) - len(failed)} failed level(s) started below the relaxed "
-                                                 "load of the highest stable one (failing while braked): no bound")
+    why = (
+        ""
+        if len(failed) == len(above)
+        else (
+            f"{len(above) - len(failed)} failed level(s) started below the relaxed "
+            "load of the highest stable one (failing while braked): no bound"
+        )
+    )
     return lower, upper, (upper - lower) / (0.5 * (upper + lower)), why
 
 
@@ -89,6 +96,7 @@ def next_level(holds, peak_strain, max_holds, resolution=0.0):
 @dataclass
 class Snapshot:
     """A saved state of the base run: O.saveTmp mark, iteration, |strain|, speed factor."""
+
     mark: str
     iteration: int
     strain: float
@@ -109,7 +117,7 @@ class Bracket:
             raise ValueError(f"Bracket needs control='bracket', got {load.control!r}")
         self.load, self.phase, self.factor, self.start = load, "base", 0.0, None
         self.snapshots, self.holds = [], []
-        self.strain_per_step = None        # |strain| per step at full speed, from the base run
+        self.strain_per_step = None  # |strain| per step at full speed, from the base run
         self.hold = None
 
     def update(self, iteration, row):
@@ -118,28 +126,43 @@ class Bracket:
         L = self.load
         if self.start is None:
             self.start = iteration
-        target = {"base": min(1.0, (iteration - self.start) / L.ramp_steps), "approach": 1.0, "brake": 0.0,
-                  "rest": 0.0, "done": 0.0}[self.phase]
+        target = {
+            "base": min(1.0, (iteration - self.start) / L.ramp_steps),
+            "approach": 1.0,
+            "brake": 0.0,
+            "rest": 0.0,
+            "done": 0.0,
+        }[self.phase]
         # the row is a sample old: brake once the strain where the face would come to rest from the next
         # sample on reaches the level
         ahead = self.factor * L.sample_every * (self.strain_per_step or 0.0)
-        if self.phase == "approach" and row is not None and self.brake_strain(abs(row["strain"]) + ahead) >= self.hold["level"]:
+        if (
+            self.phase == "approach"
+            and row is not None
+            and self.brake_strain(abs(row["strain"]) + ahead) >= self.hold["level"]
+        ):
             self.phase, target = "brake", 0.0
         step = L.sample_every / L.ramp_steps
-        self.factor = target if abs(target - self.factor) <= step else self.factor + math.copysign(step, target - self.factor)
+        self.factor = (
+            target if abs(target - self.factor) <= step else self.factor + math.copysign(step, target - self.factor)
+        )
         return self.factor
 
     def brake_strain(self, strain, factor=None):
         """Where the face comes to rest if it brakes from `strain` at speed `factor` (default: the current one),
         over factor x ramp_steps steps at a mean factor/2."""
         factor = self.factor if factor is None else factor
-        return strain + 0.5 * factor ** 2 * self.load.ramp_steps * (self.strain_per_step or 0.0)
+        return strain + 0.5 * factor**2 * self.load.ramp_steps * (self.strain_per_step or 0.0)
 
     # snapshots of the base run -----------------------------------------------
     def wants_snapshot(self, iteration, load, running_max):
-        last = self.snapshots[-1].iteration if self.snapshots else -10 ** 18
-        return (self.phase == "base" and iteration - last >= self.load.snapshot_every
-                and load >= SNAPSHOT_FROM * running_max and self.factor == 1.0)
+        last = self.snapshots[-1].iteration if self.snapshots else -(10**18)
+        return (
+            self.phase == "base"
+            and iteration - last >= self.load.snapshot_every
+            and load >= SNAPSHOT_FROM * running_max
+            and self.factor == 1.0
+        )
 
     def add_snapshot(self, iteration, strain):
         s = Snapshot(f"vgcmBracket{len(self.snapshots)}", int(iteration), abs(float(strain)), self.factor)
@@ -163,9 +186,21 @@ class Bracket:
     # one hold -----------------------------------------------------------------
     def begin_hold(self, snapshot, level, iteration):
         self.phase, self.factor = "approach", snapshot.factor
-        self.hold = {"level": float(level), "snapshot_strain": snapshot.strain, "strain": None, "start_load": None,
-                     "end_load": None, "min_load": None, "cracks": None, "rest_steps": 0, "steps": 0, "unbalanced": None,
-                     "extended": False, "outcome": None, "_from": int(iteration)}
+        self.hold = {
+            "level": float(level),
+            "snapshot_strain": snapshot.strain,
+            "strain": None,
+            "start_load": None,
+            "end_load": None,
+            "min_load": None,
+            "cracks": None,
+            "rest_steps": 0,
+            "steps": 0,
+            "unbalanced": None,
+            "extended": False,
+            "outcome": None,
+            "_from": int(iteration),
+        }
         self.rest_start = self.quiet_since = self.cracks_last = None
 
     def watch(self, iteration, row, cracks, unbalanced):
@@ -173,8 +208,12 @@ class Bracket:
         L, h = self.load, self.hold
         if self.phase == "brake" and self.factor == 0.0:
             self.phase, self.rest_start, self.quiet_since, self.cracks_last = "rest", iteration, iteration, cracks
-            h.update(strain=abs(float(row["strain"])), start_load=float(row["load"]), min_load=float(row["load"]),
-                     cracks=[int(cracks), None])
+            h.update(
+                strain=abs(float(row["strain"])),
+                start_load=float(row["load"]),
+                min_load=float(row["load"]),
+                cracks=[int(cracks), None],
+            )
             return None
         if self.phase != "rest":
             return None
@@ -194,8 +233,14 @@ class Bracket:
             else:
                 h["extended"] = True
         if outcome:
-            h.update(end_load=v, cracks=[h["cracks"][0], int(cracks)], rest_steps=int(rest),
-                     steps=int(iteration - h.pop("_from")), unbalanced=float(unbalanced), outcome=outcome)
+            h.update(
+                end_load=v,
+                cracks=[h["cracks"][0], int(cracks)],
+                rest_steps=int(rest),
+                steps=int(iteration - h.pop("_from")),
+                unbalanced=float(unbalanced),
+                outcome=outcome,
+            )
             self.holds.append(h)
             self.phase, self.hold = "done", None
         return outcome
@@ -215,7 +260,9 @@ class Bracket:
                 self.end = f"bracket <= {L.bracket_width:g} wide"
                 return
             # two levels closer than two samples' travel come to rest at the same sample
-            e, why = next_level(self.holds, peak_strain, L.max_holds, 2 * L.sample_every * (self.strain_per_step or 0.0))
+            e, why = next_level(
+                self.holds, peak_strain, L.max_holds, 2 * L.sample_every * (self.strain_per_step or 0.0)
+            )
             if e is not None and any(h["level"] == e for h in self.holds):
                 e, why = None, f"level {e:.6g} asked again (the face comes to rest where it did)"
             if e is None:
@@ -234,9 +281,10 @@ class BracketControl(Control):
 
     def __init__(self, load, scene):
         from yade.wrapper import Omega
+
         super().__init__(load, scene)
         self.O, self.logic, self.row = Omega(), Bracket(load), None
-        self.logic.start = self.O.iter             # the ramp counts from here, as vgcm.loading.Speed's
+        self.logic.start = self.O.iter  # the ramp counts from here, as vgcm.loading.Speed's
 
     def speed(self):
         return self.logic.update(self.O.iter, self.row)
@@ -263,22 +311,31 @@ def drive(sampler, control, restore):
     def base_hook(row):
         control.row = row_of(row)
         ctl.base_sample(O.iter, row[sampler.strain_key])
-        if sampler.peak.found is None and ctl.wants_snapshot(O.iter, row[sampler.key], sampler.peak.max):   # levels lie before the peak
+        if sampler.peak.found is None and ctl.wants_snapshot(
+            O.iter, row[sampler.key], sampler.peak.max
+        ):  # levels lie before the peak
             O.saveTmp(ctl.add_snapshot(O.iter, row[sampler.strain_key]).mark)
-    O.saveTmp(ctl.add_snapshot(O.iter, 0.0).mark)                 # the start: always a snapshot
+
+    O.saveTmp(ctl.add_snapshot(O.iter, 0.0).mark)  # the start: always a snapshot
     sampler.hook = base_hook
     wall = run_sampled(sampler, load.sample_every, load.max_steps)
     base_rows, base_stop, base_rule, base_end = sampler.rows, sampler.stop, sampler.peak, O.iter
     O.saveTmp("vgcmBracketEnd")
     ctl.base_peak = base_rule.found[0] if base_rule.found else None
-    record = ctl.record = {"base_steps": int(base_end - start), "snapshots": len(ctl.snapshots), "holds": ctl.holds,
-                           "base_peak": list(base_rule.found) if base_rule.found else None, "hold_steps": 0,
-                           "end": None, "bracket": None}
+    record = ctl.record = {
+        "base_steps": int(base_end - start),
+        "snapshots": len(ctl.snapshots),
+        "holds": ctl.holds,
+        "base_peak": list(base_rule.found) if base_rule.found else None,
+        "hold_steps": 0,
+        "end": None,
+        "bracket": None,
+    }
     if base_rule.found is None:
         record["end"] = "the base run confirmed no peak"
         sampler.hook = None
         return wall, base_end - start
-    never = type(base_rule)(load.peak_drop, 10 ** 12)             # at rest no peak is sought
+    never = type(base_rule)(load.peak_drop, 10**12)  # at rest no peak is sought
     spent = base_end - start
     for level in ctl.levels(abs(base_rule.found[1])):
         snap = ctl.choose(level)
@@ -290,16 +347,25 @@ def drive(sampler, control, restore):
 
         def hold_hook(row):
             control.row = row_of(row)
-            outcome = ctl.watch(O.iter, control.row, sum(sampler.scene.law.crackCounts()), sampler.scene.integrator.unbalanced)
+            outcome = ctl.watch(
+                O.iter, control.row, sum(sampler.scene.law.crackCounts()), sampler.scene.integrator.unbalanced
+            )
             if outcome:
                 sampler.stop = stops.hold_ended(outcome)
+
         sampler.hook = hold_hook
-        budget = max(1, int(abs(level - snap.strain) / (ctl.strain_per_step or 1e-12)) + 2 * load.ramp_steps + 2 * load.hold_max + load.settle_steps)
+        budget = max(
+            1,
+            int(abs(level - snap.strain) / (ctl.strain_per_step or 1e-12))
+            + 2 * load.ramp_steps
+            + 2 * load.hold_max
+            + load.settle_steps,
+        )
         wall += run_sampled(sampler, load.sample_every, budget)
         used = O.iter - snap.iteration
         spent += used
         record["hold_steps"] += int(used)
-        if ctl.hold is not None:            # the budget ran out before the rest ended (it cannot, unless braking failed)
+        if ctl.hold is not None:  # the budget ran out before the rest ended (it cannot, unless braking failed)
             h = ctl.hold
             h.update(outcome=UNCLASSIFIED, steps=int(used), why="the face did not come to rest within the budget")
             h.pop("_from", None)

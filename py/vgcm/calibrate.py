@@ -27,6 +27,7 @@ a scikit-learn Gaussian process per target, batch Thompson sampling) and 'grainl
 
 Work folder: journal.jsonl (every job; a rerun resumes from it), calibration.json,
 calibration.md, convergence.png, scatter.png."""
+
 import json
 import math
 import os
@@ -38,19 +39,51 @@ from .config import MATERIAL_KEYS
 
 #: target -> (lab test, key in its JSON, positive quantity (emulated in log))
 TARGETS = {
-    "E": ("uniaxial", "E", True), "nu": ("uniaxial", "nu", False), "sigma_c": ("uniaxial", "peak_stress", True),
+    "E": ("uniaxial", "E", True),
+    "nu": ("uniaxial", "nu", False),
+    "sigma_c": ("uniaxial", "peak_stress", True),
     "sigma_t_dir": ("tension", "tensile_strength_direct", True),
     "sigma_t_ind": ("brazilian", "tensile_strength_indirect", True),
-    "c": ("envelope", "c", True), "phi": ("envelope", "phi_deg", False), "m_HB": ("envelope", "hb_m", True),
+    "c": ("envelope", "c", True),
+    "phi": ("envelope", "phi_deg", False),
+    "m_HB": ("envelope", "hb_m", True),
 }
 #: the envelope's JSON holds the uniaxial targets under these keys
 ENVELOPE_KEYS = {"E": "E", "nu": "nu", "sigma_c": "sigma_c"}
-UNITS = {"E": (1e-9, "GPa"), "nu": (1, ""), "sigma_c": (1e-6, "MPa"), "sigma_t_dir": (1e-6, "MPa"),
-         "sigma_t_ind": (1e-6, "MPa"), "c": (1e-6, "MPa"), "phi": (1, "deg"), "m_HB": (1, "")}
+UNITS = {
+    "E": (1e-9, "GPa"),
+    "nu": (1, ""),
+    "sigma_c": (1e-6, "MPa"),
+    "sigma_t_dir": (1e-6, "MPa"),
+    "sigma_t_ind": (1e-6, "MPa"),
+    "c": (1e-6, "MPa"),
+    "phi": (1, "deg"),
+    "m_HB": (1, ""),
+}
 BACKENDS = ("gp", "grainlearning")
-SPEC_KEYS = ("targets", "free", "fixed", "seed", "final_seeds", "budget", "batch", "backend", "work", "timeout",
-             "threads", "search_seed", "executor", "workers", "slurm", "cores", "memory", "walltime", "queue",
-             "account", "jobs")
+SPEC_KEYS = (
+    "targets",
+    "free",
+    "fixed",
+    "seed",
+    "final_seeds",
+    "budget",
+    "batch",
+    "backend",
+    "work",
+    "timeout",
+    "threads",
+    "search_seed",
+    "executor",
+    "workers",
+    "slurm",
+    "cores",
+    "memory",
+    "walltime",
+    "queue",
+    "account",
+    "jobs",
+)
 #: the energies the parameterisation keeps above the elastic energy: name -> (VgcmMat property, its inputs)
 ENERGIES = {"gfn": ("elasticEnergyTension", ("sigma_t", "kn")), "gfs": ("elasticEnergyShear", ("tau", "eta", "kn"))}
 
@@ -64,6 +97,7 @@ class Problem:
 
     def __init__(self, spec):
         from . import config
+
         spec = dict(spec)
         unknown = set(spec) - set(SPEC_KEYS)
         if unknown:
@@ -77,11 +111,15 @@ class Problem:
                 raise ValueError(f"target {name}: keys are value, weight, scatter; got {sorted(t)}")
             v, w, s = t.get("value"), t.get("weight", 1.0), t.get("scatter")
             if not _number(v) or v == 0:
-                raise ValueError(f"target {name}: value must be a finite non-zero number (SI units, phi in degrees), got {v!r}")
+                raise ValueError(
+                    f"target {name}: value must be a finite non-zero number (SI units, phi in degrees), got {v!r}"
+                )
             if not _number(w) or w <= 0:
                 raise ValueError(f"target {name}: weight must be a number > 0, got {w!r}")
             if s is not None and (not _number(s) or s <= 0):
-                raise ValueError(f"target {name}: scatter must be a number > 0 (the lab's standard deviation), got {s!r}")
+                raise ValueError(
+                    f"target {name}: scatter must be a number > 0 (the lab's standard deviation), got {s!r}"
+                )
             self.targets[name] = {"value": float(v), "weight": float(w), "scatter": s}
         if not self.targets:
             raise ValueError(f"no targets; targets: {', '.join(TARGETS)}")
@@ -96,12 +134,16 @@ class Problem:
         for name, f in dict(spec.get("free") or {}).items():
             f = {"bounds": f} if not isinstance(f, dict) else dict(f)
             if name not in MATERIAL_KEYS:
-                raise ValueError(f"unknown free parameter {name!r}; free parameters are vgcm.material keywords: "
-                                 f"{', '.join(MATERIAL_KEYS)}")
+                raise ValueError(
+                    f"unknown free parameter {name!r}; free parameters are vgcm.material keywords: "
+                    f"{', '.join(MATERIAL_KEYS)}"
+                )
             if name in self.fixed:
                 raise ValueError(f"{name} is both free and fixed")
             if name in ENERGIES and self.fixed["law"] != "bilinear":
-                raise ValueError(f"free parameter {name} applies to law='bilinear' only (fixed law={self.fixed['law']!r})")
+                raise ValueError(
+                    f"free parameter {name} applies to law='bilinear' only (fixed law={self.fixed['law']!r})"
+                )
             b, scale = f.get("bounds"), f.get("scale", "linear")
             if not (isinstance(b, (list, tuple)) and len(b) == 2 and all(_number(x) for x in b)):
                 raise ValueError(f"free parameter {name}: bounds must be [low, high] numbers, got {b!r}")
@@ -113,7 +155,9 @@ class Problem:
                 raise ValueError(f"free parameter {name}: a log scale needs bounds > 0, got {list(b)}")
             self.free[name] = {"bounds": (float(b[0]), float(b[1])), "scale": scale}
         if not self.free:
-            raise ValueError(f"no free parameters; free parameters are vgcm.material keywords: {', '.join(MATERIAL_KEYS)}")
+            raise ValueError(
+                f"no free parameters; free parameters are vgcm.material keywords: {', '.join(MATERIAL_KEYS)}"
+            )
         self.names = [n for n in self.free if n not in ENERGIES] + [n for n in ENERGIES if n in self.free]
         for key, kind, low in (("budget", int, 1), ("batch", int, 1), ("seed", int, 0)):
             v = spec.get(key, {"budget": None, "batch": 8, "seed": 1}[key])
@@ -135,7 +179,9 @@ class Problem:
         known = set().union(*(config.defaults(t) for t in self.tests))
         stray = sorted(set(self.fixed) - known)
         if stray:
-            raise ValueError(f"unknown fixed parameter(s) {stray} for the tests {self.tests}; known: {', '.join(sorted(known))}")
+            raise ValueError(
+                f"unknown fixed parameter(s) {stray} for the tests {self.tests}; known: {', '.join(sorted(known))}"
+            )
         self._check_bounds()
 
     def _tests(self):
@@ -147,6 +193,7 @@ class Problem:
     def base(self):
         """The material keywords before the free ones: the Table-1 set, FE defaults, fixed ones."""
         from .material import TABLE1, FE_DEFAULTS
+
         kw = dict(TABLE1[self.table1], **FE_DEFAULTS)
         kw.update({k: v for k, v in self.fixed.items() if k in MATERIAL_KEYS and v is not None})
         return kw
@@ -155,36 +202,46 @@ class Problem:
         """Each bound inside the validator's range (vgcm.material: ValueError naming the range), and each
         fracture energy's upper bound above the largest elastic energy in the box."""
         from .material import material
+
         base = self.base()
         for name in self.names:
             for x in self.free[name]["bounds"]:
-                if name in ENERGIES:        # raised to the elastic energy point by point; its upper bound: below
+                if name in ENERGIES:  # raised to the elastic energy point by point; its upper bound: below
                     if x < 0:
-                        raise ValueError(f"free parameter {name}: bound {x!r} is outside the allowed range: >= 0 [N/m] "
-                                         f"(and the point's elastic energy at the peak, which the search keeps)")
+                        raise ValueError(
+                            f"free parameter {name}: bound {x!r} is outside the allowed range: >= 0 [N/m] "
+                            f"(and the point's elastic energy at the peak, which the search keeps)"
+                        )
                     continue
                 kw = dict(base, **{name: x})
-                if self.fixed["law"] == "bilinear":     # the energies' own check is below
+                if self.fixed["law"] == "bilinear":  # the energies' own check is below
                     kw.update({e: 1e30 for e in ENERGIES})
                 try:
                     material(**kw)
                 except ValueError as err:
-                    raise ValueError(f"free parameter {name}: bound {x!r} is outside the allowed range: {err}") from None
+                    raise ValueError(
+                        f"free parameter {name}: bound {x!r} is outside the allowed range: {err}"
+                    ) from None
         for e, (_, inputs) in ENERGIES.items():
             if e in self.free:
                 # the largest elastic energy: strengths high, stiffnesses low
-                worst = {k: self.free[k]["bounds"][k not in ("kn", "eta")] if k in self.free else base[k] for k in inputs}
+                worst = {
+                    k: self.free[k]["bounds"][k not in ("kn", "eta")] if k in self.free else base[k] for k in inputs
+                }
                 floor = self._energy(e, dict(base, **worst))
                 hi = self.free[e]["bounds"][1]
                 if hi < floor:
-                    raise ValueError(f"free parameter {e}: upper bound {hi:g} N/m is below the elastic energy at the peak, "
-                                     f"{floor:g} N/m at {', '.join(f'{k}={v:g}' for k, v in worst.items())}; "
-                                     f"allowed: an upper bound >= {floor:g} N/m (or narrower strength/stiffness bounds)")
+                    raise ValueError(
+                        f"free parameter {e}: upper bound {hi:g} N/m is below the elastic energy at the peak, "
+                        f"{floor:g} N/m at {', '.join(f'{k}={v:g}' for k, v in worst.items())}; "
+                        f"allowed: an upper bound >= {floor:g} N/m (or narrower strength/stiffness bounds)"
+                    )
 
     @staticmethod
     def _energy(name, kw):
         """The elastic energy at the peak that bounds fracture energy `name` below (VgcmMat's own formula)."""
         from yade.wrapper import VgcmMat
+
         m = VgcmMat(kn=kw["kn"], eta=kw["eta"], sigmaT=kw["sigma_t"], tau=kw["tau"])
         return getattr(m, ENERGIES[name][0])
 
@@ -202,6 +259,7 @@ class Problem:
     def check_point(self, kw):
         """ValueError unless the point's material passes the validator (vgcm.config.make_material)."""
         from . import config
+
         config.make_material(dict(self.fixed, **{k: kw.get(k, self.fixed.get(k)) for k in MATERIAL_KEYS}))
 
     def jobs(self, kw, seed):
@@ -235,6 +293,7 @@ def calibrate(spec, root=".", settings=None, write=print):
     """Run the calibration of `spec` (module doc); returns the calibration.json dict.
     Every setting is checked before any job runs (ValueError naming it)."""
     from . import executors
+
     t0 = time.time()
     prob = Problem({k: v for k, v in spec.items() if k not in ("command",)})
     exec_kv = {k: spec[k] for k in executors.FLAGS if k in spec}
@@ -242,7 +301,7 @@ def calibrate(spec, root=".", settings=None, write=print):
     settings = settings or _jobs.Settings(root, threads=spec.get("threads", 1), timeout=spec.get("timeout"))
     executor = executors.from_settings(exec_kv)
     search = (GrainLearning if prob.backend == "grainlearning" else GaussianProcess)(prob)
-    history = []                                   # (u, kw, y, misfit) per evaluated point
+    history = []  # (u, kw, y, misfit) per evaluated point
     with executor:
         while len(history) < prob.budget:
             n = min(prob.batch, prob.budget - len(history))
@@ -254,9 +313,17 @@ def calibrate(spec, root=".", settings=None, write=print):
             ys = []
             for u, kw in batch:
                 y = prob.measure([recs[j.key] for j in prob.jobs(kw, prob.seed)])
-                history.append({"u": [float(x) for x in u], "params": kw, "measured": y, "misfit": prob.misfit(y),
-                                "failed": [r["message"] for j in prob.jobs(kw, prob.seed)
-                                           for r in [recs[j.key]] if r["status"] != "ok"]})
+                history.append(
+                    {
+                        "u": [float(x) for x in u],
+                        "params": kw,
+                        "measured": y,
+                        "misfit": prob.misfit(y),
+                        "failed": [
+                            r["message"] for j in prob.jobs(kw, prob.seed) for r in [recs[j.key]] if r["status"] != "ok"
+                        ],
+                    }
+                )
                 ys.append(y)
             search.tell([u for u, _ in batch], ys)
             write(_progress_line(prob, history, t0))
@@ -264,8 +331,14 @@ def calibrate(spec, root=".", settings=None, write=print):
         if not math.isfinite(best["misfit"]):
             raise RuntimeError(f"every one of the {len(history)} evaluations failed: {history[-1]['failed']}")
         write(f"re-running the best set over seeds {prob.final_seeds}")
-        final = _jobs.run_jobs([j for s in prob.final_seeds for j in prob.jobs(best["params"], s)], work, executor,
-                               settings, write=write, label="final ")
+        final = _jobs.run_jobs(
+            [j for s in prob.final_seeds for j in prob.jobs(best["params"], s)],
+            work,
+            executor,
+            settings,
+            write=write,
+            label="final ",
+        )
     per_seed = [prob.measure([r for r in final if r["seed"] == s]) for s in prob.final_seeds]
     result = _result(prob, spec, history, best, per_seed, search, time.time() - t0)
     _write(work, prob, result, history)
@@ -276,11 +349,14 @@ def calibrate(spec, root=".", settings=None, write=print):
 def _progress_line(prob, history, t0):
     best = min(history, key=lambda h: h["misfit"])
     n, failed = len(history), sum(bool(h["failed"]) for h in history)
-    errs = ", ".join(f"{k} {100 * (y / prob.targets[k]['value'] - 1):+.1f} %" for k, y in best["measured"].items()
-                     if y is not None)
+    errs = ", ".join(
+        f"{k} {100 * (y / prob.targets[k]['value'] - 1):+.1f} %" for k, y in best["measured"].items() if y is not None
+    )
     rate = (time.time() - t0) / n
-    return (f"calibration: {n}/{prob.budget} evaluations ({failed} failed), best misfit {best['misfit']:.4g} ({errs}); "
-            f"ETA {_jobs._duration(rate * (prob.budget - n))}")
+    return (
+        f"calibration: {n}/{prob.budget} evaluations ({failed} failed), best misfit {best['misfit']:.4g} ({errs}); "
+        f"ETA {_jobs._duration(rate * (prob.budget - n))}"
+    )
 
 
 class GaussianProcess:
@@ -291,12 +367,14 @@ class GaussianProcess:
     def __init__(self, prob, candidates=512):
         import numpy as np
         from .executors import pydeps
+
         pydeps()
         self.prob, self.np, self.d = prob, np, len(prob.names)
         self.rng = np.random.default_rng(prob.search_seed)
         self.n_init = min(prob.budget, max(prob.batch, 2 * self.d + 2))
         self.U, self.Y, self.gps, self.candidates = [], [], {}, candidates
         from scipy.stats import qmc
+
         self.sobol = qmc.Sobol(self.d, scramble=True, seed=prob.search_seed)
 
     def _transform(self, name, v):
@@ -306,15 +384,20 @@ class GaussianProcess:
         import numpy as np
         from sklearn.gaussian_process import GaussianProcessRegressor
         from sklearn.gaussian_process.kernels import ConstantKernel, Matern, WhiteKernel
+
         U = np.array(self.U)
         for name in self.prob.targets:
             rows = [i for i, y in enumerate(self.Y) if y[name] is not None and (y[name] > 0 or not TARGETS[name][2])]
             if len(rows) < 2:
                 self.gps[name] = None
                 continue
-            k = ConstantKernel(1.0, (1e-3, 1e3)) * Matern([0.5] * self.d, (1e-2, 1e2), nu=2.5) + WhiteKernel(1e-4, (1e-8, 1e-1))
-            gp = GaussianProcessRegressor(k, normalize_y=True, n_restarts_optimizer=2, random_state=self.prob.search_seed)
-            with warnings.catch_warnings():      # hyper-parameters at their bounds: expected with few points
+            k = ConstantKernel(1.0, (1e-3, 1e3)) * Matern([0.5] * self.d, (1e-2, 1e2), nu=2.5) + WhiteKernel(
+                1e-4, (1e-8, 1e-1)
+            )
+            gp = GaussianProcessRegressor(
+                k, normalize_y=True, n_restarts_optimizer=2, random_state=self.prob.search_seed
+            )
+            with warnings.catch_warnings():  # hyper-parameters at their bounds: expected with few points
                 warnings.simplefilter("ignore")
                 gp.fit(U[rows], np.array([self._transform(name, self.Y[i][name]) for i in rows]))
             self.gps[name] = gp
@@ -326,21 +409,36 @@ class GaussianProcess:
         self.fit()
         cand = self.sobol.random(self.candidates - self.candidates // 4)
         order = sorted(range(len(self.U)), key=lambda i: self.misfits[i])[:3]
-        near = np.array(self.U)[self.rng.choice(order, self.candidates // 4)] + self.rng.normal(0, 0.05, (self.candidates // 4, self.d))
+        near = np.array(self.U)[self.rng.choice(order, self.candidates // 4)] + self.rng.normal(
+            0, 0.05, (self.candidates // 4, self.d)
+        )
         cand = np.clip(np.vstack([cand, near]), 0, 1)
-        draws = {name: (gp.sample_y(cand, n, random_state=int(self.rng.integers(2 ** 31))) if gp else None)
-                 for name, gp in self.gps.items()}
+        draws = {
+            name: (gp.sample_y(cand, n, random_state=int(self.rng.integers(2**31))) if gp else None)
+            for name, gp in self.gps.items()
+        }
         chosen = []
         best = self._mean_minimum([self.U[i] for i in order])
-        if best is not None:                # the emulator's own best guess first (exploitation), then the draws
+        if best is not None:  # the emulator's own best guess first (exploitation), then the draws
             cand = np.vstack([best[None, :], cand])
             draws = {name: (None if v is None else np.vstack([v[:1], v])) for name, v in draws.items()}
             chosen.append(0)
         for k in range(len(chosen), n):
-            y = [{name: (self._inverse(name, draws[name][i, k]) if draws[name] is not None else None)
-                  for name in self.prob.targets} for i in range(len(cand))]
-            m = np.array([self.prob.misfit({a: (b if b is not None else self.prob.targets[a]["value"]) for a, b in yi.items()})
-                          for yi in y])
+            y = [
+                {
+                    name: (self._inverse(name, draws[name][i, k]) if draws[name] is not None else None)
+                    for name in self.prob.targets
+                }
+                for i in range(len(cand))
+            ]
+            m = np.array(
+                [
+                    self.prob.misfit(
+                        {a: (b if b is not None else self.prob.targets[a]["value"]) for a, b in yi.items()}
+                    )
+                    for yi in y
+                ]
+            )
             m[chosen] = np.inf
             chosen.append(int(np.argmin(m)))
         return [list(cand[i]) for i in chosen]
@@ -348,22 +446,40 @@ class GaussianProcess:
     def _mean_misfit(self, U):
         """The misfit of the emulators' mean predictions at points U (n, d)."""
         preds = {name: (gp.predict(U) if gp else None) for name, gp in self.gps.items()}
-        return self.np.array([self.prob.misfit({name: (self._inverse(name, preds[name][i]) if preds[name] is not None
-                                                       else self.prob.targets[name]["value"]) for name in self.prob.targets})
-                              for i in range(len(U))])
+        return self.np.array(
+            [
+                self.prob.misfit(
+                    {
+                        name: (
+                            self._inverse(name, preds[name][i])
+                            if preds[name] is not None
+                            else self.prob.targets[name]["value"]
+                        )
+                        for name in self.prob.targets
+                    }
+                )
+                for i in range(len(U))
+            ]
+        )
 
     def _mean_minimum(self, starts):
         """The point of the cube that minimises the mean-prediction misfit (L-BFGS-B from `starts`)."""
         from scipy.optimize import minimize
+
         np, found = self.np, []
         for u0 in starts:
-            r = minimize(lambda u: self._mean_misfit(u[None, :])[0], np.array(u0), method="L-BFGS-B",
-                         bounds=[(0, 1)] * self.d, options={"maxiter": 200})
+            r = minimize(
+                lambda u: self._mean_misfit(u[None, :])[0],
+                np.array(u0),
+                method="L-BFGS-B",
+                bounds=[(0, 1)] * self.d,
+                options={"maxiter": 200},
+            )
             found.append((r.fun, r.x))
         if not found:
             return None
         f, x = min(found, key=lambda t: t[0])
-        if min(np.abs(np.array(self.U) - x).max(axis=1)) < 1e-6:     # already evaluated: nothing new to learn there
+        if min(np.abs(np.array(self.U) - x).max(axis=1)) < 1e-6:  # already evaluated: nothing new to learn there
             return None
         return np.clip(x, 0, 1)
 
@@ -381,12 +497,17 @@ class GaussianProcess:
         by importance sampling: Sobol points of the cube, then a Gaussian proposal fitted to them."""
         np = self.np
         from scipy.stats import multivariate_normal, qmc
+
         self.fit()
         U = qmc.Sobol(self.d, scramble=True, seed=self.prob.search_seed + 1).random(n)
         w = self._likelihood(U)
         for _ in range(2):
             mean = w @ U
-            cov = np.cov(U.T, aweights=w) * 4 + 1e-6 * np.eye(self.d) if np.count_nonzero(w) > self.d else 0.01 * np.eye(self.d)
+            cov = (
+                np.cov(U.T, aweights=w) * 4 + 1e-6 * np.eye(self.d)
+                if np.count_nonzero(w) > self.d
+                else 0.01 * np.eye(self.d)
+            )
             prop = multivariate_normal(mean, cov, seed=self.prob.search_seed)
             U = prop.rvs(n).reshape(n, self.d)
             inside = np.all((U >= 0) & (U <= 1), axis=1)
@@ -396,7 +517,9 @@ class GaussianProcess:
         X = np.array([[self.prob.point(u)[k] for k in self.prob.names] for u in U])
         mean = w @ X
         std = np.sqrt(w @ (X - mean) ** 2)
-        return {k: {"mean": float(mean[i]), "std": float(std[i])} for i, k in enumerate(self.prob.names)}, float(1 / (w @ w))
+        return {k: {"mean": float(mean[i]), "std": float(std[i])} for i, k in enumerate(self.prob.names)}, float(
+            1 / (w @ w)
+        )
 
     def _likelihood(self, U):
         """The normalised likelihood of the targets at points U (emulator mean and variance)."""
@@ -422,22 +545,40 @@ class GrainLearning:
 
     def __init__(self, prob):
         from .executors import pydeps
+
         pydeps()
         import numpy as np
         from grainlearning import BayesianCalibration
         from grainlearning.dynamic_systems import DynamicSystem
+
         self.prob, self.np = prob, np
         names = list(prob.targets)
         inv_w = [1.0 / prob.targets[n]["weight"] for n in names]
-        self.calib = BayesianCalibration.from_dict({
-            "num_iter": max(1, math.ceil(prob.budget / prob.batch)), "callback": None, "threads": 1,
-            "system": {"system_type": DynamicSystem, "param_names": prob.names, "param_min": [0.0] * len(prob.names),
-                       "param_max": [1.0] * len(prob.names), "num_samples": prob.batch, "obs_names": names,
-                       "obs_data": [[1.0] for n in names], "ctrl_data": [0.0],
-                       "inv_obs_weight": inv_w, "sim_name": "vgcm", "sigma_tol": 1e-3},
-            "inference": {"Bayes_filter": {"ess_target": 0.3}, "sampling": {"max_num_components": 2,
-                                                                            "random_state": prob.search_seed}},
-            "save_fig": -1})
+        self.calib = BayesianCalibration.from_dict(
+            {
+                "num_iter": max(1, math.ceil(prob.budget / prob.batch)),
+                "callback": None,
+                "threads": 1,
+                "system": {
+                    "system_type": DynamicSystem,
+                    "param_names": prob.names,
+                    "param_min": [0.0] * len(prob.names),
+                    "param_max": [1.0] * len(prob.names),
+                    "num_samples": prob.batch,
+                    "obs_names": names,
+                    "obs_data": [[1.0] for n in names],
+                    "ctrl_data": [0.0],
+                    "inv_obs_weight": inv_w,
+                    "sim_name": "vgcm",
+                    "sigma_tol": 1e-3,
+                },
+                "inference": {
+                    "Bayes_filter": {"ess_target": 0.3},
+                    "sampling": {"max_num_components": 2, "random_state": prob.search_seed},
+                },
+                "save_fig": -1,
+            }
+        )
         self.calib.inference.initialize(self.calib.system)
         self.U, self.Y = [], []
 
@@ -453,8 +594,9 @@ class GrainLearning:
         s.param_data = np.array(U)
         s.num_samples = len(U)
         # observations relative to the targets (one scale for every observable; a failed point: 0, far from 1)
-        s.set_sim_data(np.array([[[y[n] / self.prob.targets[n]["value"] if y[n] is not None else 0.0] for n in names]
-                                 for y in Y]))
+        s.set_sim_data(
+            np.array([[[y[n] / self.prob.targets[n]["value"] if y[n] is not None else 0.0] for n in names] for y in Y])
+        )
         self.calib.inference.solve(s)
         self.calib.curr_iter += 1
         s.curr_iter = self.calib.curr_iter
@@ -465,27 +607,49 @@ class GrainLearning:
         X = np.array([[self.prob.point(u)[k] for k in self.prob.names] for u in self.calib.system.param_data])
         mean = post @ X
         std = np.sqrt(post @ (X - mean) ** 2)
-        return {k: {"mean": float(mean[i]), "std": float(std[i])} for i, k in enumerate(self.prob.names)}, float(1 / (post @ post))
+        return {k: {"mean": float(mean[i]), "std": float(std[i])} for i, k in enumerate(self.prob.names)}, float(
+            1 / (post @ post)
+        )
 
 
 def _result(prob, spec, history, best, per_seed, search, wall):
     import statistics
+
     post, ess = search.posterior()
     targets = {}
     for n, t in prob.targets.items():
         vals = [y[n] for y in per_seed if y[n] is not None]
         mean = statistics.fmean(vals) if vals else None
-        targets[n] = {"target": t["value"], "weight": t["weight"], "scatter": t["scatter"], "search": best["measured"][n],
-                      "mean": mean, "std": statistics.stdev(vals) if len(vals) > 1 else None, "seeds": len(vals),
-                      "error": None if mean is None else (mean - t["value"]) / t["value"]}
-    return {"best": best["params"], "misfit": best["misfit"], "targets": targets, "posterior": post,
-            "posterior_ess": ess, "free": {k: {"bounds": list(v["bounds"]), "scale": v["scale"]} for k, v in prob.free.items()},
-            "fixed": prob.fixed, "tests": prob.tests, "seed": prob.seed, "final_seeds": prob.final_seeds,
-            "backend": prob.backend, "evaluations": len(history), "failed": sum(bool(h["failed"]) for h in history),
-            "runs": (len(history) + len([s for s in prob.final_seeds if s != prob.seed])) * len(prob.tests),
-            "wall_time_s": wall, "history": history,
-            "reproduce": reproduce(prob, best["params"]),
-            "command": spec.get("command", "")}
+        targets[n] = {
+            "target": t["value"],
+            "weight": t["weight"],
+            "scatter": t["scatter"],
+            "search": best["measured"][n],
+            "mean": mean,
+            "std": statistics.stdev(vals) if len(vals) > 1 else None,
+            "seeds": len(vals),
+            "error": None if mean is None else (mean - t["value"]) / t["value"],
+        }
+    return {
+        "best": best["params"],
+        "misfit": best["misfit"],
+        "targets": targets,
+        "posterior": post,
+        "posterior_ess": ess,
+        "free": {k: {"bounds": list(v["bounds"]), "scale": v["scale"]} for k, v in prob.free.items()},
+        "fixed": prob.fixed,
+        "tests": prob.tests,
+        "seed": prob.seed,
+        "final_seeds": prob.final_seeds,
+        "backend": prob.backend,
+        "evaluations": len(history),
+        "failed": sum(bool(h["failed"]) for h in history),
+        "runs": (len(history) + len([s for s in prob.final_seeds if s != prob.seed])) * len(prob.tests),
+        "wall_time_s": wall,
+        "history": history,
+        "reproduce": reproduce(prob, best["params"]),
+        "command": spec.get("command", ""),
+    }
 
 
 def reproduce(prob, params):
@@ -508,25 +672,49 @@ def _fmt(name, v):
 def _write(work, prob, res, history):
     """calibration.json, calibration.md, convergence.png and scatter.png in `work` (vgcm.outputs, vgcm.plots)."""
     from . import outputs, plots
+
     os.makedirs(work, exist_ok=True)
     outputs.write_json(os.path.join(work, "calibration.json"), res)
-    lines = [f"# Calibration: {prob.fixed['model']} model, {prob.fixed['law']} law", "",
-             f"Backend {res['backend']}; {res['evaluations']} evaluations ({res['failed']} failed), {res['runs']} lab-test "
-             f"runs ({', '.join(prob.tests)}), {res['wall_time_s'] / 60:.1f} min wall; best misfit {res['misfit']:.4g} "
-             f"(search seed {prob.seed}).", "", "| target | target value | search (seed %d) | mean ± std over seeds %s | error |"
-             % (prob.seed, ", ".join(map(str, prob.final_seeds))), "|---|---|---|---|---|"]
+    lines = [
+        f"# Calibration: {prob.fixed['model']} model, {prob.fixed['law']} law",
+        "",
+        f"Backend {res['backend']}; {res['evaluations']} evaluations ({res['failed']} failed), {res['runs']} lab-test "
+        f"runs ({', '.join(prob.tests)}), {res['wall_time_s'] / 60:.1f} min wall; best misfit {res['misfit']:.4g} "
+        f"(search seed {prob.seed}).",
+        "",
+        "| target | target value | search (seed %d) | mean ± std over seeds %s | error |"
+        % (prob.seed, ", ".join(map(str, prob.final_seeds))),
+        "|---|---|---|---|---|",
+    ]
     for n, t in res["targets"].items():
         err = "-" if t["error"] is None else f"{100 * t['error']:+.1f} %"
-        lines.append(f"| {n} | {_fmt(n, t['target'])} | {_fmt(n, t['search'])} | {_fmt(n, t['mean'])} ± "
-                     f"{_fmt(n, t['std'])} | {err} |")
-    lines += ["", f"| parameter | best | posterior mean ± std (ESS {res['posterior_ess']:.0f}) | bounds | scale |",
-              "|---|---|---|---|---|"]
+        lines.append(
+            f"| {n} | {_fmt(n, t['target'])} | {_fmt(n, t['search'])} | {_fmt(n, t['mean'])} ± "
+            f"{_fmt(n, t['std'])} | {err} |"
+        )
+    lines += [
+        "",
+        f"| parameter | best | posterior mean ± std (ESS {res['posterior_ess']:.0f}) | bounds | scale |",
+        "|---|---|---|---|---|",
+    ]
     for k in prob.names:
         p = res["posterior"][k]
-        lines.append(f"| {k} | {res['best'][k]:.5g} | {p['mean']:.4g} ± {p['std']:.2g} | {prob.free[k]['bounds'][0]:g} – "
-                     f"{prob.free[k]['bounds'][1]:g} | {prob.free[k]['scale']} |")
-    lines += ["", "Fixed: " + ", ".join(f"{k}={v!r}" for k, v in prob.fixed.items()), "", "Reproduce the best set:", "",
-              "```"] + list(res["reproduce"].values()) + ["```", ""]
+        lines.append(
+            f"| {k} | {res['best'][k]:.5g} | {p['mean']:.4g} ± {p['std']:.2g} | {prob.free[k]['bounds'][0]:g} – "
+            f"{prob.free[k]['bounds'][1]:g} | {prob.free[k]['scale']} |"
+        )
+    lines += (
+        [
+            "",
+            "Fixed: " + ", ".join(f"{k}={v!r}" for k, v in prob.fixed.items()),
+            "",
+            "Reproduce the best set:",
+            "",
+            "```",
+        ]
+        + list(res["reproduce"].values())
+        + ["```", ""]
+    )
     if res["command"]:
         lines += ["The calibration:", "", "```", res["command"], "```", ""]
     outputs.write_text(os.path.join(work, "calibration.md"), "\n".join(lines))
@@ -540,11 +728,20 @@ def _write(work, prob, res, history):
 SPECS = {
     "augig-granite": dict(
         targets={"E": 25.8e9, "nu": 0.23, "sigma_c": 122.1e6, "sigma_t_ind": 8.8e6, "c": 21.0e6, "phi": 53.0},
-        free={"kn": {"bounds": [1e13, 4e13], "scale": "log"}, "mu": {"bounds": [0.2, 1.0]},
-              "sigma_t": {"bounds": [4e6, 25e6]}, "tau": {"bounds": [15e6, 60e6]},
-              "gfn": {"bounds": [5.0, 500.0], "scale": "log"}, "gfs": {"bounds": [100.0, 20000.0], "scale": "log"}},
+        free={
+            "kn": {"bounds": [1e13, 4e13], "scale": "log"},
+            "mu": {"bounds": [0.2, 1.0]},
+            "sigma_t": {"bounds": [4e6, 25e6]},
+            "tau": {"bounds": [15e6, 60e6]},
+            "gfn": {"bounds": [5.0, 500.0], "scale": "log"},
+            "gfs": {"bounds": [100.0, 20000.0], "scale": "log"},
+        },
         fixed={"model": "flexible", "law": "bilinear", "plots": False, "vtk": False, "progress": 0},
-        budget=48, batch=8, final_seeds=[1, 2, 3], work="runs/calibration/augig-granite"),
+        budget=48,
+        batch=8,
+        final_seeds=[1, 2, 3],
+        work="runs/calibration/augig-granite",
+    ),
 }
 
 
@@ -552,8 +749,10 @@ def main(argv, root):
     """scripts/calibrate.py SPEC [key=value ...]: SPEC a JSON file or a name of SPECS; settings over the
     spec's (budget, batch, work, executor, ...; fixed.KEY=VALUE for a fixed script parameter)."""
     if not argv or "=" in argv[0]:
-        raise ValueError(f"usage: calibrate.py SPEC.json|{'|'.join(SPECS)} [budget=N] [batch=N] [executor=local|slurm|batch] "
-                         f"[work=DIR] [fixed.KEY=VALUE] ...")
+        raise ValueError(
+            f"usage: calibrate.py SPEC.json|{'|'.join(SPECS)} [budget=N] [batch=N] [executor=local|slurm|batch] "
+            f"[work=DIR] [fixed.KEY=VALUE] ..."
+        )
     if argv[0] in SPECS:
         spec = json.loads(json.dumps(SPECS[argv[0]]))
     else:
@@ -565,7 +764,9 @@ def main(argv, root):
     spec["command"] = "build/bin/yade -n -x scripts/calibrate.py " + " ".join(argv)
     res = calibrate(spec, root)
     for n, t in res["targets"].items():
-        print(f"  {n}: target {_fmt(n, t['target'])}, measured {_fmt(n, t['mean'])} ± {_fmt(n, t['std'])}"
-              + ("" if t["error"] is None else f" ({100 * t['error']:+.1f} %)"))
+        print(
+            f"  {n}: target {_fmt(n, t['target'])}, measured {_fmt(n, t['mean'])} ± {_fmt(n, t['std'])}"
+            + ("" if t["error"] is None else f" ({100 * t['error']:+.1f} %)")
+        )
     print("  best: " + ", ".join(f"{k}={v:.5g}" for k, v in res["best"].items()))
     return 0

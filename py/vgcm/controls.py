@@ -10,6 +10,7 @@
 
 The protocols call the interface only (speed, drive, starting, record, peak_from, secants), so a new
 control is a class here and a name in vgcm.loading.CONTROLS."""
+
 from .adaptive import AdaptiveControl
 from .brackets import BracketControl
 from .loading import CONTROLS, Constant

@@ -18,6 +18,7 @@ processes=False) and the jobs themselves run in parallel.
 The packages: Debian's python3-dask and python3-distributed, and dask-jobqueue from PyPI in the
 venv of tools/install-python-deps.sh ($VGCM_VENV, default ~/.cache/vgcm/venv), whose
 site-packages `pydeps()` puts on sys.path after the system ones."""
+
 import glob
 import os
 import subprocess
@@ -37,8 +38,12 @@ SLURM = {
     "python": (str, None, "python on the nodes with distributed (default: the venv's, else this one)"),
     "log_directory": (str, "slurm-logs", "folder of the Slurm jobs' output"),
     "local_directory": (str, None, "scratch folder of the workers on the nodes (default: the job's cwd)"),
-    "shared_temp_directory": (str, None, "folder on the shared file system for the workers' temporary TLS "
-                                         "credentials, owner-only files (default: log_directory)"),
+    "shared_temp_directory": (
+        str,
+        None,
+        "folder on the shared file system for the workers' temporary TLS "
+        "credentials, owner-only files (default: log_directory)",
+    ),
 }
 
 
@@ -74,7 +79,8 @@ class Dask:
     def start(self):
         if self.client is None:
             distributed = _need("distributed", "the Dask executor")
-            import logging                  # the jobs' own lines are the progress; Dask's INFO lines are noise
+            import logging  # the jobs' own lines are the progress; Dask's INFO lines are noise
+
             for name in ("distributed", "dask_jobqueue"):
                 logging.getLogger(name).setLevel(logging.WARNING)
             self.cluster = self.factory()
@@ -91,6 +97,7 @@ class Dask:
 
     def run(self, items, settings, done):
         from distributed import as_completed
+
         client = self.start()
         futures = {}
         for job, out in items:
@@ -101,7 +108,7 @@ class Dask:
                 job, out = futures.pop(f)
                 try:
                     rec = f.result()
-                except Exception as e:        # the worker died (a node lost): the job failed, the campaign goes on
+                except Exception as e:  # the worker died (a node lost): the job failed, the campaign goes on
                     rec = _jobs.record(job, out, "failed", f"executor: {type(e).__name__}: {e}")
                 done(rec)
         finally:
@@ -128,17 +135,25 @@ def local(workers=2, dashboard=None, processes=False):
     talking in memory (inproc): no socket listens.  dashboard: an address such as '127.0.0.1:8787' to
     keep the scheduler's dashboard (None: none); processes=True: worker processes on the loopback
     interface."""
+
     def factory():
         distributed = _need("distributed", "the local executor")
         # memory_limit=0: the jobs' memory is their subprocesses'; a limit would pause the workers on the driver's.
         # host only with processes: in memory (inproc) it is no address, and distributed 2022.12 fails on it
         where = {"host": "127.0.0.1"} if processes else {}
-        cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=processes,
-                                           dashboard_address=dashboard or LOOPBACK_HTTP, **where,
-                                           worker_dashboard_address=LOOPBACK_HTTP, memory_limit=0)
+        cluster = distributed.LocalCluster(
+            n_workers=workers,
+            threads_per_worker=1,
+            processes=processes,
+            dashboard_address=dashboard or LOOPBACK_HTTP,
+            **where,
+            worker_dashboard_address=LOOPBACK_HTTP,
+            memory_limit=0,
+        )
         if not processes:
             _close_http(*([] if dashboard else [cluster.scheduler]), *cluster.workers.values())
         return cluster
+
     return Dask(factory, workers)
 
 
@@ -184,13 +199,25 @@ def slurm_cluster(cfg, pythonpath=None):
     # scheduler's is closed once it runs.
     temp = os.path.abspath(cfg["shared_temp_directory"] or cfg["log_directory"])
     _jobs.private_dir(temp)
-    kw = dict(cores=cfg["cores"], processes=1, memory=cfg["memory"], walltime=cfg["walltime"], queue=cfg["queue"],
-              account=cfg["account"], python=python, log_directory=cfg["log_directory"],
-              security=True, shared_temp_directory=temp,
-              scheduler_options={"dashboard_address": LOOPBACK_HTTP},
-              worker_extra_args=["--no-dashboard", "--dashboard-address", LOOPBACK_HTTP],
-              job_script_prologue=[f"export PYTHONPATH={pythonpath or here}${{PYTHONPATH:+:$PYTHONPATH}}",
-                                   "export OMP_WAIT_POLICY=passive", "umask 077"])
+    kw = dict(
+        cores=cfg["cores"],
+        processes=1,
+        memory=cfg["memory"],
+        walltime=cfg["walltime"],
+        queue=cfg["queue"],
+        account=cfg["account"],
+        python=python,
+        log_directory=cfg["log_directory"],
+        security=True,
+        shared_temp_directory=temp,
+        scheduler_options={"dashboard_address": LOOPBACK_HTTP},
+        worker_extra_args=["--no-dashboard", "--dashboard-address", LOOPBACK_HTTP],
+        job_script_prologue=[
+            f"export PYTHONPATH={pythonpath or here}${{PYTHONPATH:+:$PYTHONPATH}}",
+            "export OMP_WAIT_POLICY=passive",
+            "umask 077",
+        ],
+    )
     if cfg["local_directory"]:
         kw["local_directory"] = cfg["local_directory"]
     cluster = jq.SLURMCluster(**kw)
@@ -199,9 +226,16 @@ def slurm_cluster(cfg, pythonpath=None):
 
 
 #: words of sbatch's refusals -> the Slurm settings they are about (slurm_check)
-SLURM_REFUSALS = (("partition", ("queue",)), ("account", ("account",)), ("qos", ("account", "queue")),
-                  ("time limit", ("walltime",)), ("memory", ("memory",)), ("node configuration", ("cores", "memory")),
-                  ("cpu", ("cores",)), ("processor", ("cores",)))
+SLURM_REFUSALS = (
+    ("partition", ("queue",)),
+    ("account", ("account",)),
+    ("qos", ("account", "queue")),
+    ("time limit", ("walltime",)),
+    ("memory", ("memory",)),
+    ("node configuration", ("cores", "memory")),
+    ("cpu", ("cores",)),
+    ("processor", ("cores",)),
+)
 
 
 def slurm_check(script, cfg, sbatch="sbatch", timeout=120):
@@ -223,8 +257,10 @@ def slurm_check(script, cfg, sbatch="sbatch", timeout=120):
     names = [k for word, keys in SLURM_REFUSALS if word in low for k in keys]
     names = list(dict.fromkeys(names)) or ["queue", "account", "cores", "memory", "walltime"]
     settings = ", ".join(f"{k}={cfg.get(k)!r}" for k in names)
-    raise ValueError(f"Slurm refuses the workers' job of these Slurm settings: {settings} "
-                     f"(sbatch --test-only: {why}); no job was submitted")
+    raise ValueError(
+        f"Slurm refuses the workers' job of these Slurm settings: {settings} "
+        f"(sbatch --test-only: {why}); no job was submitted"
+    )
 
 
 def slurm(config=None, **flags):
@@ -240,6 +276,7 @@ def slurm(config=None, **flags):
             cluster.close()
             raise
         return cluster
+
     ex = Dask(factory, cfg["jobs"] * cfg["cores"], scale=cfg["jobs"])
     ex.config = cfg
     return ex
@@ -294,8 +331,16 @@ class Batch(_NoResources):
                 os.remove(old)
         batch = self.batch or os.path.join(settings.root, "build", "bin", "yade-batch")
         # --no-http: no status page (it would serve every job's log to whoever reaches 127.0.0.1)
-        cmd = [batch, "-j", str(self.workers), f"--job-threads={settings.threads}", "--nice=0", "--no-http",
-               f"--log={stem}.%.log", stem + ".txt"]
+        cmd = [
+            batch,
+            "-j",
+            str(self.workers),
+            f"--job-threads={settings.threads}",
+            "--nice=0",
+            "--no-http",
+            f"--log={stem}.%.log",
+            stem + ".txt",
+        ]
         if settings.timeout:
             cmd.insert(1, f"--executable=timeout -k 10 {settings.timeout:g} {settings.yade}")
         else:
@@ -303,10 +348,18 @@ class Batch(_NoResources):
         env = dict(os.environ)
         env.pop("YADE_BATCH", None)
         t0 = time.time()
-        pending = {i + 2: it for i, it in enumerate(items)}     # table line -> (job, out)
+        pending = {i + 2: it for i, it in enumerate(items)}  # table line -> (job, out)
         with _jobs.private_open(stem + ".out") as log:
-            proc = subprocess.Popen(cmd, cwd=settings.root, env=env, stdout=log, stderr=subprocess.STDOUT,
-                                    stdin=subprocess.DEVNULL, start_new_session=True, umask=_jobs.UMASK)
+            proc = subprocess.Popen(
+                cmd,
+                cwd=settings.root,
+                env=env,
+                stdout=log,
+                stderr=subprocess.STDOUT,
+                stdin=subprocess.DEVNULL,
+                start_new_session=True,
+                umask=_jobs.UMASK,
+            )
             try:
                 while pending:
                     ended = proc.poll() is not None
@@ -363,6 +416,7 @@ def _batch_duration(log):
 
 class Serial(_NoResources):
     """Jobs one after the other in the driver (no Dask): debugging, and exact resume tests."""
+
     workers = 1
 
     def run(self, items, settings, done):
@@ -416,5 +470,7 @@ def campaign(argv, root):
     failed = [r for r in recs if r["status"] != "ok"]
     for r in failed:
         print(f"FAILED {r['test']} {r['out']}: {r['message']}")
-    print(f"campaign {table}: {len(recs) - len(failed)} ok, {len(failed)} failed; journal {os.path.join(work, _jobs.JOURNAL)}")
+    print(
+        f"campaign {table}: {len(recs) - len(failed)} ok, {len(failed)} failed; journal {os.path.join(work, _jobs.JOURNAL)}"
+    )
     return 1 if failed else 0

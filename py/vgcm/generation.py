@@ -6,6 +6,7 @@ Every check runs before any work and raises ``ValueError`` naming the
 parameter and the allowed range.  `vgcm.generate` takes the same fields as
 keywords.
 """
+
 from dataclasses import dataclass, asdict
 import math
 
@@ -33,6 +34,7 @@ class GenerationParams:
                  area centroid
     snap         power vertices closer than snap * dmin are merged
     """
+
     shape: str = "rectangle"
     width: float = 0.08
     height: float = 0.16
@@ -59,11 +61,11 @@ class GenerationParams:
         """Area of the exact specimen (rectangle, or circle for the disc)."""
         if self.shape == "rectangle":
             return self.width * self.height
-        return math.pi * self.diameter ** 2 / 4
+        return math.pi * self.diameter**2 / 4
 
     def particle_count(self):
         rmean = 0.25 * (self.dmin + self.dmax)
-        return max(1, int(round((1 - self.porosity) * self.specimen_area() / (math.pi * rmean ** 2))))
+        return max(1, int(round((1 - self.porosity) * self.specimen_area() / (math.pi * rmean**2))))
 
     def disc_segments(self):
         if self.segments:
@@ -90,8 +92,10 @@ def _check(gp):
         raise ValueError(f"seed must be an integer >= 0, got {gp.seed!r}")
     for name in names:
         if getattr(gp, name) < gp.dmax:
-            raise ValueError(f"{name} must be >= dmax (the specimen must hold a grain), "
-                             f"got {name}={getattr(gp, name)!r} < dmax={gp.dmax!r}")
+            raise ValueError(
+                f"{name} must be >= dmax (the specimen must hold a grain), "
+                f"got {name}={getattr(gp, name)!r} < dmax={gp.dmax!r}"
+            )
     if gp.shape == "disc" and gp.segments and (not isinstance(gp.segments, int) or gp.segments < 16):
         raise ValueError(f"segments must be an integer >= 16 (or 0 for automatic), got {gp.segments!r}")
     if not isinstance(gp.max_steps, int) or gp.max_steps < 1:

@@ -8,6 +8,7 @@
 
 `v` is an (n, 2) array of vertices, the last joined back to the first (shoelace
 formulas: the cross products x_k y_k+1 - x_k+1 y_k of consecutive vertices)."""
+
 import numpy as np
 
 
@@ -48,5 +49,6 @@ def edge_distances(v, q):
 def triangle_areas(xy, triangles):
     """Signed areas (> 0 for CCW) of the triangles (T, 3) of node indices into the points xy (N, 2)."""
     p = xy[triangles]
-    return 0.5 * ((p[:, 1, 0] - p[:, 0, 0]) * (p[:, 2, 1] - p[:, 0, 1])
-                  - (p[:, 1, 1] - p[:, 0, 1]) * (p[:, 2, 0] - p[:, 0, 0]))
+    return 0.5 * (
+        (p[:, 1, 0] - p[:, 0, 0]) * (p[:, 2, 1] - p[:, 0, 1]) - (p[:, 1, 1] - p[:, 0, 1]) * (p[:, 2, 0] - p[:, 0, 0])
+    )

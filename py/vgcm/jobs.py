@@ -20,6 +20,7 @@ result; a failed record carries no results, so no failure enters a result as a n
 
 This module imports only the standard library and vgcm.stops: Dask workers (vgcm.executors) import it
 without YADE."""
+
 from dataclasses import dataclass, field
 import hashlib
 import json
@@ -64,6 +65,7 @@ class Job:
     seed    the packing seed
     script  the script, if not scripts/<test>.py (a campaign table's !SCRIPT)
     out     the output folder, if not the work folder's jobs/<test>-s<seed>-<key>"""
+
     test: str
     params: dict = field(default_factory=dict)
     seed: int = 1
@@ -101,6 +103,7 @@ class Job:
 class Settings:
     """How a job runs: the repository root (its scripts/ and build/bin/yade), the yade command,
     threads per run (yade -j) and the per-job timeout [s] (None: none)."""
+
     root: str = "."
     yade: str = ""
     threads: int = 1
@@ -124,9 +127,19 @@ class Settings:
 
 def record(job, out, status, message="", wall=0.0, results=None):
     """The journal record of a finished job."""
-    return {"key": job.key, "test": job.test, "seed": job.seed, "params": {k: repr(v) for k, v in job.params.items()},
-            "script": job.script, "out": out, "status": status, "message": message, "wall_time_s": round(wall, 3),
-            "results": results if status == "ok" else None, "finished": time.strftime("%Y-%m-%dT%H:%M:%S")}
+    return {
+        "key": job.key,
+        "test": job.test,
+        "seed": job.seed,
+        "params": {k: repr(v) for k, v in job.params.items()},
+        "script": job.script,
+        "out": out,
+        "status": status,
+        "message": message,
+        "wall_time_s": round(wall, 3),
+        "results": results if status == "ok" else None,
+        "finished": time.strftime("%Y-%m-%dT%H:%M:%S"),
+    }
 
 
 def run_job(job, out, settings):
@@ -135,20 +148,28 @@ def run_job(job, out, settings):
     t0 = time.time()
     private_dir(out)
     json_path = os.path.join(out, job.test + ".json")
-    if os.path.exists(json_path):          # an interrupted earlier run's: not this run's result
+    if os.path.exists(json_path):  # an interrupted earlier run's: not this run's result
         os.remove(json_path)
     env = dict(os.environ)
-    env.pop("YADE_BATCH", None)            # a driver run from yade-batch: its table is not this job's
+    env.pop("YADE_BATCH", None)  # a driver run from yade-batch: its table is not this job's
     log_path = os.path.join(out, "job.log")
     with private_open(log_path) as log:
-        proc = subprocess.Popen(settings.command(job, out), cwd=settings.root, env=env, stdout=log,
-                                stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True, umask=UMASK)
+        proc = subprocess.Popen(
+            settings.command(job, out),
+            cwd=settings.root,
+            env=env,
+            stdout=log,
+            stderr=subprocess.STDOUT,
+            stdin=subprocess.DEVNULL,
+            start_new_session=True,
+            umask=UMASK,
+        )
         try:
             code = proc.wait(timeout=settings.timeout)
         except subprocess.TimeoutExpired:
             _kill(proc)
             return record(job, out, "failed", f"timed out after {settings.timeout:g} s", time.time() - t0)
-        except BaseException:              # an interrupt: take the run down with the driver
+        except BaseException:  # an interrupt: take the run down with the driver
             _kill(proc)
             raise
     return finish(job, out, code, time.time() - t0, log_path)
@@ -261,10 +282,14 @@ class Progress:
         left = self.total - self.done
         rate = (time.time() - self.t0) / self.done
         eta = f"ETA {_duration(rate * left)}" if left else f"took {_duration(time.time() - self.t0)}"
-        self.write(f"{self.label}[{self.done}/{self.total}] {rec['status']:6s} {rec['test']} seed {rec['seed']} "
-                   f"({rec['wall_time_s']:.1f} s, {rec['out']}): {what}")
-        self.write(f"{self.label}campaign: {self.done - self.failed} done, {self.failed} failed, "
-                   f"{min(self.workers, left)} running, {left - min(self.workers, left)} waiting; {eta}")
+        self.write(
+            f"{self.label}[{self.done}/{self.total}] {rec['status']:6s} {rec['test']} seed {rec['seed']} "
+            f"({rec['wall_time_s']:.1f} s, {rec['out']}): {what}"
+        )
+        self.write(
+            f"{self.label}campaign: {self.done - self.failed} done, {self.failed} failed, "
+            f"{min(self.workers, left)} running, {left - min(self.workers, left)} waiting; {eta}"
+        )
         sys.stdout.flush()
 
 
@@ -277,8 +302,13 @@ def summary(rec):
     if rec["status"] != "ok":
         return rec["message"]
     r, words = rec["results"], []
-    for k, unit, scale in (("E", "GPa", 1e-9), ("nu", "", 1), ("peak_stress", "MPa", 1e-6), ("c", "MPa", 1e-6),
-                           ("phi_deg", "deg", 1)):
+    for k, unit, scale in (
+        ("E", "GPa", 1e-9),
+        ("nu", "", 1),
+        ("peak_stress", "MPa", 1e-6),
+        ("c", "MPa", 1e-6),
+        ("phi_deg", "deg", 1),
+    ):
         if isinstance(r.get(k), (int, float)):
             words.append(f"{k} {r[k] * scale:.4g}{(' ' + unit) if unit else ''}")
     return ", ".join(words) or "ok"
@@ -292,11 +322,18 @@ def run_jobs(jobs, work, executor, settings=None, write=print, retry_failed=Fals
     journal = Journal(work)
     known = journal.records()
     todo, seen = [], set()
-    out = lambda j: os.path.join(settings.root, j.output(work))     # relative OUT: from the repository root
+    out = lambda j: os.path.join(settings.root, j.output(work))  # relative OUT: from the repository root
     for j in jobs:
         r = known.get(j.key)
-        if j.key in seen or (r and (r["status"] == "ok" and os.path.exists(os.path.join(r["out"], j.test + ".json"))
-                                    or r["status"] != "ok" and not retry_failed)):
+        if j.key in seen or (
+            r
+            and (
+                r["status"] == "ok"
+                and os.path.exists(os.path.join(r["out"], j.test + ".json"))
+                or r["status"] != "ok"
+                and not retry_failed
+            )
+        ):
             continue
         seen.add(j.key)
         todo.append(j)
@@ -308,8 +345,9 @@ def run_jobs(jobs, work, executor, settings=None, write=print, retry_failed=Fals
         journal.append(rec)
         known[rec["key"]] = rec
         progress(rec)
+
     if todo:
-        executor.work = work                    # where an executor keeps its own files (yade-batch tables, logs)
+        executor.work = work  # where an executor keeps its own files (yade-batch tables, logs)
         executor.run([(j, out(j)) for j in todo], settings, done)
     return [known[j.key] for j in jobs]
 
@@ -319,6 +357,7 @@ def table_jobs(path):
     (its script's name), the other columns its parameters (Python literals), seed and OUT its seed
     and output folder.  Needs YADE (yade.utils.TableParamReader reads the table as yade-batch does)."""
     from yade.utils import TableParamReader
+
     out = []
     for line, row in sorted(TableParamReader(path).paramDict().items()):
         row = dict(row)
@@ -335,6 +374,7 @@ def table_jobs(path):
 
 def _literal(text):
     import ast
+
     try:
         return ast.literal_eval(text)
     except (ValueError, SyntaxError):

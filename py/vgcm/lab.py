@@ -21,6 +21,7 @@ _points); with vtk_every > 0 the VTK time series OUT/<test>.pvd (vgcm.series).
 The envelope's unconfined run is the uniaxial test: it writes OUT/uniaxial.*
 (JSON with `part_of: envelope`; the confined runs OUT/envelope_p<p>MPa.csv
 and _curve.png), so a campaign need not run it twice."""
+
 from dataclasses import dataclass
 import os
 import time
@@ -39,6 +40,7 @@ class LabTest:
     procedure   (scene, p, load, observers) -> vgcm.protocols.Result, for a test that is one loading run
                 (observers: vgcm.loading.Observer's of the loading, `LabRun.observers`)
     runner      the whole run (_one, _envelope): (LabRun) -> the JSON dict"""
+
     parameters: dict
     specimen: str
     runner: Callable
@@ -48,6 +50,7 @@ class LabTest:
 @dataclass
 class LabRun:
     """A run in progress: its parameters, material, specimen, output folder and clocks."""
+
     test: str
     p: dict
     material: object
@@ -55,8 +58,8 @@ class LabRun:
     asm: object
     out: str
     title: str
-    clock: tuple           # (wall, cpu) at the start
-    specimen_time: tuple   # (wall, cpu) seconds to generate or read the specimen
+    clock: tuple  # (wall, cpu) at the start
+    specimen_time: tuple  # (wall, cpu) seconds to generate or read the specimen
 
     def observers(self, name):
         """The observers of loading run `name` from the parameters: [vgcm.series.Series] writing OUT/<name>.pvd
@@ -64,6 +67,7 @@ class LabRun:
         if not self.p.get("vtk_every"):
             return []
         from .series import Series
+
         return [Series(self.out, name, self.p["vtk_every"])]
 
     def results(self, name, res, scene, title, observers=()):
@@ -88,9 +92,16 @@ class LabRun:
         loading_time_s: the protocol's engine loop (without scene building and output files);
         cpu_time_s, specimen_cpu_s: the same in CPU seconds of this process (all its threads; less
         sensitive than wall time to other jobs sharing the cores)"""
-        summary.update(test=name, cells=len(self.asm.cells), material=self.material_keywords, params=self.p,
-                       specimen_time_s=self.specimen_time[0], specimen_cpu_s=self.specimen_time[1],
-                       cpu_time_s=time.process_time() - self.clock[1], wall_time_s=time.time() - self.clock[0])
+        summary.update(
+            test=name,
+            cells=len(self.asm.cells),
+            material=self.material_keywords,
+            params=self.p,
+            specimen_time_s=self.specimen_time[0],
+            specimen_cpu_s=self.specimen_time[1],
+            cpu_time_s=time.process_time() - self.clock[1],
+            wall_time_s=time.time() - self.clock[0],
+        )
         outputs.write_json(os.path.join(self.out, name + ".json"), summary)
         return summary
 
@@ -102,12 +113,20 @@ class LabRun:
 def _series(observers, out):
     """{'series': the VTK time series' .pvd (relative to OUT), frames, bytes, write_time_s}, or {} without one."""
     from .series import Series
+
     s = next((o for o in observers if isinstance(o, Series)), None)
     if s is None:
         return {}
     size = sum(os.path.getsize(p) for _, paths in s.frames for p in paths.values()) + os.path.getsize(s.pvd)
-    return {"series": {"pvd": os.path.relpath(s.pvd, out), "every": s.every, "frames": len(s.frames), "bytes": size,
-                       "write_time_s": s.write_time_s}}
+    return {
+        "series": {
+            "pvd": os.path.relpath(s.pvd, out),
+            "every": s.every,
+            "frames": len(s.frames),
+            "bytes": size,
+            "write_time_s": s.write_time_s,
+        }
+    }
 
 
 def _one(run):
@@ -135,9 +154,16 @@ def _envelope(run):
         runs.append(r)
         steps += res.steps
         t_load += res.wall_time_s
-        if s3 == 0:     # the uniaxial test itself: OUT/uniaxial.* (its CSV and curve too) as scripts/uniaxial.py writes them
-            run.stamp(dict(run.results("uniaxial", res, scene, title.replace("envelope", "uniaxial", 1), observers),
-                           part_of="envelope"), "uniaxial")
+        if (
+            s3 == 0
+        ):  # the uniaxial test itself: OUT/uniaxial.* (its CSV and curve too) as scripts/uniaxial.py writes them
+            run.stamp(
+                dict(
+                    run.results("uniaxial", res, scene, title.replace("envelope", "uniaxial", 1), observers),
+                    part_of="envelope",
+                ),
+                "uniaxial",
+            )
             continue
         r.update(_series(observers, out))
         outputs.write_csv(os.path.join(out, name + ".csv"), res.curves)
@@ -147,16 +173,41 @@ def _envelope(run):
     s1s = [r["peak_stress"] for r in runs]
     sc = runs[0]["peak_stress"]
     fits = macro.mohr_coulomb_fits(s3s, s1s, sc, p.get("fit_range"))
-    mc = fits["mc_free"]       # c, phi_deg, mc_k: the free-intercept fit over every confinement
+    mc = fits["mc_free"]  # c, phi_deg, mc_k: the free-intercept fit over every confinement
     hb = macro.hoek_brown(s3s, s1s, sc)
-    data = {"E": runs[0]["E"], "nu": runs[0]["nu"], "modulus_method": runs[0]["modulus_method"], "sigma_c": sc,
-            "peak_stress": sc, "peak_strain": runs[0]["peak_strain"],
-            "c": mc["c"], "phi_deg": mc["phi_deg"], "mc_k": mc["k"], **fits, "hb_m": hb["hb_m"], "hb_rms": hb["rms"],
-            "confinements": s3s, "sigma1": s1s, "runs": runs, "steps": steps,
-            "cracks": runs[0]["cracks"], "flexible_cells": scene.flexible_cells, "loading_time_s": t_load}
+    data = {
+        "E": runs[0]["E"],
+        "nu": runs[0]["nu"],
+        "modulus_method": runs[0]["modulus_method"],
+        "sigma_c": sc,
+        "peak_stress": sc,
+        "peak_strain": runs[0]["peak_strain"],
+        "c": mc["c"],
+        "phi_deg": mc["phi_deg"],
+        "mc_k": mc["k"],
+        **fits,
+        "hb_m": hb["hb_m"],
+        "hb_rms": hb["rms"],
+        "confinements": s3s,
+        "sigma1": s1s,
+        "runs": runs,
+        "steps": steps,
+        "cracks": runs[0]["cracks"],
+        "flexible_cells": scene.flexible_cells,
+        "loading_time_s": t_load,
+    }
     if p["plots"]:
-        plots.plot_envelope(os.path.join(out, "envelope.png"), s3s, s1s, mc, hb, sc, title, anchored=fits["mc_anchored"],
-                            range_fits=(fits["mc_free_range"], fits["mc_anchored_range"]))
+        plots.plot_envelope(
+            os.path.join(out, "envelope.png"),
+            s3s,
+            s1s,
+            mc,
+            hb,
+            sc,
+            title,
+            anchored=fits["mc_anchored"],
+            range_fits=(fits["mc_free_range"], fits["mc_anchored_range"]),
+        )
     return run.stamp(data, "envelope")
 
 
@@ -166,21 +217,39 @@ def _platens(scene, p):
     return scene
 
 
-P = config.TEST_PARAMETERS      # each test's own parameters and defaults (vgcm.config)
+P = config.TEST_PARAMETERS  # each test's own parameters and defaults (vgcm.config)
 TESTS = {
-    "uniaxial": LabTest(P["uniaxial"], "rectangle", _one,
-                        lambda scene, p, load, obs: protocols.compression(scene, load=load, observers=obs)),
-    "biaxial": LabTest(P["biaxial"], "rectangle", _one,
-                       lambda scene, p, load, obs: protocols.compression(scene, confinement=p["confinement"], load=load,
-                                                                         observers=obs)),
-    "tension": LabTest(P["tension"], "rectangle", _one,
-                       lambda scene, p, load, obs: protocols.compression(scene, tension=True, load=load, observers=obs)),
-    "brazilian": LabTest(P["brazilian"], "disc", _one,
-                         lambda scene, p, load, obs: protocols.brazilian(_platens(scene, p), load, obs)),
+    "uniaxial": LabTest(
+        P["uniaxial"],
+        "rectangle",
+        _one,
+        lambda scene, p, load, obs: protocols.compression(scene, load=load, observers=obs),
+    ),
+    "biaxial": LabTest(
+        P["biaxial"],
+        "rectangle",
+        _one,
+        lambda scene, p, load, obs: protocols.compression(
+            scene, confinement=p["confinement"], load=load, observers=obs
+        ),
+    ),
+    "tension": LabTest(
+        P["tension"],
+        "rectangle",
+        _one,
+        lambda scene, p, load, obs: protocols.compression(scene, tension=True, load=load, observers=obs),
+    ),
+    "brazilian": LabTest(
+        P["brazilian"], "disc", _one, lambda scene, p, load, obs: protocols.brazilian(_platens(scene, p), load, obs)
+    ),
     "envelope": LabTest(P["envelope"], "rectangle", _envelope),
     # the uniaxial test with control='bracket' (vgcm.brackets): hold tests at `levels`, or by bisection if ()
-    "holds": LabTest(P["holds"], "rectangle", _one,
-                     lambda scene, p, load, obs: protocols.compression(scene, load=load, observers=obs)),
+    "holds": LabTest(
+        P["holds"],
+        "rectangle",
+        _one,
+        lambda scene, p, load, obs: protocols.compression(scene, load=load, observers=obs),
+    ),
 }
 assert set(TESTS) == set(P)
 
@@ -206,6 +275,7 @@ def write_specimen(params):
     """scripts/specimen.py: generate the specimen of `params` (vgcm.config.specimen_parameters: the
     fields of vgcm.generate and `out`), write out.png, out.vtk and out.npz, print what it is."""
     from .assembly import generate
+
     params = dict(params)
     out = params.pop("out")
     os.makedirs(os.path.dirname(out) or ".", exist_ok=True)
@@ -215,11 +285,15 @@ def write_specimen(params):
     asm.save(out + ".npz")
     i = asm.info
     print(f"{asm!r}")
-    print(f"hidden seeds: {len(i['hidden'])}, inner nodes moved to the centroid: {i['inner_moved']}, "
-          f"relaxation: {i['relax_steps']} steps (unbalanced force {i['relax_unbalanced']:.2g})")
+    print(
+        f"hidden seeds: {len(i['hidden'])}, inner nodes moved to the centroid: {i['inner_moved']}, "
+        f"relaxation: {i['relax_steps']} steps (unbalanced force {i['relax_unbalanced']:.2g})"
+    )
     print(f"area {asm.area():.9g} m^2 (outline {asm.outline_area():.9g}), shortest contact edge {i['min_edge']:.3g} m")
-    print(f"time: packing {i['time_packing']:.2f} s, tessellation {i['time_tessellation']:.3f} s, "
-          f"cell meshes and contacts {i['time_mesh']:.3f} s")
+    print(
+        f"time: packing {i['time_packing']:.2f} s, tessellation {i['time_tessellation']:.3f} s, "
+        f"cell meshes and contacts {i['time_mesh']:.3f} s"
+    )
     print(f"wrote {out}.png {out}.vtk {out}.npz")
     return asm
 
@@ -232,6 +306,7 @@ def refuse(script, err):
     """A refused parameter, from a script: `script: error: message` on stderr and exit status 2 (the traceback
     only with VGCM_DEBUG=1); from the Python API the ValueError stays."""
     import sys
+
     if os.environ.get(DEBUG_VARIABLE) == "1":
         raise err
     print(f"{script}: error: {err}", file=sys.stderr, flush=True)

@@ -25,6 +25,7 @@ vgcm.adaptive and vgcm.brackets hold the others and vgcm.controls.make picks one
 
 Only the standard library and vgcm.stops are imported at the top (the rates and `Loading` are
 read by code that runs without numpy or YADE)."""
+
 from dataclasses import dataclass, asdict
 import math
 import time
@@ -104,6 +105,7 @@ class Loading:
     max_holds      bracket: ... or after this many holds, >= 1
 
     Why the adaptive control is built so, and what it was measured to give: docs/studies/adaptive-loading.md."""
+
     rate: float = RATE
     ramp_steps: int = 1000
     peak_drop: float = 0.05
@@ -134,30 +136,32 @@ class Loading:
     def __post_init__(self):
         if self.control not in CONTROLS:
             raise ValueError(f"control must be one of {', '.join(map(repr, CONTROLS))}, got {self.control!r}")
-        checks = (("rate", self.rate > 0, "> 0 [m per step]"),
-                  ("ramp_steps", self.ramp_steps >= 1, ">= 1"),
-                  ("peak_drop", 0 < self.peak_drop < 1, "in (0, 1)"),
-                  ("stop_fraction", 0 < self.stop_fraction < 1, "in (0, 1)"),
-                  ("post_peak_strain", self.post_peak_strain > 1, "> 1"),
-                  ("max_strain", self.max_strain > 0, "> 0"),
-                  ("max_steps", self.max_steps >= 1, ">= 1"),
-                  ("sample_every", self.sample_every >= 1, ">= 1"),
-                  ("iso_steps", self.iso_steps >= 1, ">= 1"),
-                  ("iso_tolerance", 0 < self.iso_tolerance < 1, "in (0, 1)"),
-                  ("servo", self.servo >= 0, ">= 0 (0: constant rate)"),
-                  ("progress", self.progress >= 0, ">= 0 [s]"),
-                  ("fast", self.fast >= 1, ">= 1 (a multiple of rate)"),
-                  ("slow", 0 < self.slow <= 1, "in (0, 1] (a fraction of rate)"),
-                  ("rewind", 0 < self.rewind < 1, "in (0, 1) (a fraction of the strain at the fast peak)"),
-                  ("fallback", 0 < self.fallback < 1, "in (0, 1) (a fraction of the failed hold's strain)"),
-                  ("probe", 0 <= self.probe < 1, "in [0, 1) (a fraction of the fast peak load; 0: no probe)"),
-                  ("snapshot_every", self.snapshot_every >= self.sample_every, ">= sample_every [steps]"),
-                  ("settle_steps", self.settle_steps >= self.sample_every, ">= sample_every [steps]"),
-                  ("settle_unbalanced", self.settle_unbalanced > 0, "> 0"),
-                  ("hold_max", self.hold_max >= 1, ">= 1 [steps]"),
-                  ("after_peak", self.after_peak > 0, "> 0 (a multiple of rate)"),
-                  ("bracket_width", 0 < self.bracket_width < 1, "in (0, 1) (relative to the bracket's middle)"),
-                  ("max_holds", self.max_holds >= 1, ">= 1"))
+        checks = (
+            ("rate", self.rate > 0, "> 0 [m per step]"),
+            ("ramp_steps", self.ramp_steps >= 1, ">= 1"),
+            ("peak_drop", 0 < self.peak_drop < 1, "in (0, 1)"),
+            ("stop_fraction", 0 < self.stop_fraction < 1, "in (0, 1)"),
+            ("post_peak_strain", self.post_peak_strain > 1, "> 1"),
+            ("max_strain", self.max_strain > 0, "> 0"),
+            ("max_steps", self.max_steps >= 1, ">= 1"),
+            ("sample_every", self.sample_every >= 1, ">= 1"),
+            ("iso_steps", self.iso_steps >= 1, ">= 1"),
+            ("iso_tolerance", 0 < self.iso_tolerance < 1, "in (0, 1)"),
+            ("servo", self.servo >= 0, ">= 0 (0: constant rate)"),
+            ("progress", self.progress >= 0, ">= 0 [s]"),
+            ("fast", self.fast >= 1, ">= 1 (a multiple of rate)"),
+            ("slow", 0 < self.slow <= 1, "in (0, 1] (a fraction of rate)"),
+            ("rewind", 0 < self.rewind < 1, "in (0, 1) (a fraction of the strain at the fast peak)"),
+            ("fallback", 0 < self.fallback < 1, "in (0, 1) (a fraction of the failed hold's strain)"),
+            ("probe", 0 <= self.probe < 1, "in [0, 1) (a fraction of the fast peak load; 0: no probe)"),
+            ("snapshot_every", self.snapshot_every >= self.sample_every, ">= sample_every [steps]"),
+            ("settle_steps", self.settle_steps >= self.sample_every, ">= sample_every [steps]"),
+            ("settle_unbalanced", self.settle_unbalanced > 0, "> 0"),
+            ("hold_max", self.hold_max >= 1, ">= 1 [steps]"),
+            ("after_peak", self.after_peak > 0, "> 0 (a multiple of rate)"),
+            ("bracket_width", 0 < self.bracket_width < 1, "in (0, 1) (relative to the bracket's middle)"),
+            ("max_holds", self.max_holds >= 1, ">= 1"),
+        )
         for name, ok, allowed in checks:
             v = getattr(self, name)
             if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v) or not ok:
@@ -167,11 +171,14 @@ class Loading:
         except (TypeError, ValueError):
             levels = None
         if levels is None or any(not (math.isfinite(e) and e > 0) for e in levels) or list(levels) != sorted(levels):
-            raise ValueError(f"levels must be () or increasing strains > 0 (e.g. levels=(5.3e-3, 5.4e-3)), got {self.levels!r}")
+            raise ValueError(
+                f"levels must be () or increasing strains > 0 (e.g. levels=(5.3e-3, 5.4e-3)), got {self.levels!r}"
+            )
         self.levels = levels
         if self.control != "constant" and self.servo > 0:
-            raise ValueError(f"servo must be 0 with control={self.control!r} (the control sets the speed), "
-                             f"got servo={self.servo!r}")
+            raise ValueError(
+                f"servo must be 0 with control={self.control!r} (the control sets the speed), got servo={self.servo!r}"
+            )
 
     def as_dict(self):
         return asdict(self)
@@ -199,6 +206,7 @@ class Control:
     peak_from       the first row of the curves where the peak is sought (earlier rows carry a faster
                     pass's overstress)
     secants         None, or (first row, row at rest, description): E and nu as secants between them"""
+
     record = None
     peak_from = 0
     secants = None
@@ -223,6 +231,7 @@ class Speed:
 
     def __init__(self, load, scene):
         from yade.wrapper import Omega
+
         self.O, self.load, self.scene = Omega(), load, scene
         self.start, self.factor = self.O.iter, 0.0
 
@@ -230,7 +239,7 @@ class Speed:
         L = self.load
         ramp = min(1.0, (self.O.iter - self.start) / L.ramp_steps)
         target = 1.0
-        if L.servo > 0 and ramp >= 1:     # from rest the ratio means nothing: the servo acts after the ramp
+        if L.servo > 0 and ramp >= 1:  # from rest the ratio means nothing: the servo acts after the ramp
             target = min(1.0, max(0.0, 2.0 - self.scene.integrator.unbalanced / L.servo))
         change = L.sample_every / L.ramp_steps
         self.factor = min(ramp, self.factor + change, max(self.factor - change, target))
@@ -269,7 +278,15 @@ class Sampler:
     def __init__(self, name, load, measure, key, strain_key, scene, observers=()):
         from yade.wrapper import Omega
         from .macro import FirstPeak
-        self.O, self.name, self.load, self.measure, self.key, self.strain_key = Omega(), name, load, measure, key, strain_key
+
+        self.O, self.name, self.load, self.measure, self.key, self.strain_key = (
+            Omega(),
+            name,
+            load,
+            measure,
+            key,
+            strain_key,
+        )
         self.scene = scene
         self.rows, self.stop, self.start = [], "", self.O.iter
         self.peak = FirstPeak(load.peak_drop, peak_skip(load))
@@ -279,6 +296,7 @@ class Sampler:
 
     def __call__(self):
         import numpy as np
+
         row = self.measure()
         row["step"] = self.O.iter - self.start
         row["cracks_tensile"], row["cracks_shear"] = self.scene.law.crackCounts()
@@ -289,7 +307,7 @@ class Sampler:
             self.stop = stops.NON_FINITE
             self.O.pause()
             return
-        first = self.peak.add(v, abs(eps))        # (load, |strain|) at the peak, once confirmed
+        first = self.peak.add(v, abs(eps))  # (load, |strain|) at the peak, once confirmed
         if self.hook is not None:
             self.hook(row)
         for o in self.observers:
@@ -306,9 +324,12 @@ class Sampler:
             self.tlast = time.time()
             rate = abs(eps) / max(time.time() - self.t0, 1e-9)
             eta = (self.load.max_strain - abs(eps)) / rate if rate > 0 else float("inf")
-            print(f"[{self.name}] step {row['step']:7d}  strain {eps:.4e}  load {v / 1e6:9.3f} MPa  "
-                  f"(peak {self.peak.max / 1e6:.3f})  cracks {row['cracks_tensile']} tensile, {row['cracks_shear']} shear  "
-                  f"ETA <= {eta:.0f} s", flush=True)
+            print(
+                f"[{self.name}] step {row['step']:7d}  strain {eps:.4e}  load {v / 1e6:9.3f} MPa  "
+                f"(peak {self.peak.max / 1e6:.3f})  cracks {row['cracks_tensile']} tensile, {row['cracks_shear']} shear  "
+                f"ETA <= {eta:.0f} s",
+                flush=True,
+            )
         if self.stop:
             self.O.pause()
 
@@ -323,6 +344,7 @@ class Sampler:
 
     def curves(self):
         import numpy as np
+
         return {k: np.array([r[k] for r in self.rows]) for k in self.rows[0]} if self.rows else {}
 
 
@@ -342,7 +364,7 @@ class Observer:
         pass
 
 
-_ACTIVE = None   # the sampler the PyRunner calls
+_ACTIVE = None  # the sampler the PyRunner calls
 
 
 def run_sampled(sampler, every, max_steps):
@@ -351,13 +373,14 @@ def run_sampled(sampler, every, max_steps):
     global _ACTIVE
     from yade.wrapper import PyRunner
     from .scene import run
+
     O = sampler.O
     runner = PyRunner(iterPeriod=int(every), command="import vgcm.loading as _l; _l._ACTIVE()", label="vgcmSampler")
     O.engines = [e for e in O.engines if e.label != "vgcmSampler"] + [runner]
     _ACTIVE = sampler
     t0 = time.time()
     try:
-        run(int(max_steps), intended_stop=lambda: bool(sampler.stop))   # the sampler pauses O when a stop rule fires
+        run(int(max_steps), intended_stop=lambda: bool(sampler.stop))  # the sampler pauses O when a stop rule fires
     finally:
         _ACTIVE = None
         O.engines = [e for e in O.engines if e.label != "vgcmSampler"]

@@ -10,6 +10,7 @@ XI and WEIGHTS read it through `yade.wrapper.VgcmLaguerre.lobatto(n)` on first
 use, so they need YADE (`yade -x`, or `import yadeimport`).  The offsets of the
 points on a contact (F10) are `VgcmGeom.offsets`.
 """
+
 import functools
 
 #: the point counts of the table
@@ -20,9 +21,12 @@ COUNTS = (1, 2, 3, 5)
 def _table():
     import numpy as np
     from yade.wrapper import VgcmLaguerre
+
     rules = {n: VgcmLaguerre.lobatto(n) for n in COUNTS}
-    return {"XI": {n: np.array(r[0], float) for n, r in rules.items()},
-            "WEIGHTS": {n: np.array(r[1], float) for n, r in rules.items()}}
+    return {
+        "XI": {n: np.array(r[0], float) for n, r in rules.items()},
+        "WEIGHTS": {n: np.array(r[1], float) for n, r in rules.items()},
+    }
 
 
 def __getattr__(name):

@@ -31,6 +31,7 @@ Methods (all stresses and strains compression-positive):
   every confinement and over a range of sigma_3 (the envelope's `fit_range`).
 * Hoek-Brown — sigma_1 = sigma_3 + sigma_c (m sigma_3 / sigma_c + 1)^0.5 with
   sigma_c fixed from the uniaxial test; m by least squares (scipy)."""
+
 import math
 
 import numpy as np
@@ -45,10 +46,12 @@ def elastic_moduli(eps_a, load, eps_l=None, lo=0.1, hi=0.5, skip=5, drop=0.05):
     top, _ = peak(eps_a, load, drop=drop, skip=skip)
     ip = int(np.nonzero(load == top)[0][0])
     sel = np.zeros(len(load), bool)
-    sel[:ip + 1] = (load[:ip + 1] >= lo * top) & (load[:ip + 1] <= hi * top)
+    sel[: ip + 1] = (load[: ip + 1] >= lo * top) & (load[: ip + 1] <= hi * top)
     if sel.sum() < 3:
-        raise ValueError(f"only {int(sel.sum())} samples between {lo:g} and {hi:g} of the peak: sample more often "
-                         "(Loading.sample_every) or load more slowly")
+        raise ValueError(
+            f"only {int(sel.sum())} samples between {lo:g} and {hi:g} of the peak: sample more often "
+            "(Loading.sample_every) or load more slowly"
+        )
     E = float(np.polyfit(eps_a[sel], load[sel], 1)[0])
     nu = None
     if eps_l is not None:
@@ -74,7 +77,7 @@ class FirstPeak:
     def __init__(self, drop=0.05, skip=5):
         self.drop, self.skip = drop, skip
         self.n, self.max, self.max_index, self.max_strain = 0, -np.inf, -1, None
-        self.found = None          # (load, strain) once confirmed
+        self.found = None  # (load, strain) once confirmed
 
     def add(self, load, strain):
         """Feed one sample; returns the confirmed peak (load, strain) or None."""
@@ -118,7 +121,7 @@ def post_peak_ratio(strain, load, fraction=0.7, peak_drop=0.05, skip=5):
     below = np.flatnonzero(load[ip:] < fraction * top)
     if not len(below):
         return None
-    j = ip + int(below[0])                      # load[j - 1] >= fraction * top > load[j]
+    j = ip + int(below[0])  # load[j - 1] >= fraction * top > load[j]
     t = (fraction * top - load[j - 1]) / (load[j] - load[j - 1])
     e_f = strain[j - 1] + t * (strain[j] - strain[j - 1])
     return float((e_f - e_p) / e_p)
@@ -165,8 +168,13 @@ def _mohr_coulomb_line(k, intercept, s3, s1):
     sphi = (k - 1) / (k + 1)
     phi = math.asin(sphi)
     rms = np.sqrt(np.mean((s1 - (intercept + k * s3)) ** 2))
-    return {"c": float(intercept * (1 - sphi) / (2 * math.cos(phi))), "phi_deg": math.degrees(phi), "k": float(k),
-            "intercept": float(intercept), "rms": float(rms)}
+    return {
+        "c": float(intercept * (1 - sphi) / (2 * math.cos(phi))),
+        "phi_deg": math.degrees(phi),
+        "k": float(k),
+        "intercept": float(intercept),
+        "rms": float(rms),
+    }
 
 
 def in_fit_range(sigma3, fit_range=None):
@@ -196,10 +204,14 @@ def mohr_coulomb_fits(sigma3, sigma1, sigma_c, fit_range=None):
             fits.update(mc_free_range=None, mc_anchored_range=None)
             continue
         sel = in_fit_range(s3, rng)
-        info = {"range": [float(x) for x in rng] if rng is not None else [float(s3.min()), float(s3.max())],
-                "confinements": [float(x) for x in s3[sel]]}
-        for name, fit, args in (("mc_free", mohr_coulomb, (s3[sel], s1[sel])),
-                                ("mc_anchored", mohr_coulomb_anchored, (s3[sel], s1[sel], sigma_c))):
+        info = {
+            "range": [float(x) for x in rng] if rng is not None else [float(s3.min()), float(s3.max())],
+            "confinements": [float(x) for x in s3[sel]],
+        }
+        for name, fit, args in (
+            ("mc_free", mohr_coulomb, (s3[sel], s1[sel])),
+            ("mc_anchored", mohr_coulomb_anchored, (s3[sel], s1[sel], sigma_c)),
+        ):
             try:
                 fits[name + suffix] = dict(fit(*args), **info)
             except ValueError as err:
@@ -219,14 +231,16 @@ def mohr_coulomb_sigma1(sigma3, c, phi_deg):
 def hoek_brown(sigma3, sigma1, sigma_c):
     """Hoek-Brown m with sigma_c fixed (least squares, scipy): dict hb_m, rms [Pa]."""
     from scipy.optimize import least_squares
+
     s3, s1 = np.asarray(sigma3, float), np.asarray(sigma1, float)
     if not sigma_c > 0:
         raise ValueError(f"sigma_c must be > 0, got {sigma_c!r}")
 
     def resid(m):
         return hoek_brown_sigma1(s3, sigma_c, m[0]) - s1
+
     sol = least_squares(resid, x0=[10.0], bounds=([1e-6], [1e4]))
-    return {"hb_m": float(sol.x[0]), "rms": float(np.sqrt(np.mean(sol.fun ** 2)))}
+    return {"hb_m": float(sol.x[0]), "rms": float(np.sqrt(np.mean(sol.fun**2)))}
 
 
 def hoek_brown_sigma1(sigma3, sigma_c, m):
@@ -241,6 +255,7 @@ def mean_triangle_stress(asm, center=None, radius=None):
     The triangle stresses are rotated back from their co-rotated frames."""
     from yade.wrapper import Omega
     from .geometry import triangle_areas
+
     O = Omega()
     nodes, tris = asm.nodes, asm.triangles
     cen = nodes[tris].mean(axis=1)
@@ -270,6 +285,10 @@ def rotate_stress(s, a):
     """Stress (sxx, syy, sxy) given in a frame rotated by a, back to the global frame."""
     c, sn = math.cos(a), math.sin(a)
     sxx, syy, sxy = s
-    return np.array([c * c * sxx + sn * sn * syy - 2 * c * sn * sxy,
-                     sn * sn * sxx + c * c * syy + 2 * c * sn * sxy,
-                     c * sn * (sxx - syy) + (c * c - sn * sn) * sxy])
+    return np.array(
+        [
+            c * c * sxx + sn * sn * syy - 2 * c * sn * sxy,
+            sn * sn * sxx + c * c * syy + 2 * c * sn * sxy,
+            c * sn * (sxx - syy) + (c * c - sn * sn) * sxy,
+        ]
+    )

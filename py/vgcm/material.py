@@ -14,25 +14,50 @@ KPA = 1e3
 #: Table 1 of the source.  K_n in Pa/m (211.56e8 kPa/m = 2.1156e13 Pa/m).
 TABLE1 = {
     "flexible-brittle": dict(kn=211.56e8 * KPA, eta=0.285, mu=0.40, sigma_t=13.7e6, tau=48.8e6, law="brittle"),
-    "flexible-bilinear": dict(kn=211.56e8 * KPA, eta=0.285, mu=0.50, sigma_t=11.5e6, tau=33.25e6,
-                              gfn=66.1, gfs=2078.7, law="bilinear"),
+    "flexible-bilinear": dict(
+        kn=211.56e8 * KPA, eta=0.285, mu=0.50, sigma_t=11.5e6, tau=33.25e6, gfn=66.1, gfs=2078.7, law="bilinear"
+    ),
     "rigid-brittle": dict(kn=109.83e8 * KPA, eta=0.285, mu=0.40, sigma_t=13.7e6, tau=48.8e6, law="brittle"),
-    "rigid-bilinear": dict(kn=109.83e8 * KPA, eta=0.285, mu=0.50, sigma_t=11.5e6, tau=33.25e6,
-                           gfn=66.1, gfs=2078.7, law="bilinear"),
+    "rigid-bilinear": dict(
+        kn=109.83e8 * KPA, eta=0.285, mu=0.50, sigma_t=11.5e6, tau=33.25e6, gfn=66.1, gfs=2078.7, law="bilinear"
+    ),
 }
 #: allowed ranges, as VgcmMat.validate checks them
-_RANGES = dict(kn="> 0 [Pa/m]", eta=">= 0", mu=">= 0", sigma_t=">= 0 [Pa]", tau=">= 0 [Pa]", fe_young="> 0 [Pa]",
-               fe_poisson="in [0, 0.5)", density="> 0 [kg/m^3]", thickness="> 0 [m]", gfn=">= sigma_t^2/(2 kn) [N/m]",
-               gfs=">= tau^2/(2 eta kn) [N/m]")
+_RANGES = dict(
+    kn="> 0 [Pa/m]",
+    eta=">= 0",
+    mu=">= 0",
+    sigma_t=">= 0 [Pa]",
+    tau=">= 0 [Pa]",
+    fe_young="> 0 [Pa]",
+    fe_poisson="in [0, 0.5)",
+    density="> 0 [kg/m^3]",
+    thickness="> 0 [m]",
+    gfn=">= sigma_t^2/(2 kn) [N/m]",
+    gfs=">= tau^2/(2 eta kn) [N/m]",
+)
 #: the inner mesh of the flexible model (plane stress; Table 1: E_fe, nu_fe), the density and the
 #: out-of-plane thickness, for every set
 FE_DEFAULTS = dict(fe_young=51.6e9, fe_poisson=0.23, density=2650.0, thickness=0.08)
 _DEFAULT = dict(TABLE1["flexible-brittle"], **FE_DEFAULTS)
 
 
-def material(kn=_DEFAULT["kn"], eta=_DEFAULT["eta"], mu=_DEFAULT["mu"], sigma_t=_DEFAULT["sigma_t"], tau=_DEFAULT["tau"],
-             gfn=None, gfs=None, law=_DEFAULT["law"], damage="current", fe_young=_DEFAULT["fe_young"], fe_poisson=_DEFAULT["fe_poisson"],
-             density=_DEFAULT["density"], thickness=_DEFAULT["thickness"], label=""):
+def material(
+    kn=_DEFAULT["kn"],
+    eta=_DEFAULT["eta"],
+    mu=_DEFAULT["mu"],
+    sigma_t=_DEFAULT["sigma_t"],
+    tau=_DEFAULT["tau"],
+    gfn=None,
+    gfs=None,
+    law=_DEFAULT["law"],
+    damage="current",
+    fe_young=_DEFAULT["fe_young"],
+    fe_poisson=_DEFAULT["fe_poisson"],
+    density=_DEFAULT["density"],
+    thickness=_DEFAULT["thickness"],
+    label="",
+):
     """A validated VgcmMat (defaults: the flexible-brittle set of Table 1).
 
     kn [Pa/m]        normal stiffness per unit contact area, k_n = K_n A_c (F27)
@@ -51,9 +76,21 @@ def material(kn=_DEFAULT["kn"], eta=_DEFAULT["eta"], mu=_DEFAULT["mu"], sigma_t=
     Raises ValueError naming the parameter and its allowed range.
     Table 1 sets: material(**vgcm.TABLE1['rigid-bilinear'])."""
     from yade.wrapper import VgcmMat
-    values = dict(kn=kn, eta=eta, mu=mu, sigma_t=sigma_t, tau=tau, fe_young=fe_young, fe_poisson=fe_poisson,
-                  density=density, thickness=thickness, gfn=gfn, gfs=gfs)
-    for name, value in values.items():        # before the C++ converter, which names no parameter
+
+    values = dict(
+        kn=kn,
+        eta=eta,
+        mu=mu,
+        sigma_t=sigma_t,
+        tau=tau,
+        fe_young=fe_young,
+        fe_poisson=fe_poisson,
+        density=density,
+        thickness=thickness,
+        gfn=gfn,
+        gfs=gfs,
+    )
+    for name, value in values.items():  # before the C++ converter, which names no parameter
         if value is None and name in ("gfn", "gfs"):
             continue
         if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
@@ -61,7 +98,8 @@ def material(kn=_DEFAULT["kn"], eta=_DEFAULT["eta"], mu=_DEFAULT["mu"], sigma_t=
     if not isinstance(label, str):
         raise ValueError(f"label must be a string, got {label!r}")
     kn, eta, mu, sigma_t, tau, fe_young, fe_poisson, density, thickness = (
-        float(v) for v in (kn, eta, mu, sigma_t, tau, fe_young, fe_poisson, density, thickness))
+        float(v) for v in (kn, eta, mu, sigma_t, tau, fe_young, fe_poisson, density, thickness)
+    )
     if law not in ("brittle", "bilinear"):
         raise ValueError(f"law must be 'brittle' or 'bilinear', got {law!r}")
     if damage not in ("plastic", "current"):
@@ -74,11 +112,25 @@ def material(kn=_DEFAULT["kn"], eta=_DEFAULT["eta"], mu=_DEFAULT["mu"], sigma_t=
         for name, value in (("gfn", gfn), ("gfs", gfs)):
             if value is not None:
                 raise ValueError(f"{name} applies to law='bilinear' only; brittle contacts carry no softening")
-    m = VgcmMat(kn=kn, eta=eta, mu=mu, sigmaT=sigma_t, tau=tau, gfn=float(gfn or 0.0), gfs=float(gfs or 0.0), law=law,
-                damage=damage, feYoung=fe_young, fePoisson=fe_poisson, density=density, thickness=thickness, label=label)
+    m = VgcmMat(
+        kn=kn,
+        eta=eta,
+        mu=mu,
+        sigmaT=sigma_t,
+        tau=tau,
+        gfn=float(gfn or 0.0),
+        gfs=float(gfs or 0.0),
+        law=law,
+        damage=damage,
+        feYoung=fe_young,
+        fePoisson=fe_poisson,
+        density=density,
+        thickness=thickness,
+        label=label,
+    )
     try:
         m.validate()
-    except (ValueError, RuntimeError) as e:          # name the Python keyword, not only the C++ attribute
+    except (ValueError, RuntimeError) as e:  # name the Python keyword, not only the C++ attribute
         msg = str(e)
         for cpp, py in (("sigmaT", "sigma_t"), ("feYoung", "fe_young"), ("fePoisson", "fe_poisson")):
             msg = msg.replace(f"VgcmMat.{cpp} ", f"{py} (VgcmMat.{cpp}) ")

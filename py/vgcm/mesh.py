@@ -15,48 +15,69 @@
   the Lobatto points, F9-F10) is computed by the C++ side when the contact is
   created (`VgcmGeom`).
 """
+
 import numpy as np
 
 from .geometry import polygon_moments, edge_distances
 
-CELL_DTYPE = np.dtype([
-    ("center", "f8", 2),        # generating circle centre (the weighted seed)
-    ("radius", "f8"),           # generating circle radius R
-    ("area", "f8"),
-    ("centroid", "f8", 2),      # area centroid
-    ("inner", "f8", 2),         # inner node position
-    ("inner_moved", "?"),       # inner node moved from the seed to the centroid
-    ("seed", "i8"),             # index of the circle in Assembly.circles
-    ("first_node", "i8"),       # nodes first_node .. +n_vertices-1 are the vertices (CCW), then the inner node
-    ("n_vertices", "i8"),
-    ("first_triangle", "i8"),   # triangle first_triangle + k is owned by edge k (vertex k -> k+1)
-])
+CELL_DTYPE = np.dtype(
+    [
+        ("center", "f8", 2),  # generating circle centre (the weighted seed)
+        ("radius", "f8"),  # generating circle radius R
+        ("area", "f8"),
+        ("centroid", "f8", 2),  # area centroid
+        ("inner", "f8", 2),  # inner node position
+        ("inner_moved", "?"),  # inner node moved from the seed to the centroid
+        ("seed", "i8"),  # index of the circle in Assembly.circles
+        ("first_node", "i8"),  # nodes first_node .. +n_vertices-1 are the vertices (CCW), then the inner node
+        ("n_vertices", "i8"),
+        ("first_triangle", "i8"),  # triangle first_triangle + k is owned by edge k (vertex k -> k+1)
+    ]
+)
 
-EDGE_DTYPE = np.dtype([
-    ("a", "i8"), ("b", "i8"),               # cells, a < b
-    ("tri_a", "i8"), ("tri_b", "i8"),       # the triangles the edge owns in a and in b
-    ("nodes_a", "i8", 2),                   # nodes at p1, p2 in a's mesh (in b's: the triangle tri_b's
-                                            # first two nodes, p2 then p1)
-    ("p1", "f8", 2), ("p2", "f8", 2),       # end points, CCW as seen from a
-    ("length", "f8"),                       # W (contact length)
-    ("thickness", "f8"),                    # t; A_c = length * thickness
-    ("normal", "f8", 2),                    # n = (x_b - x_a)/d    (F7)
-    ("overlap", "f8"),                      # U^n = R_a + R_b - d  (F8)
-])
+EDGE_DTYPE = np.dtype(
+    [
+        ("a", "i8"),
+        ("b", "i8"),  # cells, a < b
+        ("tri_a", "i8"),
+        ("tri_b", "i8"),  # the triangles the edge owns in a and in b
+        ("nodes_a", "i8", 2),  # nodes at p1, p2 in a's mesh (in b's: the triangle tri_b's
+        # first two nodes, p2 then p1)
+        ("p1", "f8", 2),
+        ("p2", "f8", 2),  # end points, CCW as seen from a
+        ("length", "f8"),  # W (contact length)
+        ("thickness", "f8"),  # t; A_c = length * thickness
+        ("normal", "f8", 2),  # n = (x_b - x_a)/d    (F7)
+        ("overlap", "f8"),  # U^n = R_a + R_b - d  (F8)
+    ]
+)
 
-BOUNDARY_DTYPE = np.dtype([
-    ("cell", "i8"), ("tri", "i8"), ("nodes", "i8", 2),
-    ("p1", "f8", 2), ("p2", "f8", 2), ("length", "f8"),
-    ("side", "i8"),                         # outline side index (rectangle: 0 bottom, 1 right, 2 top, 3 left)
-])
+BOUNDARY_DTYPE = np.dtype(
+    [
+        ("cell", "i8"),
+        ("tri", "i8"),
+        ("nodes", "i8", 2),
+        ("p1", "f8", 2),
+        ("p2", "f8", 2),
+        ("length", "f8"),
+        ("side", "i8"),  # outline side index (rectangle: 0 bottom, 1 right, 2 top, 3 left)
+    ]
+)
 
 
 def tessellate(centers, radii, outline_pts, snap):
     """Raw power cells from the C++ side: (list of (k,2) arrays, list of label arrays, hidden)."""
     from yade.wrapper import VgcmLaguerre
+
     ol = np.asarray(outline_pts, float)
-    raw = VgcmLaguerre.tessellate(centers[:, 0].tolist(), centers[:, 1].tolist(), np.asarray(radii).tolist(),
-                                  ol[:, 0].tolist(), ol[:, 1].tolist(), float(snap))
+    raw = VgcmLaguerre.tessellate(
+        centers[:, 0].tolist(),
+        centers[:, 1].tolist(),
+        np.asarray(radii).tolist(),
+        ol[:, 0].tolist(),
+        ol[:, 1].tolist(),
+        float(snap),
+    )
     verts = [np.array(v, float).reshape(-1, 2) for v in raw["vertices"]]
     labels = [np.array(l, np.int64) for l in raw["neighbours"]]
     hidden = list(raw["hidden"])
@@ -79,13 +100,17 @@ def _join_across_collapsed(verts, labels, hidden, snap):
     for (collapsed, _, _), sides in faces.items():
         if len(sides) != 2 or sides[0][0] == sides[1][0]:
             i, e = sides[0]
-            raise ValueError(f"snap={snap!r} m collapses the cell of seed {collapsed} (thinner than snap) and its neighbour {i} "
-                             f"cannot be joined across it (edge {e}, {len(sides)} side(s)): lower snap below the width "
-                             "of the thinnest cell")
+            raise ValueError(
+                f"snap={snap!r} m collapses the cell of seed {collapsed} (thinner than snap) and its neighbour {i} "
+                f"cannot be joined across it (edge {e}, {len(sides)} side(s)): lower snap below the width "
+                "of the thinnest cell"
+            )
         (a, ea), (b, eb) = sides
         if b in labels[a] or a in labels[b]:
-            raise ValueError(f"snap={snap!r} m collapses the cell of seed {collapsed}, and joining across it would give cells of "
-                             f"seeds {a} and {b} a second common edge: lower snap below the width of the thinnest cell")
+            raise ValueError(
+                f"snap={snap!r} m collapses the cell of seed {collapsed}, and joining across it would give cells of "
+                f"seeds {a} and {b} a second common edge: lower snap below the width of the thinnest cell"
+            )
         labels[a][ea], labels[b][eb] = b, a
 
 
@@ -122,8 +147,17 @@ def build(centers, radii, verts, labels, thickness, inner_margin):
         for e, lab in enumerate(labels[i]):
             n1, n2 = cl["first_node"] + e, cl["first_node"] + (e + 1) % k
             if lab < 0:
-                bnd.append((c, cl["first_triangle"] + e, (n1, n2), nodes[n1], nodes[n2],
-                            np.linalg.norm(nodes[n2] - nodes[n1]), -lab - 1))
+                bnd.append(
+                    (
+                        c,
+                        cl["first_triangle"] + e,
+                        (n1, n2),
+                        nodes[n1],
+                        nodes[n2],
+                        np.linalg.norm(nodes[n2] - nodes[n1]),
+                        -lab - 1,
+                    )
+                )
                 continue
             other = cell_of_seed[lab]
             if other < 0:
@@ -146,7 +180,7 @@ def build(centers, radii, verts, labels, thickness, inner_margin):
     ra, rb = cells["radius"][a], cells["radius"][b]
     distance = np.linalg.norm(xb - xa, axis=1)
     edges["p1"], edges["p2"], edges["length"], edges["thickness"] = p1, p2, np.linalg.norm(p2 - p1, axis=1), thickness
-    edges["normal"] = (xb - xa) / distance[:, None]          # (F7)
-    edges["overlap"] = ra + rb - distance                    # (F8)
+    edges["normal"] = (xb - xa) / distance[:, None]  # (F7)
+    edges["overlap"] = ra + rb - distance  # (F8)
     boundary = np.array(bnd, BOUNDARY_DTYPE) if bnd else np.zeros(0, BOUNDARY_DTYPE)
     return cells, nodes, np.concatenate(node_cell), triangles, edges, boundary

@@ -15,6 +15,7 @@
 A lab test (`vgcm.lab`) writes OUT/<test>.json, OUT/<test>.csv and the scene's VTK files with these, and
 its VTK time series (`vgcm.series`) with write_vtu and write_pvd.  The legacy files are written by hand
 (ASCII), the XML ones by VTK (python3-vtk9, imported when first used)."""
+
 import csv
 import json
 import math
@@ -63,6 +64,7 @@ def assembly_vtk(asm, path):
     as polygons (VTK_POLYGON) in the same file, told apart by 'kind' (0 polygon,
     1 triangle).  z = 0."""
     from .geometry import triangle_areas
+
     xy = asm.nodes
     nc, nt = len(asm.cells), len(asm.triangles)
     first, nv = asm.cells["first_node"], asm.cells["n_vertices"]
@@ -79,9 +81,11 @@ def assembly_vtk(asm, path):
         f.write(f"CELL_TYPES {nc + nt}\n")
         np.savetxt(f, np.r_[np.full(nc, 7), np.full(nt, 5)], fmt="%d")
         f.write(f"CELL_DATA {nc + nt}\n")
-        for name, values, fmt in (("kind", np.r_[np.zeros(nc), np.ones(nt)], "%d"),
-                                  ("cell", np.r_[np.arange(nc), asm.node_cell[asm.triangles[:, 0]]], "%d"),
-                                  ("area", np.r_[asm.cells["area"], tri_area], "%.9g")):
+        for name, values, fmt in (
+            ("kind", np.r_[np.zeros(nc), np.ones(nt)], "%d"),
+            ("cell", np.r_[np.arange(nc), asm.node_cell[asm.triangles[:, 0]]], "%d"),
+            ("area", np.r_[asm.cells["area"], tri_area], "%.9g"),
+        ):
             f.write(f"SCALARS {name} {'int' if fmt == '%d' else 'double'} 1\nLOOKUP_TABLE default\n")
             np.savetxt(f, values, fmt=fmt)
     return path
@@ -100,12 +104,13 @@ def _vtk_points(f, pts):
 def scene_vtk(prefix, scene, title="vgcm"):
     """Write the current state of `scene` as three legacy VTK polydata files; returns their paths."""
     from yade.wrapper import Omega
+
     O = Omega()
     asm = scene.assembly
     nodes = scene.node_positions()
     cells = asm.cells
     paths = [prefix + "_cells.vtk", prefix + "_triangles.vtk", prefix + "_points.vtk"]
-    with open(paths[0], "w") as f:      # cells as polygons
+    with open(paths[0], "w") as f:  # cells as polygons
         _vtk_header(f, title + " cells")
         _vtk_points(f, nodes)
         n = len(cells)
@@ -116,8 +121,8 @@ def scene_vtk(prefix, scene, title="vgcm"):
         f.write("\n".join(str(i) for i in range(n)) + "\n")
         f.write("SCALARS flexible int 1\nLOOKUP_TABLE default\n")
         f.write("\n".join(str(int(O.bodies[i].shape.flexible)) for i in range(n)) + "\n")
-    stress = scene.triangle_stress()   # global frame, tension > 0
-    with open(paths[1], "w") as f:      # triangles with their stress
+    stress = scene.triangle_stress()  # global frame, tension > 0
+    with open(paths[1], "w") as f:  # triangles with their stress
         _vtk_header(f, title + " triangles")
         _vtk_points(f, nodes)
         t = asm.triangles
@@ -130,7 +135,7 @@ def scene_vtk(prefix, scene, title="vgcm"):
             f.write("\n".join(f"{v:.8g}" for v in stress[:, i]) + "\n")
     cp = scene.contact_points()
     pts, dmg, typ, coh = cp["pos"], cp["damage"], cp["crack_type"], cp["cohesive"]
-    with open(paths[2], "w") as f:      # contact points
+    with open(paths[2], "w") as f:  # contact points
         _vtk_header(f, title + " contact points (crack_type 0 none, 1 tensile, 2 shear)")
         _vtk_points(f, pts)
         f.write(f"VERTICES {len(pts)} {2 * len(pts)}\n")
@@ -144,8 +149,18 @@ def scene_vtk(prefix, scene, title="vgcm"):
 
 # VTK XML files, by VTK's own Python package (python3-vtk9) ------------------------------------------
 #: VTK's cell type codes (vtkCellType.h) by the names write_vtu takes
-CELL_TYPES = {"vertex": 1, "line": 3, "triangle": 5, "polygon": 7, "quad": 9, "tetra": 10, "hexahedron": 12,
-              "wedge": 13, "pyramid": 14, "polyhedron": 42}
+CELL_TYPES = {
+    "vertex": 1,
+    "line": 3,
+    "triangle": 5,
+    "polygon": 7,
+    "quad": 9,
+    "tetra": 10,
+    "hexahedron": 12,
+    "wedge": 13,
+    "pyramid": 14,
+    "polyhedron": 42,
+}
 
 
 def _cell_arrays(cells):
@@ -167,10 +182,10 @@ def _cell_arrays(cells):
                 sizes.append(len(ids))
                 conn.append(np.array(ids, np.int64))
             continue
-        if isinstance(block, np.ndarray) and block.ndim == 2:       # cells of one size
+        if isinstance(block, np.ndarray) and block.ndim == 2:  # cells of one size
             n, k = block.shape
             conn.append(block.astype(np.int64).ravel())
-        else:                                                        # polygons: any size each
+        else:  # polygons: any size each
             block = [np.asarray(c, np.int64) for c in block]
             n, k = len(block), [len(c) for c in block]
             conn.extend(block)
@@ -188,6 +203,7 @@ def _vtk_array(name, values):
     """A named VTK data array of `values` ((n,) or (n, c); two components get a zero third, so that ParaView
     takes a 2D vector for a vector and can warp by it)."""
     from vtkmodules.util.numpy_support import numpy_to_vtk
+
     a = np.asarray(values)
     if a.dtype == bool:
         a = a.astype(np.uint8)
@@ -215,6 +231,7 @@ def write_vtu(path, points, cells, point_data=None, cell_data=None, field_data=N
     from vtkmodules.vtkCommonCore import vtkPoints
     from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkUnstructuredGrid
     from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridWriter
+
     xyz = np.asarray(points, float).reshape(len(points), -1) if len(points) else np.zeros((0, 3))
     if xyz.shape[1] == 2:
         xyz = np.column_stack([xyz, np.zeros(len(xyz))])
@@ -227,11 +244,13 @@ def write_vtu(path, points, cells, point_data=None, cell_data=None, field_data=N
     types, offsets, conn, faceloc, faces = _cell_arrays(cells)
     ca = vtkCellArray()
     ca.SetData(numpy_to_vtkIdTypeArray(offsets, deep=True), numpy_to_vtkIdTypeArray(conn, deep=True))
-    vtypes = numpy_to_vtk(types, deep=True, array_type=3)       # VTK_UNSIGNED_CHAR
+    vtypes = numpy_to_vtk(types, deep=True, array_type=3)  # VTK_UNSIGNED_CHAR
     if faces is None:
         grid.SetCells(vtypes, ca)
     else:
-        grid.SetCells(vtypes, ca, numpy_to_vtkIdTypeArray(faceloc, deep=True), numpy_to_vtkIdTypeArray(faces, deep=True))
+        grid.SetCells(
+            vtypes, ca, numpy_to_vtkIdTypeArray(faceloc, deep=True), numpy_to_vtkIdTypeArray(faces, deep=True)
+        )
     for data, values in ((grid.GetPointData(), point_data), (grid.GetCellData(), cell_data)):
         for name, v in (values or {}).items():
             data.AddArray(_vtk_array(name, narrow(np.asarray(v))))
@@ -243,8 +262,12 @@ def write_vtu(path, points, cells, point_data=None, cell_data=None, field_data=N
     w.SetDataModeToAppended()
     w.EncodeAppendedDataOff()
     w.SetIdTypeToInt32()
-    {None: w.SetCompressorTypeToNone, "zlib": w.SetCompressorTypeToZLib, "lz4": w.SetCompressorTypeToLZ4,
-     "lzma": w.SetCompressorTypeToLZMA}[compressor]()
+    {
+        None: w.SetCompressorTypeToNone,
+        "zlib": w.SetCompressorTypeToZLib,
+        "lz4": w.SetCompressorTypeToLZ4,
+        "lzma": w.SetCompressorTypeToLZMA,
+    }[compressor]()
     if not w.Write():
         raise OSError(f"VTK could not write {path}")
     return path
@@ -255,6 +278,7 @@ def read_vtu(path):
     types, offsets, connectivity (the cells), point_data, cell_data, field_data ({name: array})."""
     from vtkmodules.util.numpy_support import vtk_to_numpy
     from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader
+
     r = vtkXMLUnstructuredGridReader()
     r.SetFileName(str(path))
     r.Update()
@@ -264,11 +288,15 @@ def read_vtu(path):
     arrays = lambda d: {d.GetArrayName(i): vtk_to_numpy(d.GetArray(i)) for i in range(d.GetNumberOfArrays())}
     n, m = g.GetNumberOfPoints(), g.GetNumberOfCells()
     cells = g.GetCells()
-    return {"points": vtk_to_numpy(g.GetPoints().GetData()) if n else np.zeros((0, 3)),
-            "types": vtk_to_numpy(g.GetCellTypesArray()) if m else np.zeros(0, np.uint8),
-            "offsets": vtk_to_numpy(cells.GetOffsetsArray()), "connectivity": vtk_to_numpy(cells.GetConnectivityArray()),
-            "point_data": arrays(g.GetPointData()), "cell_data": arrays(g.GetCellData()),
-            "field_data": arrays(g.GetFieldData())}
+    return {
+        "points": vtk_to_numpy(g.GetPoints().GetData()) if n else np.zeros((0, 3)),
+        "types": vtk_to_numpy(g.GetCellTypesArray()) if m else np.zeros(0, np.uint8),
+        "offsets": vtk_to_numpy(cells.GetOffsetsArray()),
+        "connectivity": vtk_to_numpy(cells.GetConnectivityArray()),
+        "point_data": arrays(g.GetPointData()),
+        "cell_data": arrays(g.GetCellData()),
+        "field_data": arrays(g.GetFieldData()),
+    }
 
 
 def write_pvd(path, datasets):
@@ -276,13 +304,15 @@ def write_pvd(path, datasets):
     [(time, part name, file), ...] (file relative to the .pvd's folder); each part name is one block
     (`part` its number in order of first appearance, `name` the name).  Returns path."""
     import xml.etree.ElementTree as ET
+
     root = ET.Element("VTKFile", type="Collection", version="0.1", byte_order="LittleEndian")
     coll = ET.SubElement(root, "Collection")
     parts = {}
     for time_, name, file in datasets:
         parts.setdefault(name, len(parts))
-        ET.SubElement(coll, "DataSet", timestep=repr(float(time_)), group="", part=str(parts[name]), name=name,
-                      file=str(file))
+        ET.SubElement(
+            coll, "DataSet", timestep=repr(float(time_)), group="", part=str(parts[name]), name=name, file=str(file)
+        )
     ET.indent(root)
     ET.ElementTree(root).write(path, encoding="utf-8", xml_declaration=True)
     return path
@@ -292,6 +322,14 @@ def read_pvd(path):
     """The datasets of a .pvd file: [{time, part, name, file}, ...] in file order, `file` as a path from here."""
     import os
     import xml.etree.ElementTree as ET
+
     folder = os.path.dirname(str(path))
-    return [{"time": float(d.get("timestep", 0)), "part": int(d.get("part", 0)), "name": d.get("name", ""),
-             "file": os.path.join(folder, d.get("file"))} for d in ET.parse(path).getroot().iter("DataSet")]
+    return [
+        {
+            "time": float(d.get("timestep", 0)),
+            "part": int(d.get("part", 0)),
+            "name": d.get("name", ""),
+            "file": os.path.join(folder, d.get("file")),
+        }
+        for d in ET.parse(path).getroot().iter("DataSet")
+    ]

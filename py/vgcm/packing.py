@@ -12,6 +12,7 @@
    (`spatial_order`), so that neighbouring cells get nearby body ids: their
    data then lie close together in memory (docs/studies/performance.md).
 """
+
 from dataclasses import dataclass
 import functools
 import math
@@ -23,6 +24,7 @@ from .generation import outline
 @dataclass
 class Packing:
     """Circles after relaxation: centres (N, 2), radii (N,), and how it went."""
+
     centers: np.ndarray
     radii: np.ndarray
     steps: int
@@ -74,8 +76,10 @@ def insert_half_radius(gp, radii, rng, attempts=20000):
                 grid.setdefault((gx, gy), []).append(i)
                 break
         else:
-            raise RuntimeError(f"vgcm: could not place circle {i} of {len(radii)} at half radius "
-                               f"after {attempts} attempts; lower 1 - porosity or widen the specimen")
+            raise RuntimeError(
+                f"vgcm: could not place circle {i} of {len(radii)} at half radius "
+                f"after {attempts} attempts; lower 1 - porosity or widen the specimen"
+            )
     return centers
 
 
@@ -83,19 +87,25 @@ def _boundary_facets(gp, material):
     """Fixed facets along the outline sides: vertical triangles whose z = 0
     section covers the side (with a quarter-side overhang at each end)."""
     from yade import utils
+
     pts = outline(gp)
-    half_height = 2 * gp.dmax       # the facets reach from z = -half_height to +half_height
+    half_height = 2 * gp.dmax  # the facets reach from z = -half_height to +half_height
     facets = []
     for k, a in enumerate(pts):
         b = pts[(k + 1) % len(pts)]
         a, b = np.array(a), np.array(b)
         v1, v2, v3 = 2 * a - b, 2 * b - a, 0.5 * (a + b)
-        facets.append(utils.facet([(v1[0], v1[1], -half_height), (v2[0], v2[1], -half_height), (v3[0], v3[1], half_height)],
-                                  fixed=True, material=material))
+        facets.append(
+            utils.facet(
+                [(v1[0], v1[1], -half_height), (v2[0], v2[1], -half_height), (v3[0], v3[1], half_height)],
+                fixed=True,
+                material=material,
+            )
+        )
     return facets
 
 
-_SCENE = None   # the scene the relaxations run in, created once per process
+_SCENE = None  # the scene the relaxations run in, created once per process
 
 
 def _steps(O, n):
@@ -122,6 +132,7 @@ def _steps(O, n):
 def _libgomp():
     """The OpenMP runtime YADE runs on (None for a YADE without OpenMP: one thread anyway)."""
     import ctypes
+
     try:
         return ctypes.CDLL("libgomp.so.1")
     except OSError:
@@ -132,11 +143,22 @@ def relax(gp, centers, radii, stages=8, stage_steps=200, check_every=200):
     """(3) restore the radii in `stages` steps and relax in YADE until at rest.
 
     Runs in a scene of its own, on one thread (`_steps`); the caller's current scene is left as it was."""
-    from yade.wrapper import (Omega, FrictMat, ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb,
-                              Bo1_Facet_Aabb, InteractionLoop, Ig2_Sphere_Sphere_ScGeom,
-                              Ig2_Facet_Sphere_ScGeom, Ip2_FrictMat_FrictMat_FrictPhys,
-                              Law2_ScGeom_FrictPhys_CundallStrack, NewtonIntegrator)
+    from yade.wrapper import (
+        Omega,
+        FrictMat,
+        ForceResetter,
+        InsertionSortCollider,
+        Bo1_Sphere_Aabb,
+        Bo1_Facet_Aabb,
+        InteractionLoop,
+        Ig2_Sphere_Sphere_ScGeom,
+        Ig2_Facet_Sphere_ScGeom,
+        Ip2_FrictMat_FrictMat_FrictPhys,
+        Law2_ScGeom_FrictPhys_CundallStrack,
+        NewtonIntegrator,
+    )
     from yade import utils
+
     global _SCENE
     O = Omega()
     caller = O.thisScene
@@ -155,14 +177,16 @@ def relax(gp, centers, radii, stages=8, stage_steps=200, check_every=200):
         O.engines = [
             ForceResetter(),
             InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Facet_Aabb()]),
-            InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Facet_Sphere_ScGeom()],
-                            [Ip2_FrictMat_FrictMat_FrictPhys()],
-                            [Law2_ScGeom_FrictPhys_CundallStrack()]),
+            InteractionLoop(
+                [Ig2_Sphere_Sphere_ScGeom(), Ig2_Facet_Sphere_ScGeom()],
+                [Ip2_FrictMat_FrictMat_FrictPhys()],
+                [Law2_ScGeom_FrictPhys_CundallStrack()],
+            ),
             NewtonIntegrator(damping=0.7, gravity=(0, 0, 0)),
         ]
         O.dt = 0.5 * utils.PWaveTimeStep()
         bodies = [O.bodies[i] for i in ids]
-        for s in range(1, stages + 1):          # grow from 1/2 to the full radius
+        for s in range(1, stages + 1):  # grow from 1/2 to the full radius
             f = 0.5 + 0.5 * s / stages
             for b, r in zip(bodies, radii):
                 b.shape.radius = float(f * r)
@@ -170,8 +194,10 @@ def relax(gp, centers, radii, stages=8, stage_steps=200, check_every=200):
         unb = utils.unbalancedForce()
         while unb > gp.unbalanced:
             if O.iter >= gp.max_steps:
-                raise RuntimeError(f"vgcm: packing relaxation did not reach unbalanced force "
-                                   f"{gp.unbalanced} within max_steps={gp.max_steps} (now {unb:.3g})")
+                raise RuntimeError(
+                    f"vgcm: packing relaxation did not reach unbalanced force "
+                    f"{gp.unbalanced} within max_steps={gp.max_steps} (now {unb:.3g})"
+                )
             _steps(O, check_every)
             unb = utils.unbalancedForce()
         out = np.array([[b.state.pos[0], b.state.pos[1]] for b in bodies])
@@ -193,7 +219,7 @@ def spatial_order(centers, bits=16):
     if len(c) == 0:
         return np.zeros(0, int)
     lo, span = c.min(axis=0), np.ptp(c, axis=0)
-    q = np.floor((c - lo) / np.where(span > 0, span, 1) * (2 ** bits - 1)).astype(np.uint64)
+    q = np.floor((c - lo) / np.where(span > 0, span, 1) * (2**bits - 1)).astype(np.uint64)
     key = np.zeros(len(c), np.uint64)
     for b in range(bits):
         for axis in (0, 1):

@@ -17,6 +17,7 @@ test with its files is `vgcm.lab`.
 Sign convention: compression positive for stress and strain (rock
 mechanics); lateral strain is negative when the specimen widens; the
 "volumetric" strain of a 2D specimen is its areal strain eps_a + eps_l."""
+
 from dataclasses import dataclass
 import math
 
@@ -31,6 +32,7 @@ from .scene import run
 class Result:
     """A finished test: `curves` maps a column name to an array (one row per sample);
     `steps` loading steps, `wall_time_s`, `stop` why it ended, `extra` protocol data."""
+
     name: str
     curves: dict
     steps: int
@@ -47,7 +49,6 @@ def _axial_state(faces, thickness):
     return height, width, ft, fb, 0.5 * (ft[1] - fb[1]) / (width * thickness)
 
 
-
 def compression(scene, confinement=0.0, tension=False, load=None, observers=()):
     """Uniaxial (confinement 0), biaxial (confinement p > 0 [Pa]) or direct tension
     (tension=True) test of the rectangular specimen of `scene`.
@@ -61,6 +62,7 @@ def compression(scene, confinement=0.0, tension=False, load=None, observers=()):
     pressure applied), q = sigma_a - p, cracks_tensile, cracks_shear.  observers: vgcm.loading.Observer's
     of the axial loading (vgcm.series.Series: a VTK time series)."""
     from yade.wrapper import Omega
+
     load = load or Loading()
     asm = scene.assembly
     if not (isinstance(confinement, (int, float)) and math.isfinite(confinement) and confinement >= 0):
@@ -76,13 +78,15 @@ def compression(scene, confinement=0.0, tension=False, load=None, observers=()):
     name = "tension" if tension else ("biaxial" if pressure > 0 else "uniaxial")
     iso_steps = 0
     wall_iso = 0.0
-    if pressure > 0:   # isotropic phase: ramp, then hold until the bottom reaction matches p
+    if pressure > 0:  # isotropic phase: ramp, then hold until the bottom reaction matches p
         iso = _Isotropic(faces, pressure, t, load)
         wall_iso = run_sampled(iso, load.sample_every, 20 * load.iso_steps)
         iso_steps = O.iter - iso.start
         if not iso.stop:
-            raise RuntimeError(f"biaxial: the isotropic phase (p = {pressure:g} Pa) did not reach equilibrium within "
-                               f"{iso_steps} steps (axial reaction {iso.sigma:g} Pa)")
+            raise RuntimeError(
+                f"biaxial: the isotropic phase (p = {pressure:g} Pa) did not reach equilibrium within "
+                f"{iso_steps} steps (axial reaction {iso.sigma:g} Pa)"
+            )
     velocity = (1.0 if tension else -1.0) * load.rate / O.dt
     faces.set_pressure({RIGHT: pressure, LEFT: pressure} if pressure > 0 else {})
     faces.prescribe(TOP, "y", 0.0)
@@ -99,28 +103,54 @@ def compression(scene, confinement=0.0, tension=False, load=None, observers=()):
             faces.prescribe(TOP, "y", s * velocity)
             speed_set[0] = s
         if pressure > 0:
-            faces.set_pressure({RIGHT: pressure, LEFT: pressure})   # follow the current geometry
+            faces.set_pressure({RIGHT: pressure, LEFT: pressure})  # follow the current geometry
         height, width, ft, fb, sa = _axial_state(faces, t)
         ea, el = (height0 - height) / height0, (width0 - width) / width0
-        sl = (0.5 * (faces.applied_force(LEFT)[0] - faces.applied_force(RIGHT)[0]) / (faces.length(RIGHT) * t)
-              if pressure > 0 else 0.0)
-        row = {"eps_a": ea, "eps_l": el, "eps_v": ea + el, "sigma_a": sa, "sigma_l": sl, "q": sa - pressure,
-               "sigma_top": ft[1] / (width * t), "sigma_bottom": -fb[1] / (width * t)}
+        sl = (
+            0.5 * (faces.applied_force(LEFT)[0] - faces.applied_force(RIGHT)[0]) / (faces.length(RIGHT) * t)
+            if pressure > 0
+            else 0.0
+        )
+        row = {
+            "eps_a": ea,
+            "eps_l": el,
+            "eps_v": ea + el,
+            "sigma_a": sa,
+            "sigma_l": sl,
+            "q": sa - pressure,
+            "sigma_top": ft[1] / (width * t),
+            "sigma_bottom": -fb[1] / (width * t),
+        }
         row["load"] = -sa if tension else sa - pressure
         row["speed"], row["unbalanced"] = s, scene.integrator.unbalanced
         return row
-    def restore():      # after O.loadTmp (adaptive control): the face velocity is the snapshot's, O.forces lost
+
+    def restore():  # after O.loadTmp (adaptive control): the face velocity is the snapshot's, O.forces lost
         speed_set[0] = None
         if pressure > 0:
             faces.set_pressure({RIGHT: pressure, LEFT: pressure})
+
     sampler = Sampler(name, load, measure, "load", "eps_a", scene, observers)
     wall, steps = control.drive(sampler, restore, True)
     sampler.finish(load.max_steps)
     c = sampler.curves()
-    return Result(name, c, int(steps), wall + wall_iso, sampler.stop,
-                  {"confinement": pressure, "iso_steps": iso_steps, "height0": height0, "width0": width0,
-                   "velocity": velocity, "peak_drop": load.peak_drop, "peak_skip": peak_skip(load),
-                   **_control(load, control, RATE)})
+    return Result(
+        name,
+        c,
+        int(steps),
+        wall + wall_iso,
+        sampler.stop,
+        {
+            "confinement": pressure,
+            "iso_steps": iso_steps,
+            "height0": height0,
+            "width0": width0,
+            "velocity": velocity,
+            "peak_drop": load.peak_drop,
+            "peak_skip": peak_skip(load),
+            **_control(load, control, RATE),
+        },
+    )
 
 
 class _Isotropic:
@@ -129,6 +159,7 @@ class _Isotropic:
 
     def __init__(self, faces, pressure, thickness, load):
         from yade.wrapper import Omega
+
         self.O, self.faces, self.pressure, self.t, self.load = Omega(), faces, pressure, thickness, load
         self.start, self.stop, self.sigma = self.O.iter, "", 0.0
 
@@ -149,6 +180,7 @@ def brazilian(scene, load=None, observers=()):
     holds them).  P = mean of the two platen reactions; curves: step, delta (platen approach [m]),
     eps_a = delta / D, P [N], sigma_t = 2P/(pi D t) [Pa], cracks_tensile, cracks_shear; observers as compression's."""
     from yade.wrapper import Omega
+
     if scene.platens is None:
         add_platens(scene)
     load = load or Loading(rate=BRAZILIAN_RATE)
@@ -169,19 +201,44 @@ def brazilian(scene, load=None, observers=()):
         ft, fb = O.forces.f(top), O.forces.f(bottom)
         P = 0.5 * (ft[1] - fb[1])
         delta = y0 - (O.bodies[top].state.pos[1] - O.bodies[bottom].state.pos[1])
-        return {"delta": delta, "eps_a": delta / dia, "P": P, "sigma_t": brazilian_strength(P, dia, t),
-                "P_top": ft[1], "P_bottom": -fb[1], "speed": s, "unbalanced": scene.integrator.unbalanced}
+        return {
+            "delta": delta,
+            "eps_a": delta / dia,
+            "P": P,
+            "sigma_t": brazilian_strength(P, dia, t),
+            "P_top": ft[1],
+            "P_bottom": -fb[1],
+            "speed": s,
+            "unbalanced": scene.integrator.unbalanced,
+        }
+
     sampler = Sampler("brazilian", load, measure, "sigma_t", "eps_a", scene, observers)
-    wall, steps = control.drive(sampler, lambda: None, False)    # measure() sets the platen's velocity at every sample
+    wall, steps = control.drive(sampler, lambda: None, False)  # measure() sets the platen's velocity at every sample
     sampler.finish(load.max_steps)
-    return Result("brazilian", sampler.curves(), int(steps), wall, sampler.stop,
-                  {"diameter": dia, "velocity": velocity, "peak_drop": load.peak_drop, "peak_skip": peak_skip(load),
-                   **_control(load, control, BRAZILIAN_RATE)})
+    return Result(
+        "brazilian",
+        sampler.curves(),
+        int(steps),
+        wall,
+        sampler.stop,
+        {
+            "diameter": dia,
+            "velocity": velocity,
+            "peak_drop": load.peak_drop,
+            "peak_skip": peak_skip(load),
+            **_control(load, control, BRAZILIAN_RATE),
+        },
+    )
 
 
 def _control(load, control, default_rate):
     """Result.extra's record of the loading control (vgcm.loading.Control): the Loading's fields, the test's
     default rate, what the control did (`control.record`), the first row where the peak is sought
     (`peak_from`) and the secant rows of E and nu, if the control gives them (`secants`)."""
-    return {"loading": load.as_dict(), "default_rate": default_rate, "control": control.record,
-            "peak_from": control.peak_from, "secants": control.secants}
+    return {
+        "loading": load.as_dict(),
+        "default_rate": default_rate,
+        "control": control.record,
+        "peak_from": control.peak_from,
+        "secants": control.secants,
+    }

@@ -17,6 +17,7 @@ reference configuration (1: as it is).  The camera and the colour range stay fix
 Needs VTK's Python package (python3-vtk9) and, since Debian's VTK renders through X, a display: without
 DISPLAY, `display()` starts a virtual X server (Xvfb -nolisten tcp, tools/install-deps.sh) for the
 process and stops it at the end.  numpy, VTK and the standard library only: no YADE."""
+
 import contextlib
 import os
 import shutil
@@ -31,6 +32,7 @@ CRACK_RGB = {1: (0.839, 0.153, 0.157), 2: (0.122, 0.467, 0.706)}
 def frames(pvd):
     """The frames of a .pvd (vgcm.outputs.read_pvd) grouped by time: [(time, {part name: file})], in time order."""
     from .outputs import read_pvd
+
     out = {}
     for d in read_pvd(pvd):
         out.setdefault(d["time"], {})[d["name"]] = d["file"]
@@ -47,8 +49,12 @@ def display():
     if xvfb is None:
         raise RuntimeError("no DISPLAY and no Xvfb: install xvfb (tools/install-deps.sh) or run under a display")
     r, w = os.pipe()
-    proc = subprocess.Popen([xvfb, "-displayfd", str(w), "-screen", "0", "1920x1080x24", "-nolisten", "tcp"],
-                            pass_fds=(w,), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(
+        [xvfb, "-displayfd", str(w), "-screen", "0", "1920x1080x24", "-nolisten", "tcp"],
+        pass_fds=(w,),
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     os.close(w)
     with os.fdopen(r) as f:
         number = f.readline().strip()
@@ -66,6 +72,7 @@ def display():
 
 def _read(path):
     from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader
+
     r = vtkXMLUnstructuredGridReader()
     r.SetFileName(path)
     r.Update()
@@ -82,6 +89,7 @@ def _warped(grid, warp):
     if warp == 1 or grid.GetPointData().GetArray("displacement") is None:
         return grid
     from vtkmodules.vtkFiltersGeneral import vtkWarpVector
+
     grid.GetPointData().SetActiveVectors("displacement")
     f = vtkWarpVector()
     f.SetInputData(grid)
@@ -93,6 +101,7 @@ def _warped(grid, warp):
 def _ranges(frame_list, field):
     """The fixed colour range of `field` over the frames: (0, 99th percentile of the last frame's values)."""
     from vtkmodules.util.numpy_support import vtk_to_numpy
+
     if field is None:
         return None
     _, files = frame_list[-1]
@@ -110,6 +119,7 @@ def _renderer(files, warp, field, scalar_range, viewport=(0, 0, 1, 1), height=90
     from vtkmodules.vtkCommonCore import vtkLookupTable
     import vtkmodules.vtkRenderingOpenGL2  # noqa: F401  (the OpenGL back end)
     import vtkmodules.vtkRenderingFreeType  # noqa: F401  (text)
+
     ren = vtkRenderer()
     ren.SetViewport(*viewport)
     ren.SetBackground(1, 1, 1)
@@ -129,6 +139,7 @@ def _renderer(files, warp, field, scalar_range, viewport=(0, 0, 1, 1), height=90
     m.SetInputData(outline)
     if field == "displacement":
         from vtkmodules.vtkFiltersCore import vtkArrayCalculator
+
         calc = vtkArrayCalculator()
         calc.SetInputData(outline)
         calc.AddVectorArrayName("displacement")
@@ -166,7 +177,7 @@ def _renderer(files, warp, field, scalar_range, viewport=(0, 0, 1, 1), height=90
         m.SetInputData(cracks)
         m.SetScalarModeToUsePointFieldData()
         m.SelectColorArray("crack_type")
-        m.SetColorModeToMapScalars()          # bytes are colours to VTK otherwise
+        m.SetColorModeToMapScalars()  # bytes are colours to VTK otherwise
         m.SetLookupTable(lut)
         m.UseLookupTableScalarRangeOn()
         a = _actor(m)
@@ -174,10 +185,11 @@ def _renderer(files, warp, field, scalar_range, viewport=(0, 0, 1, 1), height=90
         a.GetProperty().SetRenderPointsAsSpheres(True)
         ren.AddActor(a)
     t = vtkTextActor()
-    t.SetInput(f"step {int(_field(cells, 'step'))}   strain {100 * _field(cells, 'strain'):.3f} %\n"
-               f"load {_field(cells, 'load') / 1e6:.1f} MPa   cracks {int(_field(cells, 'cracks_tensile'))} tensile, "
-               f"{int(_field(cells, 'cracks_shear'))} shear"
-               + (f"\ngrey: {_LEGEND[field](scalar_range[1])}" if field else ""))
+    t.SetInput(
+        f"step {int(_field(cells, 'step'))}   strain {100 * _field(cells, 'strain'):.3f} %\n"
+        f"load {_field(cells, 'load') / 1e6:.1f} MPa   cracks {int(_field(cells, 'cracks_tensile'))} tensile, "
+        f"{int(_field(cells, 'cracks_shear'))} shear" + (f"\ngrey: {_LEGEND[field](scalar_range[1])}" if field else "")
+    )
     tp = t.GetTextProperty()
     tp.SetFontSize(_font(height))
     tp.SetColor(0, 0, 0)
@@ -188,12 +200,15 @@ def _renderer(files, warp, field, scalar_range, viewport=(0, 0, 1, 1), height=90
 
 
 #: the caption of a field's grey scale, from its top
-_LEGEND = {"von_mises": lambda top: f"von Mises stress 0 (white) - {top / 1e6:.0f} MPa",
-           "displacement": lambda top: f"displacement 0 (white) - {top * 1e3:.3g} mm"}
+_LEGEND = {
+    "von_mises": lambda top: f"von Mises stress 0 (white) - {top / 1e6:.0f} MPa",
+    "displacement": lambda top: f"displacement 0 (white) - {top * 1e3:.3g} mm",
+}
 
 
 def _actor(mapper):
     from vtkmodules.vtkRenderingCore import vtkActor
+
     a = vtkActor()
     a.SetMapper(mapper)
     return a
@@ -202,6 +217,7 @@ def _actor(mapper):
 def _greys(scalar_range):
     """White (0) to dark grey (the range's top): a field under the red and blue cracks."""
     from vtkmodules.vtkCommonCore import vtkLookupTable
+
     lut = vtkLookupTable()
     lut.SetTableRange(*scalar_range)
     lut.SetHueRange(0.0, 0.0)
@@ -249,6 +265,7 @@ def _font(height):
 def _window(width, height):
     from vtkmodules.vtkRenderingCore import vtkRenderWindow
     import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
+
     win = vtkRenderWindow()
     win.SetOffScreenRendering(1)
     win.SetSize(int(width), int(height))
@@ -258,6 +275,7 @@ def _window(width, height):
 def _png(win, path):
     from vtkmodules.vtkIOImage import vtkPNGWriter
     from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
+
     win.Render()
     grab = vtkWindowToImageFilter()
     grab.SetInput(win)
@@ -309,7 +327,9 @@ def render_strip(pvd, png, n=4, height=700, warp=1.0, field=None, picks=None):
     with display():
         win = _window(each * len(picks), height)
         for j, k in enumerate(picks):
-            ren = _renderer(fl[k][1], warp, field, rng, viewport=(j / len(picks), 0, (j + 1) / len(picks), 1), height=height)
+            ren = _renderer(
+                fl[k][1], warp, field, rng, viewport=(j / len(picks), 0, (j + 1) / len(picks), 1), height=height
+            )
             _camera(ren, bounds)
             win.AddRenderer(ren)
         _png(win, png)
@@ -322,7 +342,25 @@ def to_mp4(folder, mp4, fps=8):
     ffmpeg = shutil.which("ffmpeg")
     if ffmpeg is None:
         return None
-    subprocess.run([ffmpeg, "-y", "-loglevel", "error", "-framerate", str(fps), "-i", os.path.join(folder, "frame_%05d.png"),
-                    "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-pix_fmt", "yuv420p", mp4],
-                   check=True, stdin=subprocess.DEVNULL)
+    subprocess.run(
+        [
+            ffmpeg,
+            "-y",
+            "-loglevel",
+            "error",
+            "-framerate",
+            str(fps),
+            "-i",
+            os.path.join(folder, "frame_%05d.png"),
+            "-vf",
+            "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+            "-c:v",
+            "libx264",
+            "-pix_fmt",
+            "yuv420p",
+            mp4,
+        ],
+        check=True,
+        stdin=subprocess.DEVNULL,
+    )
     return mp4

@@ -10,6 +10,7 @@ and the VGCM engines, looked up in O.engines by their labels at each access
 (so they stay valid after O.loadTmp).  `cell_body` makes one YADE body for
 cell c: flexible (a VgcmCell owning its nodes: the vertices, then the inner
 node) or rigid (the body's state is the cell; no node data)."""
+
 import os
 import warnings
 
@@ -18,11 +19,13 @@ import numpy as np
 from .geometry import polygon_moments
 
 # libgomp's wait policy, read once when YADE loads it (build/bin/yade and tools/yade-batch set it)
-WAIT_POLICY_HINT = ("OMP_WAIT_POLICY is not set: with more than one thread, libgomp's threads spin between "
-                    "YADE's parallel loops and take the first chunk of the InteractionLoop at random, so the "
-                    "contacts and the cells of a step run on different cores and the step is slower "
-                    "(docs/design.md, the OpenMP wait policy). Start yade through build/bin/yade or export "
-                    "OMP_WAIT_POLICY=passive before starting it.")
+WAIT_POLICY_HINT = (
+    "OMP_WAIT_POLICY is not set: with more than one thread, libgomp's threads spin between "
+    "YADE's parallel loops and take the first chunk of the InteractionLoop at random, so the "
+    "contacts and the cells of a step run on different cores and the step is slower "
+    "(docs/design.md, the OpenMP wait policy). Start yade through build/bin/yade or export "
+    "OMP_WAIT_POLICY=passive before starting it."
+)
 
 
 def cell_body(asm, c, material, flexible=True, body_ids=None):
@@ -31,6 +34,7 @@ def cell_body(asm, c, material, flexible=True, body_ids=None):
     body_ids maps cell index -> body id for the `neighbours` of the edges
     (default: the identity)."""
     from yade.wrapper import Body, State, VgcmCell
+
     cell = asm.cells[c]
     v = asm.cell_vertices(c)
     center = cell["center"]
@@ -54,7 +58,7 @@ def cell_body(asm, c, material, flexible=True, body_ids=None):
     b.state = State()
     b.state.pos = (float(center[0]), float(center[1]), 0.0)
     if flexible:
-        nodes = [tuple(map(float, p)) for p in asm.nodes[first:first + nv + 1]]
+        nodes = [tuple(map(float, p)) for p in asm.nodes[first : first + nv + 1]]
         shape.vertices = nodes[:nv]
         shape.refNodes = nodes
         shape.nodes = nodes
@@ -108,12 +112,15 @@ class Scene:
         self.platens = None
 
     def __repr__(self):
-        return (f"<vgcm.Scene {self.model}, {self.points} point(s) per edge: {len(self.assembly.cells)} cells, "
-                f"{self.flexible_cells} flexible>")
+        return (
+            f"<vgcm.Scene {self.model}, {self.points} point(s) per edge: {len(self.assembly.cells)} cells, "
+            f"{self.flexible_cells} flexible>"
+        )
 
     @staticmethod
     def _engine(label):
         from yade.wrapper import Omega
+
         return next((e for e in Omega().engines if e.label == label), None)
 
     @property
@@ -138,15 +145,16 @@ class Scene:
         """(Nn, 2) current positions of the assembly's nodes (rigid cells: their vertices moved
         with the body, and the body centre for the inner node)."""
         from yade.wrapper import Omega
+
         O, asm = Omega(), self.assembly
         out = asm.nodes.copy()
         for c in range(len(asm.cells)):
             f, k = asm.cells["first_node"][c], asm.cells["n_vertices"][c]
             b = O.bodies[c]
             if b.shape.flexible:
-                out[f:f + k + 1] = [(p[0], p[1]) for p in b.shape.nodes]
+                out[f : f + k + 1] = [(p[0], p[1]) for p in b.shape.nodes]
             else:
-                out[f:f + k] = vertices_xy(b, range(k))
+                out[f : f + k] = vertices_xy(b, range(k))
                 out[f + k] = (b.state.pos[0], b.state.pos[1])
         return out
 
@@ -155,6 +163,7 @@ class Scene:
         half step's; rigid cells: the body's v + omega x r at each vertex, and v at the inner node).
         positions: node_positions() if the caller has them (rigid cells need them)."""
         from yade.wrapper import Omega
+
         O, asm = Omega(), self.assembly
         out = np.zeros_like(asm.nodes)
         xy = None if self.flexible.all() else (positions if positions is not None else self.node_positions())
@@ -162,11 +171,11 @@ class Scene:
             f, k = asm.cells["first_node"][c], asm.cells["n_vertices"][c]
             b = O.bodies[c]
             if b.shape.flexible:
-                out[f:f + k + 1] = [(v[0], v[1]) for v in b.shape.nodeVel]
+                out[f : f + k + 1] = [(v[0], v[1]) for v in b.shape.nodeVel]
             else:
                 v, w = b.state.vel, b.state.angVel[2]
-                r = xy[f:f + k + 1] - (b.state.pos[0], b.state.pos[1])
-                out[f:f + k + 1] = np.column_stack([v[0] - w * r[:, 1], v[1] + w * r[:, 0]])
+                r = xy[f : f + k + 1] - (b.state.pos[0], b.state.pos[1])
+                out[f : f + k + 1] = np.column_stack([v[0] - w * r[:, 1], v[1] + w * r[:, 0]])
         return out
 
     def triangle_stress(self):
@@ -174,6 +183,7 @@ class Scene:
         [Pa] (VgcmCell.stress rotated back from the co-rotated frames, vgcm.macro.rotate_stress); rigid cells: 0."""
         from yade.wrapper import Omega
         from .macro import rotate_stress
+
         O, cells = Omega(), self.assembly.cells
         stress = np.zeros((len(self.assembly.triangles), 3))
         for c in range(len(cells)):
@@ -190,6 +200,7 @@ class Scene:
         (1 once the point is a crack), fn (normal force F^N, compression > 0 [N]) and fs (shear force F^S
         along the contact's tangent [N]) of the last step."""
         from yade.wrapper import Omega
+
         code = {name: c for c, name in CRACK_TYPES.items()}
         types = {}
         for c in self.law.cracks:
@@ -209,18 +220,26 @@ class Scene:
                 brk.append(int(broken[j]))
                 fn.append(pfn[j])
                 fs.append(pfs[j])
-        return {"pos": np.array(pos).reshape(-1, 2), "damage": np.array(dmg), "crack_type": np.array(typ, int),
-                "cohesive": np.array(coh, int), "broken": np.array(brk, int), "fn": np.array(fn, float),
-                "fs": np.array(fs, float)}
+        return {
+            "pos": np.array(pos).reshape(-1, 2),
+            "damage": np.array(dmg),
+            "crack_type": np.array(typ, int),
+            "cohesive": np.array(coh, int),
+            "broken": np.array(brk, int),
+            "fn": np.array(fn, float),
+            "fs": np.array(fs, float),
+        }
 
     def cracks(self):
         """The cracks so far (Law2_VgcmGeom_VgcmPhys_CohesiveFrictional.cracks): dict of arrays pos (n, 2) where the
         point broke, iteration (O.iter then) and crack_type (CRACK_TYPES code)."""
         code = {name: c for c, name in CRACK_TYPES.items()}
         recs = self.law.cracks
-        return {"pos": np.array([(c["pos"][0], c["pos"][1]) for c in recs], float).reshape(-1, 2),
-                "iteration": np.array([c["iter"] for c in recs], np.int64),
-                "crack_type": np.array([code["tensile"] if c["type"] == "tensile" else code["shear"] for c in recs], int)}
+        return {
+            "pos": np.array([(c["pos"][0], c["pos"][1]) for c in recs], float).reshape(-1, 2),
+            "iteration": np.array([c["iter"] for c in recs], np.int64),
+            "crack_type": np.array([code["tensile"] if c["type"] == "tensile" else code["shear"] for c in recs], int),
+        }
 
 
 def vertices_xy(body, ks):
@@ -228,9 +247,10 @@ def vertices_xy(body, ks):
     body-frame vertices moved with the body (rigid)."""
     sh = body.shape
     if sh.flexible:
-        nodes = sh.nodes                  # one conversion of the node list
+        nodes = sh.nodes  # one conversion of the node list
         return [np.array((nodes[k][0], nodes[k][1])) for k in ks]
     from yade import Vector3
+
     vs, st = sh.vertices, body.state
     pos, ori = st.pos, st.ori
     out = []
@@ -240,8 +260,18 @@ def vertices_xy(body, ks):
     return out
 
 
-def build(asm, material=None, model="flexible", points=3, threads=None, damping=0.7, mass_scaling=True,
-          new_contacts=True, flexible=None, circle_width=2.0):
+def build(
+    asm,
+    material=None,
+    model="flexible",
+    points=3,
+    threads=None,
+    damping=0.7,
+    mass_scaling=True,
+    new_contacts=True,
+    flexible=None,
+    circle_width=2.0,
+):
     """Turn an Assembly into a running YADE scene (the current scene is reset); returns its `Scene`.
 
     asm           a vgcm.Assembly (vgcm.generate)
@@ -263,11 +293,20 @@ def build(asm, material=None, model="flexible", points=3, threads=None, damping=
     Body id = cell index.  Engines: ForceResetter, VgcmCollider (new_contacts), the InteractionLoop
     (Ig2_VgcmCell_VgcmCell_VgcmGeom, Ip2_VgcmMat_VgcmMat_VgcmPhys, Law2_VgcmGeom_VgcmPhys_CohesiveFrictional),
     VgcmIntegrator; the Laguerre contacts are created bonded."""
-    from yade.wrapper import (Omega, ForceResetter, VgcmCollider, InteractionLoop,
-                              Ig2_VgcmCell_VgcmCell_VgcmGeom, Ip2_VgcmMat_VgcmMat_VgcmPhys,
-                              Law2_VgcmGeom_VgcmPhys_CohesiveFrictional, VgcmIntegrator, Bo1_VgcmCell_Aabb)
+    from yade.wrapper import (
+        Omega,
+        ForceResetter,
+        VgcmCollider,
+        InteractionLoop,
+        Ig2_VgcmCell_VgcmCell_VgcmGeom,
+        Ip2_VgcmMat_VgcmMat_VgcmPhys,
+        Law2_VgcmGeom_VgcmPhys_CohesiveFrictional,
+        VgcmIntegrator,
+        Bo1_VgcmCell_Aabb,
+    )
     from yade import utils
     from .material import material as make_material
+
     if model not in MODELS:
         raise ValueError(f"model must be one of {sorted(MODELS)}, got {model!r}")
     model_flexible, forced = MODELS[model]
@@ -287,7 +326,9 @@ def build(asm, material=None, model="flexible", points=3, threads=None, damping=
     O = Omega()
     threads = O.numThreads if threads is None else threads
     if threads != O.numThreads:
-        raise ValueError(f"threads={threads!r} but yade runs {O.numThreads} OpenMP thread(s): start it as yade -j {threads}")
+        raise ValueError(
+            f"threads={threads!r} but yade runs {O.numThreads} OpenMP thread(s): start it as yade -j {threads}"
+        )
     if threads > 1 and "OMP_WAIT_POLICY" not in os.environ:
         warnings.warn(WAIT_POLICY_HINT, RuntimeWarning, stacklevel=2)
     mat = material if material is not None else make_material()
@@ -296,20 +337,27 @@ def build(asm, material=None, model="flexible", points=3, threads=None, damping=
     O.materials.append(mat)
     O.bodies.append([cell_body(asm, c, mat, flexible=bool(mask[c])) for c in range(len(asm.cells))])
     law = Law2_VgcmGeom_VgcmPhys_CohesiveFrictional(label=LABELS["law"])
-    loop = InteractionLoop([Ig2_VgcmCell_VgcmCell_VgcmGeom(points=points, circleWidth=float(circle_width))], [Ip2_VgcmMat_VgcmMat_VgcmPhys()], [law],
-                           label=LABELS["loop"])
+    loop = InteractionLoop(
+        [Ig2_VgcmCell_VgcmCell_VgcmGeom(points=points, circleWidth=float(circle_width))],
+        [Ip2_VgcmMat_VgcmMat_VgcmPhys()],
+        [law],
+        label=LABELS["loop"],
+    )
     integrator = VgcmIntegrator(damping=damping, massScaling=mass_scaling, label=LABELS["integrator"])
     engines = [ForceResetter()]
     if new_contacts:
         # boxes enlarged by a margin; the sort runs only when a cell may have left its box
-        engines.append(VgcmCollider([Bo1_VgcmCell_Aabb()], margin=0.02 * float(asm.cells["radius"].min()),
-                                    label=LABELS["collider"]))
+        engines.append(
+            VgcmCollider(
+                [Bo1_VgcmCell_Aabb()], margin=0.02 * float(asm.cells["radius"].min()), label=LABELS["collider"]
+            )
+        )
     O.engines = engines + [loop, integrator]
-    for a, b in zip(asm.edges["a"], asm.edges["b"]):            # the Laguerre contacts, bonded
+    for a, b in zip(asm.edges["a"], asm.edges["b"]):  # the Laguerre contacts, bonded
         utils.createInteraction(int(a), int(b))
     O.dt = 1.0 if mass_scaling else 1e-30
     integrator.refreshMasses()
-    if not mass_scaling:      # margin below dtSafety: the contact geometry (shape functions) moves a little
+    if not mass_scaling:  # margin below dtSafety: the contact geometry (shape functions) moves a little
         O.dt = 0.9 * integrator.dtSafety * integrator.criticalDt
         integrator.refreshMasses()
     return Scene(asm, mat, model, points, mask)
@@ -318,9 +366,11 @@ def build(asm, material=None, model="flexible", points=3, threads=None, damping=
 def check_circle_width(value, name="circle_width", of="the smaller radius"):
     """ValueError unless `value` (a contact width as a multiple of a radius) is a finite number > 0."""
     import numbers
+
     if isinstance(value, bool) or not isinstance(value, numbers.Real) or not (0 < value < float("inf")):
-        raise ValueError(f"{name} must be a number > 0 (the contact width as a multiple of {of}; 2: the diameter), "
-                         f"got {value!r}")
+        raise ValueError(
+            f"{name} must be a number > 0 (the contact width as a multiple of {of}; 2: the diameter), got {value!r}"
+        )
     return float(value)
 
 
@@ -332,10 +382,11 @@ def run(steps, intended_stop=None):
     log has it, "Exception occured"), unless `intended_stop` (a callable) returns True: an engine that pauses O
     on purpose (the protocols' sampler, when a stop rule fires).  Returns the number of steps taken."""
     from yade.wrapper import Omega
+
     O = Omega()
     if not (isinstance(steps, int) and not isinstance(steps, bool) and steps >= 1):
         raise ValueError(f"steps must be an integer >= 1, got {steps!r}")
-    guards = [e for e in O.engines if hasattr(e, "lastError")]          # VgcmIntegrator, VgcmCollider
+    guards = [e for e in O.engines if hasattr(e, "lastError")]  # VgcmIntegrator, VgcmCollider
     for e in guards:
         e.lastError = ""
     start = O.iter
@@ -345,6 +396,8 @@ def run(steps, intended_stop=None):
     if err:
         raise RuntimeError(err)
     if done < steps and not (intended_stop and intended_stop()):
-        raise RuntimeError(f"the run stopped after {done} of {steps} steps (iteration {O.iter}) without an error of "
-                           "the vgcm engines: another engine stopped it; YADE's log above names the cause")
+        raise RuntimeError(
+            f"the run stopped after {done} of {steps} steps (iteration {O.iter}) without an error of "
+            "the vgcm engines: another engine stopped it; YADE's log above names the cause"
+        )
     return done

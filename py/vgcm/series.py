@@ -26,6 +26,7 @@ cracks_tensile, cracks_shear.  Frames follow the curves that are kept: a control
 (O.loadTmp: 'adaptive', 'bracket') makes rows that the final curves drop, and `finish` deletes their
 frames, so the series is the history of the final curves (frame k at row k x every); it adds a last
 frame of the final state when the last row has none.  The series only reads the scene."""
+
 import os
 import re
 
@@ -56,23 +57,50 @@ def frame_data(scene, strain_at=None):
     flexible = np.asarray(scene.flexible, np.uint8)
     stress = scene.triangle_stress()
     owner = asm.node_cell[asm.triangles[:, 0]]
-    tensor = np.column_stack([stress[:, 0], stress[:, 1], np.zeros(len(stress)), stress[:, 2],
-                              np.zeros(len(stress)), np.zeros(len(stress))])
+    tensor = np.column_stack(
+        [stress[:, 0], stress[:, 1], np.zeros(len(stress)), stress[:, 2], np.zeros(len(stress)), np.zeros(len(stress))]
+    )
     cp = scene.contact_points()
     cr = scene.cracks()
     start = getattr(strain_at, "start", 0)
     steps = cr["iteration"] - start
     vertices = lambda n: np.arange(n).reshape(-1, 1)
     return {
-        "cells": (xy, [("polygon", polygons)], nodes, {"cell": np.arange(len(cells), dtype=np.int32), "flexible": flexible}),
-        "triangles": (xy, [("triangle", asm.triangles)], nodes,
-                      {"cell": owner.astype(np.int32), "stress": tensor, "von_mises": von_mises(stress)}),
-        "points": (cp["pos"], [("vertex", vertices(len(cp["pos"])))], {
-            "damage": cp["damage"], "broken": cp["broken"].astype(np.uint8), "crack_type": cp["crack_type"].astype(np.uint8),
-            "cohesive": cp["cohesive"].astype(np.uint8), "fn": cp["fn"], "fs": cp["fs"]}, {}),
-        "cracks": (cr["pos"], [("vertex", vertices(len(cr["pos"])))], {
-            "step": steps.astype(np.int64), "crack_type": cr["crack_type"].astype(np.uint8),
-            "strain": strain_at(steps) if strain_at is not None else np.zeros(len(steps))}, {}),
+        "cells": (
+            xy,
+            [("polygon", polygons)],
+            nodes,
+            {"cell": np.arange(len(cells), dtype=np.int32), "flexible": flexible},
+        ),
+        "triangles": (
+            xy,
+            [("triangle", asm.triangles)],
+            nodes,
+            {"cell": owner.astype(np.int32), "stress": tensor, "von_mises": von_mises(stress)},
+        ),
+        "points": (
+            cp["pos"],
+            [("vertex", vertices(len(cp["pos"])))],
+            {
+                "damage": cp["damage"],
+                "broken": cp["broken"].astype(np.uint8),
+                "crack_type": cp["crack_type"].astype(np.uint8),
+                "cohesive": cp["cohesive"].astype(np.uint8),
+                "fn": cp["fn"],
+                "fs": cp["fs"],
+            },
+            {},
+        ),
+        "cracks": (
+            cr["pos"],
+            [("vertex", vertices(len(cr["pos"])))],
+            {
+                "step": steps.astype(np.int64),
+                "crack_type": cr["crack_type"].astype(np.uint8),
+                "strain": strain_at(steps) if strain_at is not None else np.zeros(len(steps)),
+            },
+            {},
+        ),
     }
 
 
@@ -106,7 +134,7 @@ class Series(Observer):
         self.written, self.frames, self.count, self.write_time_s = [], [], 0, 0.0
         os.makedirs(self.dir, exist_ok=True)
         pattern = re.compile(rf"({'|'.join(PARTS)})_\d+\.vtu$")
-        for f in os.listdir(self.dir):             # an earlier run's frames
+        for f in os.listdir(self.dir):  # an earlier run's frames
             if pattern.match(f):
                 os.remove(os.path.join(self.dir, f))
 
@@ -127,32 +155,42 @@ class Series(Observer):
                 for p in paths.values():
                     os.remove(p)
         step = sampler.O.iter - sampler.start
-        if sampler.rows and (not frames or frames[-1][1] != step):    # the final state, with the last row's figures
+        if sampler.rows and (not frames or frames[-1][1] != step):  # the final state, with the last row's figures
             self._write(sampler, sampler.rows[-1], step)
             frames.append(self.written[-1])
         self.written = []
         self.frames = []
-        for k, (row, step, paths) in enumerate(frames):    # numbered 0, 1, ... (a name is freed before it is reused)
+        for k, (row, step, paths) in enumerate(frames):  # numbered 0, 1, ... (a name is freed before it is reused)
             new = {part: os.path.join(self.dir, f"{part}_{k:05d}.vtu") for part in paths}
             for part in paths:
                 os.replace(paths[part], new[part])
             self.frames.append((step, new))
         from .outputs import write_pvd
-        write_pvd(self.pvd, [(step, part, os.path.relpath(p, self.folder)) for step, paths in self.frames
-                             for part, p in paths.items()])
+
+        write_pvd(
+            self.pvd,
+            [(step, part, os.path.relpath(p, self.folder)) for step, paths in self.frames for part, p in paths.items()],
+        )
         return self.pvd
 
     def _write(self, sampler, row, step):
         import time
         from .outputs import write_vtu
+
         t0 = time.time()
         cracks = sampler.scene.law.crackCounts()
-        field = {"step": int(step), "strain": float(row[sampler.strain_key]), "load": float(row[sampler.key]),
-                 "cracks_tensile": int(cracks[0]), "cracks_shear": int(cracks[1])}
+        field = {
+            "step": int(step),
+            "strain": float(row[sampler.strain_key]),
+            "load": float(row[sampler.key]),
+            "cracks_tensile": int(cracks[0]),
+            "cracks_shear": int(cracks[1]),
+        }
         paths = {}
         for part, (pts, cells, pdata, cdata) in frame_data(sampler.scene, StrainAt(sampler)).items():
-            paths[part] = write_vtu(os.path.join(self.dir, f"{part}_{self.count:05d}.vtu"), pts, cells, pdata, cdata, field,
-                                    float32=True)
+            paths[part] = write_vtu(
+                os.path.join(self.dir, f"{part}_{self.count:05d}.vtu"), pts, cells, pdata, cdata, field, float32=True
+            )
         self.count += 1
         self.written.append((row, step, paths))
         self.write_time_s += time.time() - t0

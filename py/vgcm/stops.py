@@ -10,20 +10,22 @@ Code decides on `why` and `after_peak`, never on the wording.  A lab test's JSON
 (`stop`), the value (`stop_reason`: Why's value) and `stop_after_peak`; `no_peak_in` reads them.
 
 Only the standard library is imported (vgcm.jobs reads results without numpy or YADE)."""
+
 import enum
 
 
 class Why(enum.Enum):
     """The stop rules (vgcm.loading.Sampler) and the controls' own stops (vgcm.adaptive, vgcm.brackets)."""
-    LOAD_DROP = "load_drop"                  # after the peak, the load fell below stop_fraction x it
-    POST_PEAK_STRAIN = "post_peak_strain"    # after the peak, the strain passed post_peak_strain x its strain
-    STRAIN_LIMIT = "strain_limit"            # max_strain
-    STEP_BUDGET = "step_budget"              # max_steps
-    NON_FINITE = "non_finite"                # the load is not finite
-    FAST_PEAK = "fast_peak"                  # adaptive: the fast pass confirmed its peak
-    PROBE_SETTLED = "probe_settled"          # adaptive: the probe's rest settled
-    LATE_PEAK = "late_peak"                  # adaptive: the slow pass's peak is late (a fallback follows)
-    HOLD_ENDED = "hold_ended"                # bracket: a hold was classified
+
+    LOAD_DROP = "load_drop"  # after the peak, the load fell below stop_fraction x it
+    POST_PEAK_STRAIN = "post_peak_strain"  # after the peak, the strain passed post_peak_strain x its strain
+    STRAIN_LIMIT = "strain_limit"  # max_strain
+    STEP_BUDGET = "step_budget"  # max_steps
+    NON_FINITE = "non_finite"  # the load is not finite
+    FAST_PEAK = "fast_peak"  # adaptive: the fast pass confirmed its peak
+    PROBE_SETTLED = "probe_settled"  # adaptive: the probe's rest settled
+    LATE_PEAK = "late_peak"  # adaptive: the slow pass's peak is late (a fallback follows)
+    HOLD_ENDED = "hold_ended"  # bracket: a hold was classified
 
 
 #: the stops of a run that has no confirmed peak unless `after_peak`

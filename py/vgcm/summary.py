@@ -7,19 +7,27 @@ lines on stdout.
     describe(data)           a few lines of a lab test's JSON dict
 
 The measurements themselves are vgcm.macro's; vgcm.lab writes the files."""
+
 from . import macro, stops
 
 
 def macro_summary(res, p):
     """The macro-properties of one loading run (vgcm.macro) and how it ended."""
     c = res.curves
-    summary = {"steps": res.steps, **stops.as_json(res.stop),
-               "cracks": {"tensile": int(c["cracks_tensile"][-1]), "shear": int(c["cracks_shear"][-1])}}
+    summary = {
+        "steps": res.steps,
+        **stops.as_json(res.stop),
+        "cracks": {"tensile": int(c["cracks_tensile"][-1]), "shear": int(c["cracks_shear"][-1])},
+    }
     if res.name == "brazilian":
         s, e = _peak(res, c["eps_a"], c["sigma_t"])
         i = _peak_row(c["eps_a"], c["sigma_t"], s, e)
-        summary.update(peak_stress=s, peak_strain=e, tensile_strength_indirect=s,
-                       peak_load=float(c["P"][i]) if i is not None else float(c["P"].max()))
+        summary.update(
+            peak_stress=s,
+            peak_strain=e,
+            tensile_strength_indirect=s,
+            peak_load=float(c["P"][i]) if i is not None else float(c["P"].max()),
+        )
         summary.update(_evidence(res, c["eps_a"], c["sigma_t"], s, e))
         summary.update(_circle_contacts(c, i))
         summary.update(_cracks_at_peak(c, i, "the disc turned or slid between the platens (raise platen_friction)"))
@@ -29,15 +37,18 @@ def macro_summary(res, p):
     lat = -c["eps_l"] if tension else c["eps_l"]
     s, e = _peak(res, strain, c["load"])
     lo, hi = p["modulus_range"]
-    summary.update(peak_strain=e, modulus_method=f"least squares over the pre-peak samples at "
-                                                 f"{100 * lo:g}-{100 * hi:g} % of the peak load")
+    summary.update(
+        peak_strain=e,
+        modulus_method=f"least squares over the pre-peak samples at {100 * lo:g}-{100 * hi:g} % of the peak load",
+    )
     try:
-        summary["E"], summary["nu"] = macro.elastic_moduli(strain, c["load"], lat, lo=lo, hi=hi,
-                                                           skip=res.extra["peak_skip"], drop=res.extra["peak_drop"])
-    except ValueError as err:          # keep the strengths of a long run; say why E is missing
+        summary["E"], summary["nu"] = macro.elastic_moduli(
+            strain, c["load"], lat, lo=lo, hi=hi, skip=res.extra["peak_skip"], drop=res.extra["peak_drop"]
+        )
+    except ValueError as err:  # keep the strengths of a long run; say why E is missing
         summary["E"], summary["nu"], summary["modulus_error"] = None, None, str(err)
     secants = res.extra.get("secants")
-    if secants:                        # a control's state at rest: E and nu as secants (vgcm.loading.Control)
+    if secants:  # a control's state at rest: E and nu as secants (vgcm.loading.Control)
         origin, at_rest, method = secants
         E, nu = macro.secant_moduli(origin, at_rest, -1.0 if tension else 1.0)
         summary.update(E_curve=summary["E"], nu_curve=summary["nu"], E=E, nu=nu, modulus_method=method)
@@ -69,7 +80,7 @@ def _cracks_at_peak(c, i, cause):
     if i is None:
         return {}
     n = {"tensile": int(c["cracks_tensile"][i]), "shear": int(c["cracks_shear"][i])}
-    cracks_at_end = int(c["cracks_tensile"][-1]) + int(c["cracks_shear"][-1])     # broken points stay broken
+    cracks_at_end = int(c["cracks_tensile"][-1]) + int(c["cracks_shear"][-1])  # broken points stay broken
     why = "" if cracks_at_end else f"no crack at the peak nor after it: {cause}; the peak is not a strength"
     return {"cracks_at_peak": n, "not_a_strength": why}
 
@@ -77,6 +88,7 @@ def _cracks_at_peak(c, i, cause):
 def _peak_row(strain, load, peak, peak_strain):
     """The index of the first row of the curves at (peak_strain, peak), as vgcm.macro.peak found them; None if none is."""
     import numpy as np
+
     at = np.flatnonzero((strain == peak_strain) & (load == peak))
     return int(at[0]) if len(at) else None
 
@@ -88,7 +100,10 @@ def _circle_contacts(c, i):
     if "circle_contacts" not in c:
         return {}
     at = lambda k: int(c[k][i]) if i is not None else None
-    return {"circle_contacts_at_peak": at("circle_contacts"), "circle_contacts_compressed_at_peak": at("circle_contacts_compressed")}
+    return {
+        "circle_contacts_at_peak": at("circle_contacts"),
+        "circle_contacts_compressed_at_peak": at("circle_contacts_compressed"),
+    }
 
 
 def _evidence(res, strain, load, peak, peak_strain):
@@ -106,19 +121,27 @@ def _evidence(res, strain, load, peak, peak_strain):
     qs = None
     if i is not None:
         rate = float(c["speed"][i]) * x["loading"]["rate"]
-        qs = {"speed_at_peak": float(c["speed"][i]), "rate_at_peak": rate, "rate_at_peak_vs_default": rate / x["default_rate"],
-              "unbalanced_at_peak": float(c["unbalanced"][i])}
+        qs = {
+            "speed_at_peak": float(c["speed"][i]),
+            "rate_at_peak": rate,
+            "rate_at_peak_vs_default": rate / x["default_rate"],
+            "unbalanced_at_peak": float(c["unbalanced"][i]),
+        }
     return {"loading": x["loading"], "control": x["control"], "quasi_static": qs}
 
 
 def describe(data):
     """A few lines of the macro-properties (hold tests: one line per hold) for stdout."""
     m = lambda k: f"{data[k] / 1e6:.2f} MPa" if data.get(k) is not None else "-"
-    lines = [f"{data['test']}: {data['params']['model']}, {data['params']['law']}, {data['cells']} cells, "
-             f"{data['steps']} steps, {data['wall_time_s']:.1f} s"]
+    lines = [
+        f"{data['test']}: {data['params']['model']}, {data['params']['law']}, {data['cells']} cells, "
+        f"{data['steps']} steps, {data['wall_time_s']:.1f} s"
+    ]
     if data["params"].get("flexible_band") is not None:
-        lines.append(f"  mixed scene: {data['flexible_cells']} flexible cells (central band "
-                     f"{data['params']['flexible_band']:g} x height), {data['cells'] - data['flexible_cells']} rigid")
+        lines.append(
+            f"  mixed scene: {data['flexible_cells']} flexible cells (central band "
+            f"{data['params']['flexible_band']:g} x height), {data['cells'] - data['flexible_cells']} rigid"
+        )
     if data.get("E") is not None:
         lines.append(f"  E = {data['E'] / 1e9:.2f} GPa, nu = {data['nu']:.3f} ({data['modulus_method']})")
     for k in ("peak_stress", "tensile_strength_direct", "tensile_strength_indirect", "sigma_c", "c"):
@@ -127,21 +150,36 @@ def describe(data):
     for k, unit in (("phi_deg", "deg"), ("hb_m", "")):
         if k in data:
             lines.append(f"  {k} = {data[k]:.2f} {unit}")
-    fits = [(k, what) for k, what in (("mc_free", "free intercept"), ("mc_anchored", "anchored at sigma_c"),
-                                      ("mc_free_range", "free intercept"), ("mc_anchored_range", "anchored at sigma_c"))
-            if data.get(k)]
+    fits = [
+        (k, what)
+        for k, what in (
+            ("mc_free", "free intercept"),
+            ("mc_anchored", "anchored at sigma_c"),
+            ("mc_free_range", "free intercept"),
+            ("mc_anchored_range", "anchored at sigma_c"),
+        )
+        if data.get(k)
+    ]
     if fits:
         lines.append("  Mohr-Coulomb fits (c, phi, k, rms of sigma_1; c and phi_deg above: the first):")
     for k, what in fits:
         f = data[k]
         where = f"{what}, sigma_3 {f['range'][0] / 1e6:g}-{f['range'][1] / 1e6:g} MPa"
-        lines.append(f"    {where}: " + (f["error"] if "error" in f else
-                                          f"{f['c'] / 1e6:.2f} MPa, {f['phi_deg']:.2f} deg, {f['k']:.3f}, {f['rms'] / 1e6:.2f} MPa"))
+        lines.append(
+            f"    {where}: "
+            + (
+                f["error"]
+                if "error" in f
+                else f"{f['c'] / 1e6:.2f} MPa, {f['phi_deg']:.2f} deg, {f['k']:.3f}, {f['rms'] / 1e6:.2f} MPa"
+            )
+        )
     lines.append(f"  cracks: {data['cracks']['tensile']} tensile, {data['cracks']['shear']} shear")
     lines += hold_lines(data.get("control"))
     if data.get("circle_contacts_at_peak") is not None:
-        lines.append(f"  circle contacts at the peak: {data['circle_contacts_at_peak']} "
-                     f"({data['circle_contacts_compressed_at_peak']} in compression)")
+        lines.append(
+            f"  circle contacts at the peak: {data['circle_contacts_at_peak']} "
+            f"({data['circle_contacts_compressed_at_peak']} in compression)"
+        )
     return "\n".join(lines)
 
 
@@ -149,13 +187,19 @@ def hold_lines(record):
     """The holds and the bracket of a control record that has them (vgcm.brackets), as lines."""
     if not isinstance(record, dict) or "holds" not in record or "bracket" not in record:
         return []
-    lines = [f"  hold at strain {h['strain']:.4e} (asked {h['level']:.4e}): {h['start_load'] / 1e6:.3f} -> "
-             f"{h['end_load'] / 1e6:.3f} MPa in {h['rest_steps']} steps at rest, cracks {h['cracks'][0]} -> "
-             f"{h['cracks'][1]}: {h['outcome']}" for h in record["holds"] if h.get("strain") is not None]
+    lines = [
+        f"  hold at strain {h['strain']:.4e} (asked {h['level']:.4e}): {h['start_load'] / 1e6:.3f} -> "
+        f"{h['end_load'] / 1e6:.3f} MPa in {h['rest_steps']} steps at rest, cracks {h['cracks'][0]} -> "
+        f"{h['cracks'][1]}: {h['outcome']}"
+        for h in record["holds"]
+        if h.get("strain") is not None
+    ]
     b = record["bracket"] or {}
     if b.get("lower") is not None:
-        lines.append(f"  quasi-static bracket: {b['lower'] / 1e6:.3f}-{b['upper'] / 1e6:.3f} MPa "
-                     f"(width {100 * b['width']:.2f} %; {record['end']})")
+        lines.append(
+            f"  quasi-static bracket: {b['lower'] / 1e6:.3f}-{b['upper'] / 1e6:.3f} MPa "
+            f"(width {100 * b['width']:.2f} %; {record['end']})"
+        )
     elif b:
         lines.append(f"  quasi-static bracket: none ({b['why']}; {record['end']})")
     return lines

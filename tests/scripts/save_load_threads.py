@@ -2,6 +2,7 @@
 """Run by tests/test_threads.py as `yade -j N -n -x` this script: a flexible
 specimen under a random velocity field, saved at step 50 and continued; the
 reloaded run is continued too.  Prints the two states' largest differences."""
+
 import sys
 import tempfile
 

@@ -5,6 +5,7 @@ digest of a small flexible specimen's nodes, forces and energy sums after 300
 cracking steps under a random velocity field (the same numbers for any policy and
 process: each cell is computed by one thread, whichever it is, and the sums over
 contacts do not depend on which thread computed which contact)."""
+
 import hashlib
 import os
 import warnings
@@ -26,8 +27,15 @@ O.run(300, True)
 x = np.concatenate([np.array(b.shape.nodes).ravel() for b in O.bodies])
 f = np.concatenate([np.r_[i.phys.fn, i.phys.fs] for i in O.interactions])
 # the sums over contacts too: the unbalanced force ratio (a servo reads it), the dissipated energies
-sums = [scene.integrator.unbalanced, scene.law.dissipatedDamage, scene.law.dissipatedFriction, scene.integrator.dampingWork]
+sums = [
+    scene.integrator.unbalanced,
+    scene.law.dissipatedDamage,
+    scene.law.dissipatedFriction,
+    scene.integrator.dampingWork,
+]
 assert sums[1] > 0 and sums[2] > 0, sums
 digest = hashlib.sha1(np.r_[x, f, sums].tobytes()).hexdigest()[:16]
-print(f"RESULT threads={O.numThreads} policy={os.environ.get('OMP_WAIT_POLICY', '(unset)')} warned={warned} "
-      f"digest={digest} fmax={np.abs(f).max():.6g}")
+print(
+    f"RESULT threads={O.numThreads} policy={os.environ.get('OMP_WAIT_POLICY', '(unset)')} warned={warned} "
+    f"digest={digest} fmax={np.abs(f).max():.6g}"
+)

@@ -5,6 +5,7 @@ parameter it varies when the other two have their defaults (the model's Table-1 
 the inner mesh's FE_DEFAULTS).  The plots need matplotlib (imported when plotting).
 
     yade -n -x scripts/sweep_plots.py runs/sweeps   -> runs/sweeps/sweep_kn.png, sweep_eta.png, sweep_nufe.png, sweeps.md"""
+
 import glob
 import json
 import os
@@ -12,9 +13,11 @@ import os
 from ..material import FE_DEFAULTS, TABLE1
 
 #: (material key varied, axis label, models, PNG name)
-SWEEPS = (("kn", "K_n [Pa/m]", ("rigid", "flexible"), "sweep_kn"),
-          ("eta", "eta = k_s/k_n", ("rigid", "flexible"), "sweep_eta"),
-          ("fe_poisson", "nu_fe", ("flexible",), "sweep_nufe"))
+SWEEPS = (
+    ("kn", "K_n [Pa/m]", ("rigid", "flexible"), "sweep_kn"),
+    ("eta", "eta = k_s/k_n", ("rigid", "flexible"), "sweep_eta"),
+    ("fe_poisson", "nu_fe", ("flexible",), "sweep_nufe"),
+)
 
 
 def defaults(model):
@@ -50,8 +53,10 @@ def series(runs, model, vary):
 def plot(runs, folder):
     """One PNG per sweep (E and nu side by side) in folder; returns their paths."""
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     written = []
     for vary, xlabel, models, name in SWEEPS:
         fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.6))
@@ -81,8 +86,10 @@ def sweep_table(runs):
     rows = ["| OUT | model | K_n [Pa/m] | eta | nu_fe | E [GPa] | nu |", "|---|---|---|---|---|---|---|"]
     for d in runs:
         m = d["material"]
-        rows.append(f"| {d['params']['OUT']} | {d['params']['model']} | {m['kn']:.4g} | {m['eta']:g} | {m['fe_poisson']:g} | "
-                    f"{d['E'] / 1e9:.2f} | {d['nu']:.3f} |")
+        rows.append(
+            f"| {d['params']['OUT']} | {d['params']['model']} | {m['kn']:.4g} | {m['eta']:g} | {m['fe_poisson']:g} | "
+            f"{d['E'] / 1e9:.2f} | {d['nu']:.3f} |"
+        )
     return "\n".join(rows) + "\n"
 
 

@@ -4,6 +4,7 @@ rate-convergence table of a quasi-static check (docs/studies/quasi-static.md).  
 
     yade -n -x scripts/summarize.py runs/table1        -> runs/table1/summary.md
     yade -n -x scripts/rate_table.py runs/quasistatic-seeds [key=KEY]   -> runs/quasistatic-seeds/rates.md"""
+
 import csv
 import glob
 import json
@@ -12,16 +13,31 @@ import statistics
 
 from ..loading import SOURCE_RATE
 
-SUMMARY_COLUMNS = (("test", "test", None), ("model", "model", None), ("law", "law", None), ("seed", "seed", None),
-                   ("rate", "rate [m/step]", None), ("E", "E [GPa]", 1e9), ("nu", "nu", 1),
-                   ("peak_stress", "peak [MPa]", 1e6), ("tensile_strength_direct", "sigma_t,dir [MPa]", 1e6),
-                   ("tensile_strength_indirect", "sigma_t,ind [MPa]", 1e6), ("c", "c [MPa]", 1e6),
-                   ("phi_deg", "phi [deg]", 1), ("hb_m", "m_HB", 1), ("steps", "steps", None),
-                   ("wall_time_s", "wall [s]", 1))
+SUMMARY_COLUMNS = (
+    ("test", "test", None),
+    ("model", "model", None),
+    ("law", "law", None),
+    ("seed", "seed", None),
+    ("rate", "rate [m/step]", None),
+    ("E", "E [GPa]", 1e9),
+    ("nu", "nu", 1),
+    ("peak_stress", "peak [MPa]", 1e6),
+    ("tensile_strength_direct", "sigma_t,dir [MPa]", 1e6),
+    ("tensile_strength_indirect", "sigma_t,ind [MPa]", 1e6),
+    ("c", "c [MPa]", 1e6),
+    ("phi_deg", "phi [deg]", 1),
+    ("hb_m", "m_HB", 1),
+    ("steps", "steps", None),
+    ("wall_time_s", "wall [s]", 1),
+)
 
 #: the strength a rate-convergence table follows, per test
-STRENGTH_KEY = {"uniaxial": "peak_stress", "biaxial": "peak_stress", "tension": "tensile_strength_direct",
-                "brazilian": "tensile_strength_indirect"}
+STRENGTH_KEY = {
+    "uniaxial": "peak_stress",
+    "biaxial": "peak_stress",
+    "tension": "tensile_strength_direct",
+    "brazilian": "tensile_strength_indirect",
+}
 
 
 def read_curves(path):
@@ -67,7 +83,10 @@ def rate_table(jsons, key=None, source_rate=SOURCE_RATE):
     jsons: result dicts (OUT/<test>.json) with params 'rate' and 'seed'."""
     groups, steps_of = {}, {}
     # the runs' model and law (the law from the material when params leave it at its default)
-    kind = lambda d: (d["params"].get("model", "flexible"), (d.get("material") or {}).get("law") or d["params"].get("law", "brittle"))
+    kind = lambda d: (
+        d["params"].get("model", "flexible"),
+        (d.get("material") or {}).get("law") or d["params"].get("law", "brittle"),
+    )
     kinds = {kind(d) for d in jsons}
     for d in jsons:
         k = key or STRENGTH_KEY.get(d.get("test"))
@@ -76,8 +95,10 @@ def rate_table(jsons, key=None, source_rate=SOURCE_RATE):
         g = " ".join(kind(d)) + " " + d["test"] if len(kinds) > 1 else d["test"]
         groups.setdefault(g, {}).setdefault(d["params"]["rate"], {})[d["params"]["seed"]] = d[k]
         steps_of.setdefault(g, {}).setdefault(d["params"]["rate"], {})[d["params"]["seed"]] = d["steps"]
-    lines = ["| test | rate (× source) | seeds | mean [MPa] | std [MPa] | Δ mean | seed 1 [MPa] | Δ seed 1 | steps (mean) |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        "| test | rate (× source) | seeds | mean [MPa] | std [MPa] | Δ mean | seed 1 [MPa] | Δ seed 1 | steps (mean) |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
     for test in sorted(groups):
         prev_mean = prev_one = None
         prev_n = 0
@@ -90,8 +111,10 @@ def rate_table(jsons, key=None, source_rate=SOURCE_RATE):
             dm = f"{100 * (mean / prev_mean - 1):+.1f} %" if prev_mean and len(vals) > 1 and prev_n > 1 else ""
             d1 = f"{100 * (one / prev_one - 1):+.1f} %" if one and prev_one else ""
             steps = statistics.mean(steps_of[test][rate].values())
-            lines.append(f"| {test} | 1/{source_rate / rate:.0f} | {len(vals)} | {mean:.2f} | {'' if std != std else f'{std:.2f}'} | {dm} | "
-                         f"{'' if one is None else f'{one:.2f}'} | {d1} | {steps:.0f} |")
+            lines.append(
+                f"| {test} | 1/{source_rate / rate:.0f} | {len(vals)} | {mean:.2f} | {'' if std != std else f'{std:.2f}'} | {dm} | "
+                f"{'' if one is None else f'{one:.2f}'} | {d1} | {steps:.0f} |"
+            )
             prev_mean, prev_one, prev_n = mean, one, len(vals)
     return "\n".join(lines) + "\n"
 

@@ -10,6 +10,7 @@ Standard library only (no YADE, no numpy).  The knobs, their values and the two 
 brazilian.json; a run's knob is found from its `params` (the knob parameters that differ from the baseline's run
 of the same test), not from the folder name.  The baseline runs each test at its library default rate (RATES);
 the rate knob is a factor on those rates, so one value moves both tests alike."""
+
 import glob
 import json
 import math
@@ -18,7 +19,7 @@ import statistics
 
 from ..loading import BRAZILIAN_RATE, RATE, SOURCE_RATE
 
-RATES = {"uniaxial": RATE, "brazilian": BRAZILIAN_RATE}   # the baseline's rate of each test
+RATES = {"uniaxial": RATE, "brazilian": BRAZILIAN_RATE}  # the baseline's rate of each test
 SEEDS = (1, 2, 3)
 TESTS = ("uniaxial", "brazilian")
 QUANTITIES = (  # (key, test, label, scale, decimals)
@@ -34,10 +35,18 @@ PROFILES = (("quick screening", 15.0), ("calibration", 5.0), ("publication", 2.0
 
 BASE = dict(model="flexible", points=3, dmin=0.002, dmax=0.004, mass_scaling=True, damping=0.7, flexible_band=None)
 SETUPS = {
-    "full": dict(table="scripts/tables/tradeoffs.txt", out="runs/tradeoffs", page="docs/studies/tradeoffs-full.md",
-                 base=dict(BASE, width=0.08, height=0.16, diameter=0.08)),
-    "reduced": dict(table="scripts/tables/tradeoffs-reduced.txt", out="runs/tradeoffs-reduced",
-                    page="docs/studies/tradeoffs-reduced.md", base=dict(BASE, width=0.04, height=0.08, diameter=0.04)),
+    "full": dict(
+        table="scripts/tables/tradeoffs.txt",
+        out="runs/tradeoffs",
+        page="docs/studies/tradeoffs-full.md",
+        base=dict(BASE, width=0.08, height=0.16, diameter=0.08),
+    ),
+    "reduced": dict(
+        table="scripts/tables/tradeoffs-reduced.txt",
+        out="runs/tradeoffs-reduced",
+        page="docs/studies/tradeoffs-reduced.md",
+        base=dict(BASE, width=0.04, height=0.08, diameter=0.04),
+    ),
 }
 #: the rate knob: factors on each test's default rate (RATES); 1/4: uniaxial 1/256, Brazilian 1/1024 of the source's,
 #: two halvings below the defaults that passed the quasi-static check (docs/studies/quasi-static.md)
@@ -54,11 +63,24 @@ KNOBS = {
     "damping": (("damping",), [(0.3,), (0.5,), (0.7,), (0.9,)], "slowest-rate"),
     "flexible_band": (("flexible_band",), [(None,), (0.3,)], (None,)),
 }
-KNOB_TITLES = {"model": "Model", "points": "Lobatto points per edge", "grain": "Grain size (D_max/D_min = 2)",
-               "rate": "Loading rate", "mass_scaling": "Mass scaling", "damping": "Local damping α",
-               "flexible_band": "Flexible cells only in a central band (mixed scene)"}
-KNOB_SHORT = {"model": "model", "points": "points", "grain": "D_min–D_max", "rate": "rate", "mass_scaling": "mass scaling",
-              "damping": "α", "flexible_band": "flexible cells"}
+KNOB_TITLES = {
+    "model": "Model",
+    "points": "Lobatto points per edge",
+    "grain": "Grain size (D_max/D_min = 2)",
+    "rate": "Loading rate",
+    "mass_scaling": "Mass scaling",
+    "damping": "Local damping α",
+    "flexible_band": "Flexible cells only in a central band (mixed scene)",
+}
+KNOB_SHORT = {
+    "model": "model",
+    "points": "points",
+    "grain": "D_min–D_max",
+    "rate": "rate",
+    "mass_scaling": "mass scaling",
+    "damping": "α",
+    "flexible_band": "flexible cells",
+}
 #: the time-integration knobs: every measured run of them is a full setting (rate, alpha, mass scaling) with an error
 #: against the same reference (the slowest rate), so they are recommended jointly, as one setting
 TIME_KNOBS = ("rate", "damping", "mass_scaling")
@@ -66,10 +88,36 @@ TIME_KNOBS = ("rate", "damping", "mass_scaling")
 PICKED = tuple(k for k in KNOBS if k not in TIME_KNOBS) + ("time",)
 KNOB_KEYS = sorted({k for keys, _, _ in KNOBS.values() for k in keys})
 #: parameters that must equal the baseline's in every run of a batch (else the run is not one-knob)
-FIXED_KEYS = ("law", "width", "height", "diameter", "porosity", "modulus_range", "ramp_steps", "peak_drop", "stop_fraction",
-              "post_peak_strain", "max_strain", "sample_every")
-COLUMNS = ("model", "points", "dmin", "dmax", "rate", "mass_scaling", "damping", "flexible_band", "width", "height",
-           "diameter", "seed", "plots", "vtk")
+FIXED_KEYS = (
+    "law",
+    "width",
+    "height",
+    "diameter",
+    "porosity",
+    "modulus_range",
+    "ramp_steps",
+    "peak_drop",
+    "stop_fraction",
+    "post_peak_strain",
+    "max_strain",
+    "sample_every",
+)
+COLUMNS = (
+    "model",
+    "points",
+    "dmin",
+    "dmax",
+    "rate",
+    "mass_scaling",
+    "damping",
+    "flexible_band",
+    "width",
+    "height",
+    "diameter",
+    "seed",
+    "plots",
+    "vtk",
+)
 
 
 def knob_values(knob):
@@ -138,7 +186,7 @@ def table_lines(setup):
     """The (test, params, OUT) of every run of a setup: the baseline once per seed, then each non-baseline knob
     value; a rate factor f runs each test at f x its default rate."""
     s = SETUPS[setup]
-    base = dict(s["base"], rate=1.0, plots=False, vtk=False)   # rate: the factor here; no PNG/VTK (not measured)
+    base = dict(s["base"], rate=1.0, plots=False, vtk=False)  # rate: the factor here; no PNG/VTK (not measured)
     jobs = []
     for seed in SEEDS:
         jobs.append((dict(base, seed=seed), f"{s['out']}/baseline-s{seed}"))
@@ -146,7 +194,7 @@ def table_lines(setup):
         for value in knob_values(knob):
             p = dict(base, **dict(zip(keys, value)))
             if all(same(p[k], base[k]) for k in keys):
-                continue                                  # the baseline
+                continue  # the baseline
             for seed in SEEDS:
                 jobs.append((dict(p, seed=seed), f"{s['out']}/{slug(knob, value)}-s{seed}"))
     return [(test, dict(p, rate=p["rate"] * RATES[test]), out) for p, out in jobs for test in TESTS]
@@ -243,8 +291,11 @@ def classify(runs):
         if d["_folder"].startswith("baseline"):
             bps.setdefault(d["test"], d["params"])
     if set(bps) != set(TESTS):
-        raise SystemExit("no baseline-* run of " + " or ".join(t for t in TESTS if t not in bps)
-                         + " found (the folders of the baseline are named baseline-s<seed>)")
+        raise SystemExit(
+            "no baseline-* run of "
+            + " or ".join(t for t in TESTS if t not in bps)
+            + " found (the folders of the baseline are named baseline-s<seed>)"
+        )
     groups, other = {}, []
     for d in runs:
         p, bp = d["params"], bps[d["test"]]
@@ -299,10 +350,15 @@ def group_stats(runs):
     out = {}
     for test in TESTS:
         rs = [d for d in runs if d["test"] == test]
-        out[test] = {"n": len(rs), "seeds": sorted(d["params"]["seed"] for d in rs),
-                     "time": stats([run_time(d) for d in rs]), "wall": wall_only(rs), "steps": stats([d["steps"] for d in rs]),
-                     "cells": stats([d["cells"] for d in rs]),
-                     "flexible_cells": stats([d.get("flexible_cells") for d in rs])}
+        out[test] = {
+            "n": len(rs),
+            "seeds": sorted(d["params"]["seed"] for d in rs),
+            "time": stats([run_time(d) for d in rs]),
+            "wall": wall_only(rs),
+            "steps": stats([d["steps"] for d in rs]),
+            "cells": stats([d["cells"] for d in rs]),
+            "flexible_cells": stats([d.get("flexible_cells") for d in rs]),
+        }
     for key, test, *_ in QUANTITIES:
         out[key] = stats([d.get(key) for d in runs if d["test"] == test])
     return out
@@ -315,7 +371,7 @@ def change(s, ref):
     if m is None or m0 is None or m0 == 0:
         return None, False
     pct = 100.0 * (m - m0) / abs(m0)
-    resolved = sd is not None and sd0 is not None and abs(m - m0) > 2 * math.sqrt(sd ** 2 / n + sd0 ** 2 / n0)
+    resolved = sd is not None and sd0 is not None and abs(m - m0) > 2 * math.sqrt(sd**2 / n + sd0**2 / n0)
     return pct, resolved
 
 
@@ -338,7 +394,7 @@ class Analysis:
     def __init__(self, runs, setup=None):
         self.runs = runs
         self.bps, groups, self.other = classify(runs)
-        self.bp = dict(self.bps["uniaxial"], rate=1.0)     # the knob values of the baseline (rate: the factor 1)
+        self.bp = dict(self.bps["uniaxial"], rate=1.0)  # the knob values of the baseline (rate: the factor 1)
         self.rates = {t: p["rate"] for t, p in self.bps.items()}
         self.setup = setup or self._setup()
         self.base = group_stats(groups.get(("baseline", None), []))
@@ -354,8 +410,11 @@ class Analysis:
             rows = []
             for v in values:
                 is_base = same(list(v), list(bval))
-                rs = groups.get(("baseline", None), []) if is_base else next(
-                    (g for (kn, w), g in groups.items() if kn == knob and same(list(w), list(v))), [])
+                rs = (
+                    groups.get(("baseline", None), [])
+                    if is_base
+                    else next((g for (kn, w), g in groups.items() if kn == knob and same(list(w), list(v))), [])
+                )
                 rows.append({"value": v, "baseline": is_base, "stats": group_stats(rs), "runs": rs})
             if knob == "rate":
                 rows.sort(key=lambda r: -r["value"][0])
@@ -378,7 +437,9 @@ class Analysis:
                 return "the baseline", self.base
             r = min(rows, key=lambda r: r["value"][0])
             return f"the slowest rate ({factor_text(r['value'][0])}: {rates_text(r['value'][0])})", r["stats"]
-        r = next((r for r in self.knobs[knob] if same(list(r["value"]), list(ref)) and r["stats"]["uniaxial"]["n"]), None)
+        r = next(
+            (r for r in self.knobs[knob] if same(list(r["value"]), list(ref)) and r["stats"]["uniaxial"]["n"]), None
+        )
         return (label(knob, ref), r["stats"]) if r else (f"the baseline ({label(knob, ref)} not measured)", self.base)
 
     def pick(self, knob, tol):

@@ -7,19 +7,46 @@ this module and validation_data make the measured parts.  Needs numpy and scipy 
 
 The runs and what is measured on them: vgcm.studies.validation_data; here the verdicts on the findings, the
 tables and the page."""
+
 import os
 import statistics
 
 from .templates import fill
 from .validation_data import (  # noqa: F401  (the measured part, also used by the tests through this module)
-    TESTS, SEEDS, SETS, PLASTIC, BIAXIAL_MPA, ENVELOPE_MPA,
-    CAMPAIGNS, QUANTITIES, STRENGTH, FRACTION, SUDDEN, SLOPE_RANGES,
-    SINGLE_SLOPE, SWEEP_PAGE, E_FLAT, Validation, collect, stats,
-    quantity, envelope_points, envelope_bounds, envelope_fits, post_peak, post_peak_increment,
-    slope_change, plastic_vs_current, as_plastic, parse_sweeps, wall_times)
+    TESTS,
+    SEEDS,
+    SETS,
+    PLASTIC,
+    BIAXIAL_MPA,
+    ENVELOPE_MPA,
+    CAMPAIGNS,
+    QUANTITIES,
+    STRENGTH,
+    FRACTION,
+    SUDDEN,
+    SLOPE_RANGES,
+    SINGLE_SLOPE,
+    SWEEP_PAGE,
+    E_FLAT,
+    Validation,
+    collect,
+    stats,
+    quantity,
+    envelope_points,
+    envelope_bounds,
+    envelope_fits,
+    post_peak,
+    post_peak_increment,
+    slope_change,
+    plastic_vs_current,
+    as_plastic,
+    parse_sweeps,
+    wall_times,
+)
 
 
 # --- the source's findings -----------------------------------------------------------------------------------
+
 
 def verdict(parts):
     """'reproduced', 'not reproduced' or 'not checked here' of [(label, True / False / None)]; a mix names the labels."""
@@ -117,7 +144,9 @@ def finding_envelope(v):
         x = mpa * 1e6
         a, b = (pf.get(x, bf.get(x)), x in bf), (pr.get(x, br.get(x)), x in br)
         parts.append((f"{mpa} MPa", greater(a, b)))
-        ev.append(f"σ_1 at {mpa} MPa (seed 1) {'≥ ' if a[1] else ''}{_mpa(a[0], 1)} vs {'≥ ' if b[1] else ''}{_mpa(b[0], 1)}")
+        ev.append(
+            f"σ_1 at {mpa} MPa (seed 1) {'≥ ' if a[1] else ''}{_mpa(a[0], 1)} vs {'≥ ' if b[1] else ''}{_mpa(b[0], 1)}"
+        )
     return parts, "bilinear law, flexible vs rigid, mean over the seeds (n) [MPa]: " + "; ".join(ev)
 
 
@@ -137,7 +166,10 @@ def finding_slower(v):
     parts, ev = [], []
     for test in ("uniaxial", "biaxial", "tension"):
         for model in ("flexible", "rigid"):
-            bi, br = post_peak_increment(v, folder_of(model, "bilinear"), test), post_peak_increment(v, folder_of(model, "brittle"), test)
+            bi, br = (
+                post_peak_increment(v, folder_of(model, "bilinear"), test),
+                post_peak_increment(v, folder_of(model, "brittle"), test),
+            )
             parts.append((f"{model} {test}", greater(bi, br)))
             txt = [("—" if x is None else ("≥ " if lb else "") + f"{1e3 * x:.3f}") for x, lb in (bi, br)]
             ev.append(f"{model} {test} {txt[0]} vs {txt[1]}")
@@ -146,7 +178,7 @@ def finding_slower(v):
 
 def _series(rows, prefix):
     """(x, E, nu) of the sweep rows named prefix<x>, sorted by x."""
-    pts = [(float(k[len(prefix):]), e, nu) for k, (e, nu) in rows.items() if k.startswith(prefix)]
+    pts = [(float(k[len(prefix) :]), e, nu) for k, (e, nu) in rows.items() if k.startswith(prefix)]
     return sorted(pts)
 
 
@@ -161,8 +193,10 @@ def finding_sweep_e(rows):
             continue
         gf, gr = fl[-1][1] / fl[0][1], ri[-1][1] / ri[0][1]
         parts.append((label, gf < gr))
-        ev.append(f"{label} {fl[0][0]:g} → {fl[-1][0]:g}{' × Table 1' if key == 'kn' else ''}: rigid {ri[0][1]:.2f} → "
-                  f"{ri[-1][1]:.2f} GPa (× {gr:.2f}), flexible {fl[0][1]:.2f} → {fl[-1][1]:.2f} GPa (× {gf:.2f})")
+        ev.append(
+            f"{label} {fl[0][0]:g} → {fl[-1][0]:g}{' × Table 1' if key == 'kn' else ''}: rigid {ri[0][1]:.2f} → "
+            f"{ri[-1][1]:.2f} GPa (× {gr:.2f}), flexible {fl[0][1]:.2f} → {fl[-1][1]:.2f} GPa (× {gf:.2f})"
+        )
     return parts, "E of the elastic sweeps: " + "; ".join(ev)
 
 
@@ -170,8 +204,9 @@ def finding_sweep_nu(rows):
     if rows is None:
         return [("sweeps", None)], f"no elastic-sweep table in {SWEEP_PAGE}"
     from ..material import FE_DEFAULTS
+
     pts = _series(rows, "flexible-nufe")
-    if "flexible-kn1" in rows:          # the default set: nu_fe of the inner mesh
+    if "flexible-kn1" in rows:  # the default set: nu_fe of the inner mesh
         pts = sorted(pts + [(FE_DEFAULTS["fe_poisson"], *rows["flexible-kn1"])])
     if len(pts) < 2:
         return [("sweeps", None)], "fewer than two ν_fe in the sweep table"
@@ -179,7 +214,10 @@ def finding_sweep_nu(rows):
     spread = (max(es) - min(es)) / statistics.mean(es)
     parts = [("ν follows ν_fe", all(b > a for a, b in zip(nus, nus[1:]))), ("E independent of ν_fe", spread < E_FLAT)]
     ev = ", ".join(f"ν_fe {x:g}: ν {nu:.3f}, E {e:.2f} GPa" for x, e, nu in pts)
-    return parts, f"flexible model, elastic sweeps: {ev}; E spread {100 * spread:.1f} % (independent: below {100 * E_FLAT:g} %)"
+    return (
+        parts,
+        f"flexible model, elastic sweeps: {ev}; E spread {100 * spread:.1f} % (independent: below {100 * E_FLAT:g} %)",
+    )
 
 
 def findings(v, sweep_rows=None):
@@ -187,25 +225,46 @@ def findings(v, sweep_rows=None):
     sweep_note = f" (in the elastic sweeps of [{SWEEP_PAGE}]({SWEEP_PAGE}), not these runs)"
     out = []
     for text, (parts, ev), note in (
-            ("Rigid model: two slightly different slopes before the uniaxial peak; flexible model: a single one",
-             finding_slopes(v), ""),
-            ("Brittle law: the flexible model is less brittle after the peak than the rigid one", finding_flexible_ductile(v), ""),
-            ("Brittle law: σ_t,ind < σ_t,dir (both models)", finding_tensile(v, "brittle"), ""),
-            ("Bilinear law: σ_t,ind ≥ σ_t,dir (both models; rock-like)", finding_tensile(v, "bilinear"), ""),
-            ("Flexible model's E much less sensitive to K_n and η than the rigid model's", finding_sweep_e(sweep_rows),
-             sweep_note),
-            ("Flexible model: ν follows ν_fe, E does not depend on ν_fe", finding_sweep_nu(sweep_rows), sweep_note),
-            ("Bilinear law, same fracture energies: the flexible envelope lies above the rigid one", finding_envelope(v), ""),
-            ("Bilinear law: still a sudden drop after the peak (compression, biaxial, tension)", finding_sudden(v), ""),
-            ("Bilinear law: slows the rupture down (vs the brittle law)", finding_slower(v), "")):
+        (
+            "Rigid model: two slightly different slopes before the uniaxial peak; flexible model: a single one",
+            finding_slopes(v),
+            "",
+        ),
+        (
+            "Brittle law: the flexible model is less brittle after the peak than the rigid one",
+            finding_flexible_ductile(v),
+            "",
+        ),
+        ("Brittle law: σ_t,ind < σ_t,dir (both models)", finding_tensile(v, "brittle"), ""),
+        ("Bilinear law: σ_t,ind ≥ σ_t,dir (both models; rock-like)", finding_tensile(v, "bilinear"), ""),
+        (
+            "Flexible model's E much less sensitive to K_n and η than the rigid model's",
+            finding_sweep_e(sweep_rows),
+            sweep_note,
+        ),
+        ("Flexible model: ν follows ν_fe, E does not depend on ν_fe", finding_sweep_nu(sweep_rows), sweep_note),
+        (
+            "Bilinear law, same fracture energies: the flexible envelope lies above the rigid one",
+            finding_envelope(v),
+            "",
+        ),
+        ("Bilinear law: still a sudden drop after the peak (compression, biaxial, tension)", finding_sudden(v), ""),
+        ("Bilinear law: slows the rupture down (vs the brittle law)", finding_slower(v), ""),
+    ):
         vd = verdict(parts)
         out.append((text, vd + (note if vd != "not checked here" else ""), ev))
-    out.append(("Bilinear law: slightly more localised final crack pattern", "not checked here",
-                "needs a measure of the crack patterns (OUT/<test>_pattern.png, OUT/<test>_cells.vtk)"))
+    out.append(
+        (
+            "Bilinear law: slightly more localised final crack pattern",
+            "not checked here",
+            "needs a measure of the crack patterns (OUT/<test>_pattern.png, OUT/<test>_cells.vtk)",
+        )
+    )
     return out
 
 
 # --- the page ------------------------------------------------------------------------------------------------
+
 
 def _stat_text(s, scale, dec):
     m, sd, n = s
@@ -232,31 +291,53 @@ def properties_table(v):
 
 
 def envelope_table(v):
-    lines = ["| set | σ_1 at σ_3 = " + "/".join(f"{x:g}" for x in sorted((0, BIAXIAL_MPA) + ENVELOPE_MPA)) + " MPa (seed 1) [MPa] | "
-             "free fit: c [MPa] | φ [°] | σ_c' [MPa] | anchored at σ_c: c [MPa] | φ [°] | m_HB (σ_c fixed) |",
-             "|---|---|---|---|---|---|---|---|"]
+    lines = [
+        "| set | σ_1 at σ_3 = "
+        + "/".join(f"{x:g}" for x in sorted((0, BIAXIAL_MPA) + ENVELOPE_MPA))
+        + " MPa (seed 1) [MPa] | "
+        "free fit: c [MPa] | φ [°] | σ_c' [MPa] | anchored at σ_c: c [MPa] | φ [°] | m_HB (σ_c fixed) |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
     notes = []
     for model, law, folder in SETS:
         pts, low = dict(envelope_points(v, model, law, folder)), envelope_bounds(v, model, law, folder)
-        s1 = "/".join(f"≥ {_mpa(low[x * 1e6], 0)}" if x * 1e6 in low else _mpa(pts.get(x * 1e6), 0)
-                      for x in sorted((0, BIAXIAL_MPA) + ENVELOPE_MPA))
+        s1 = "/".join(
+            f"≥ {_mpa(low[x * 1e6], 0)}" if x * 1e6 in low else _mpa(pts.get(x * 1e6), 0)
+            for x in sorted((0, BIAXIAL_MPA) + ENVELOPE_MPA)
+        )
         fits = envelope_fits(sorted(pts.items()))
         fr, an, hb = fits["free"], fits["anchored"], fits["hb"]
-        lines.append(f"| {set_label(model, law)} | {s1} | {_fit_text(fr, 'c', 1e6, 1)} | {_fit_text(fr, 'phi_deg', 1, 1)} | "
-                     f"{_fit_text(fr, 'intercept', 1e6, 1)} | {_fit_text(an, 'c', 1e6, 1)} | {_fit_text(an, 'phi_deg', 1, 1)} | "
-                     f"{_fit_text(hb, 'hb_m', 1, 1)} |")
+        lines.append(
+            f"| {set_label(model, law)} | {s1} | {_fit_text(fr, 'c', 1e6, 1)} | {_fit_text(fr, 'phi_deg', 1, 1)} | "
+            f"{_fit_text(fr, 'intercept', 1e6, 1)} | {_fit_text(an, 'c', 1e6, 1)} | {_fit_text(an, 'phi_deg', 1, 1)} | "
+            f"{_fit_text(hb, 'hb_m', 1, 1)} |"
+        )
         used = ", ".join(f"{x / 1e6:g}" for x in sorted(pts)) or "none"
-        why = "; ".join(f"{k}: {f}" for k, f in (("free", fr), ("anchored", an), ("Hoek-Brown", hb)) if isinstance(f, str))
-        left = (f"; left out (no 5 % drop before the strain limit, ≥: its largest load): σ_3 = "
-                + ", ".join(f"{x / 1e6:g}" for x in sorted(low)) + " MPa") if low else ""
-        notes.append(f"* {set_label(model, law)}: σ_3 = {used} MPa ({len(pts)} peaks){left}" + (f"; no fit — {why}" if why else ""))
+        why = "; ".join(
+            f"{k}: {f}" for k, f in (("free", fr), ("anchored", an), ("Hoek-Brown", hb)) if isinstance(f, str)
+        )
+        left = (
+            (
+                f"; left out (no 5 % drop before the strain limit, ≥: its largest load): σ_3 = "
+                + ", ".join(f"{x / 1e6:g}" for x in sorted(low))
+                + " MPa"
+            )
+            if low
+            else ""
+        )
+        notes.append(
+            f"* {set_label(model, law)}: σ_3 = {used} MPa ({len(pts)} peaks){left}"
+            + (f"; no fit — {why}" if why else "")
+        )
     return "\n".join(lines) + "\n\nConfinements used:\n\n" + "\n".join(notes)
 
 
 def post_peak_table(v):
     lines = ["| set | " + " | ".join(TESTS) + " |", "|---|" + "---|" * len(TESTS)]
     for model, law, folder in SETS:
-        lines.append(f"| {set_label(model, law)} | " + " | ".join(_pp_text(post_peak(v, folder, t)) for t in TESTS) + " |")
+        lines.append(
+            f"| {set_label(model, law)} | " + " | ".join(_pp_text(post_peak(v, folder, t)) for t in TESTS) + " |"
+        )
     return "\n".join(lines)
 
 
@@ -265,8 +346,10 @@ def slopes_table(v):
     for model, law, folder in SETS:
         runs = [r for r in v.select(folder, "uniaxial") if r.slopes and None not in r.slopes]
         lo, hi = (stats([r.slopes[i] for r in runs]) for i in (0, 1))
-        lines.append(f"| {set_label(model, law)} | {_stat_text(lo, 1e9, 2)} | {_stat_text(hi, 1e9, 2)} | "
-                     f"{_pct(slope_change(v, folder))} |")
+        lines.append(
+            f"| {set_label(model, law)} | {_stat_text(lo, 1e9, 2)} | {_stat_text(hi, 1e9, 2)} | "
+            f"{_pct(slope_change(v, folder))} |"
+        )
     return "\n".join(lines)
 
 
@@ -277,8 +360,10 @@ def findings_table(rows):
 
 
 def readings_table(v):
-    lines = ["| model | test | quantity | current [MPa] | plastic [MPa] | plastic − current (paired mean) | seeds paired |",
-             "|---|---|---|---|---|---|---|"]
+    lines = [
+        "| model | test | quantity | current [MPa] | plastic [MPa] | plastic − current (paired mean) | seeds paired |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for model, test, c, p, diff, n in plastic_vs_current(v):
         head = STRENGTH[test][5].split(" [")[0]
         d = "—" if diff is None else f"{diff:+.2f} %"
@@ -293,8 +378,11 @@ def runs_table(v):
         lines.append(f"| damage-readings | {folder} | " + " | ".join(cells) + " |")
     for model, law, _ in SETS:
         got = sorted(r.result["confinement"] / 1e6 for r in v.select(f"{model}-{law}", campaign="validation-envelopes"))
-        lines.append(f"| validation-envelopes | {model}-{law} | | " + (f"s1 at {', '.join(f'{x:g}' for x in got)} MPa" if got
-                                                                      else "—") + " | | |")
+        lines.append(
+            f"| validation-envelopes | {model}-{law} | | "
+            + (f"s1 at {', '.join(f'{x:g}' for x in got)} MPa" if got else "—")
+            + " | | |"
+        )
     return "\n".join(lines)
 
 
@@ -308,25 +396,46 @@ def wall_text(v):
 def readings_findings(v, sweep_rows):
     """Which §10 verdicts change with the 'plastic' reading in place of 'current' (markdown)."""
     cur, pla = findings(v, sweep_rows), findings(as_plastic(v), sweep_rows)
-    diff = [f"* {a[0]}: {a[1]} with 'current', {b[1]} with 'plastic' ({b[2]})" for a, b in zip(cur, pla) if a[1] != b[1]]
-    return ("With the 'plastic' runs in place of the 'current' ones, every verdict of the findings is the same." if not diff
-            else "With the 'plastic' runs in place of the 'current' ones, these verdicts differ:\n\n" + "\n".join(diff))
+    diff = [
+        f"* {a[0]}: {a[1]} with 'current', {b[1]} with 'plastic' ({b[2]})" for a, b in zip(cur, pla) if a[1] != b[1]
+    ]
+    return (
+        "With the 'plastic' runs in place of the 'current' ones, every verdict of the findings is the same."
+        if not diff
+        else "With the 'plastic' runs in place of the 'current' ones, these verdicts differ:\n\n" + "\n".join(diff)
+    )
 
 
 def document(v, page="docs/validation.md"):
     """The page's text (templates/validation.md filled in) of a Validation; page: where it goes (for the sweep page)."""
     sweep_rows = parse_sweeps(os.path.join(os.path.dirname(page), SWEEP_PAGE))
     missing = "\n".join(f"* `{p}`" for p in v.missing) if v.missing else "none"
-    fields = dict(root=v.root, page=page, properties=properties_table(v), envelope=envelope_table(v),
-                  post_peak=post_peak_table(v), slopes=slopes_table(v), findings=findings_table(findings(v, sweep_rows)),
-                  readings=readings_table(v), readings_findings=readings_findings(v, sweep_rows), runs=runs_table(v),
-                  wall=wall_text(v), missing=missing,
-                  n_missing=len(v.missing), n_runs=len(v.runs), seeds=", ".join(str(s) for s in SEEDS),
-                  biaxial_mpa=BIAXIAL_MPA, envelope_mpa="/".join(str(x) for x in ENVELOPE_MPA),
-                  fraction=f"{FRACTION:g}", sudden=f"{SUDDEN:g}", single_slope=f"{100 * SINGLE_SLOPE:g}",
-                  e_flat=f"{100 * E_FLAT:g}", sweep_page=SWEEP_PAGE,
-                  slope_lo="–".join(f"{100 * x:g}" for x in SLOPE_RANGES[0]),
-                  slope_hi="–".join(f"{100 * x:g}" for x in SLOPE_RANGES[1]))
+    fields = dict(
+        root=v.root,
+        page=page,
+        properties=properties_table(v),
+        envelope=envelope_table(v),
+        post_peak=post_peak_table(v),
+        slopes=slopes_table(v),
+        findings=findings_table(findings(v, sweep_rows)),
+        readings=readings_table(v),
+        readings_findings=readings_findings(v, sweep_rows),
+        runs=runs_table(v),
+        wall=wall_text(v),
+        missing=missing,
+        n_missing=len(v.missing),
+        n_runs=len(v.runs),
+        seeds=", ".join(str(s) for s in SEEDS),
+        biaxial_mpa=BIAXIAL_MPA,
+        envelope_mpa="/".join(str(x) for x in ENVELOPE_MPA),
+        fraction=f"{FRACTION:g}",
+        sudden=f"{SUDDEN:g}",
+        single_slope=f"{100 * SINGLE_SLOPE:g}",
+        e_flat=f"{100 * E_FLAT:g}",
+        sweep_page=SWEEP_PAGE,
+        slope_lo="–".join(f"{100 * x:g}" for x in SLOPE_RANGES[0]),
+        slope_hi="–".join(f"{100 * x:g}" for x in SLOPE_RANGES[1]),
+    )
     return fill("validation.md", fields)
 
 

@@ -8,6 +8,7 @@ Inputs, one folder per job, each with <test>.json and <test>.csv:
     RUNS/damage-readings/<set>/s<seed>/<test>/        SETS and PLASTIC, TESTS, SEEDS (biaxial at 10 MPa)
     RUNS/validation-envelopes/<model>-<law>/s1/biaxial-<MPa>/   the envelope's other confinements (ENVELOPE_MPA)
 Missing runs are left out and counted (n per cell)."""
+
 import dataclasses
 import json
 import math
@@ -24,20 +25,29 @@ from .tables import read_curves
 TESTS = ("uniaxial", "biaxial", "tension", "brazilian")
 SEEDS = (1, 2, 3)
 #: (model, law, folder under damage-readings): the validated sets; the bilinear law read with damage='current'
-SETS = (("flexible", "brittle", "flexible-brittle"), ("rigid", "brittle", "rigid-brittle"),
-        ("flexible", "bilinear", "flexible-bilinear-current"), ("rigid", "bilinear", "rigid-bilinear-current"))
+SETS = (
+    ("flexible", "brittle", "flexible-brittle"),
+    ("rigid", "brittle", "rigid-brittle"),
+    ("flexible", "bilinear", "flexible-bilinear-current"),
+    ("rigid", "bilinear", "rigid-bilinear-current"),
+)
 #: the other damage reading of the bilinear law, compared with the default one
 PLASTIC = (("flexible", "bilinear", "flexible-bilinear-plastic"), ("rigid", "bilinear", "rigid-bilinear-plastic"))
 BIAXIAL_MPA = 10
 ENVELOPE_MPA = (5, 20, 30)
-CAMPAIGNS = (("damage-readings", "scripts/tables/damage-readings.txt"),
-             ("validation-envelopes", "scripts/tables/validation-envelopes.txt"))
+CAMPAIGNS = (
+    ("damage-readings", "scripts/tables/damage-readings.txt"),
+    ("validation-envelopes", "scripts/tables/validation-envelopes.txt"),
+)
 #: (name, test, JSON key, scale, decimals, column head)
-QUANTITIES = (("E", "uniaxial", "E", 1e9, 2, "E [GPa]"), ("nu", "uniaxial", "nu", 1, 3, "ν"),
-              ("sigma_c", "uniaxial", "peak_stress", 1e6, 1, "σ_c [MPa]"),
-              ("sigma_t_dir", "tension", "tensile_strength_direct", 1e6, 2, "σ_t,dir [MPa]"),
-              ("sigma_t_ind", "brazilian", "tensile_strength_indirect", 1e6, 2, "σ_t,ind [MPa]"),
-              ("sigma_1", "biaxial", "peak_stress", 1e6, 1, f"σ_1 at {BIAXIAL_MPA} MPa [MPa]"))
+QUANTITIES = (
+    ("E", "uniaxial", "E", 1e9, 2, "E [GPa]"),
+    ("nu", "uniaxial", "nu", 1, 3, "ν"),
+    ("sigma_c", "uniaxial", "peak_stress", 1e6, 1, "σ_c [MPa]"),
+    ("sigma_t_dir", "tension", "tensile_strength_direct", 1e6, 2, "σ_t,dir [MPa]"),
+    ("sigma_t_ind", "brazilian", "tensile_strength_indirect", 1e6, 2, "σ_t,ind [MPa]"),
+    ("sigma_1", "biaxial", "peak_stress", 1e6, 1, f"σ_1 at {BIAXIAL_MPA} MPa [MPa]"),
+)
 STRENGTH = {q[1]: q for q in QUANTITIES if q[0] not in ("E", "nu")}
 #: the post-peak ratio's load level (the lab tests' Loading.stop_fraction: the deepest drop they record)
 FRACTION = 0.7
@@ -54,30 +64,38 @@ E_FLAT = 0.05
 @dataclasses.dataclass
 class Run:
     """One finished job: its JSON, and the measures of its CSV curve."""
+
     path: str
     campaign: str
-    folder: str          # the set's folder name
+    folder: str  # the set's folder name
     model: str
     law: str
     seed: int
     test: str
     result: dict
-    post_peak: float = None        # macro.post_peak_ratio at FRACTION; None: no CSV or never that low
+    post_peak: float = None  # macro.post_peak_ratio at FRACTION; None: no CSV or never that low
     post_peak_above: float = None  # never that low: the ratio is larger than this (the curve's end)
-    slopes: tuple = None           # uniaxial: the regression moduli over SLOPE_RANGES [Pa]
-    peak_in_curve: bool = False    # the CSV shows the first-peak rule's drop after a maximum (a confirmed peak)
+    slopes: tuple = None  # uniaxial: the regression moduli over SLOPE_RANGES [Pa]
+    peak_in_curve: bool = False  # the CSV shows the first-peak rule's drop after a maximum (a confirmed peak)
 
 
 @dataclasses.dataclass
 class Validation:
     """The runs found under RUNS, and the expected JSON paths that are missing."""
+
     root: str
     runs: list = dataclasses.field(default_factory=list)
     missing: list = dataclasses.field(default_factory=list)
 
     def select(self, folder=None, test=None, seed=None, campaign="damage-readings"):
-        return [r for r in self.runs if r.campaign == campaign and (folder is None or r.folder == folder)
-                and (test is None or r.test == test) and (seed is None or r.seed == seed)]
+        return [
+            r
+            for r in self.runs
+            if r.campaign == campaign
+            and (folder is None or r.folder == folder)
+            and (test is None or r.test == test)
+            and (seed is None or r.seed == seed)
+        ]
 
 
 def read_curve(path, test):
@@ -92,7 +110,10 @@ def read_curve(path, test):
 def curve_measures(strain, load, loading, with_slopes=False):
     """(post_peak, post_peak_above, slopes or None) of a curve; loading: the run's peak_drop, ramp_steps and
     sample_every (the peak rule, vgcm.loading.peak_skip)."""
-    drop, skip = loading["peak_drop"], peak_skip(SimpleNamespace(**{k: loading[k] for k in ("ramp_steps", "sample_every")}))
+    drop, skip = (
+        loading["peak_drop"],
+        peak_skip(SimpleNamespace(**{k: loading[k] for k in ("ramp_steps", "sample_every")})),
+    )
     ratio = macro.post_peak_ratio(strain, load, FRACTION, drop, skip)
     above = None
     if ratio is None:
@@ -123,7 +144,7 @@ def load_run(path, campaign, folder, model, law, seed, test, confinement):
     if confinement is not None and not math.isclose(d.get("confinement", -1.0), confinement):
         raise ValueError(f"{path}: confinement {d.get('confinement')!r}, the path says {confinement!r}")
     run = Run(path, campaign, folder, model, law, seed, test, d)
-    csv_path = path[:-len(".json")] + ".csv"
+    csv_path = path[: -len(".json")] + ".csv"
     strain, load = read_curve(csv_path, test) if os.path.exists(csv_path) else ([], [])
     if len(strain) > 2:
         loading = d.get("loading") or p
@@ -140,12 +161,34 @@ def expected(root):
     for model, law, folder in SETS + PLASTIC:
         for seed in SEEDS:
             for test in TESTS:
-                jobs.append((os.path.join(root, "damage-readings", folder, f"s{seed}", test, f"{test}.json"),
-                             "damage-readings", folder, model, law, seed, test, BIAXIAL_MPA * 1e6 if test == "biaxial" else None))
+                jobs.append(
+                    (
+                        os.path.join(root, "damage-readings", folder, f"s{seed}", test, f"{test}.json"),
+                        "damage-readings",
+                        folder,
+                        model,
+                        law,
+                        seed,
+                        test,
+                        BIAXIAL_MPA * 1e6 if test == "biaxial" else None,
+                    )
+                )
     for model, law, _ in SETS:
         for mpa in ENVELOPE_MPA:
-            jobs.append((os.path.join(root, "validation-envelopes", f"{model}-{law}", "s1", f"biaxial-{mpa}", "biaxial.json"),
-                         "validation-envelopes", f"{model}-{law}", model, law, 1, "biaxial", mpa * 1e6))
+            jobs.append(
+                (
+                    os.path.join(
+                        root, "validation-envelopes", f"{model}-{law}", "s1", f"biaxial-{mpa}", "biaxial.json"
+                    ),
+                    "validation-envelopes",
+                    f"{model}-{law}",
+                    model,
+                    law,
+                    1,
+                    "biaxial",
+                    mpa * 1e6,
+                )
+            )
     return jobs
 
 
@@ -179,7 +222,9 @@ def envelope_runs(v, model, law, folder):
     envelope runs."""
     runs = [(0.0, r) for r in v.select(folder, "uniaxial", 1)]
     runs += [(r.result["confinement"], r) for r in v.select(folder, "biaxial", 1)]
-    runs += [(r.result["confinement"], r) for r in v.select(f"{model}-{law}", "biaxial", 1, campaign="validation-envelopes")]
+    runs += [
+        (r.result["confinement"], r) for r in v.select(f"{model}-{law}", "biaxial", 1, campaign="validation-envelopes")
+    ]
     return sorted(runs, key=lambda x: x[0])
 
 
@@ -206,9 +251,11 @@ def envelope_fits(points):
     s3, s1 = [p[0] for p in points], [p[1] for p in points]
     sc = next((b for a, b in points if a == 0), None)
     out = {}
-    for name, fit, needs_sc in (("free", lambda: macro.mohr_coulomb(s3, s1), False),
-                                ("anchored", lambda: macro.mohr_coulomb_anchored(s3, s1, sc), True),
-                                ("hb", lambda: macro.hoek_brown(s3, s1, sc), True)):
+    for name, fit, needs_sc in (
+        ("free", lambda: macro.mohr_coulomb(s3, s1), False),
+        ("anchored", lambda: macro.mohr_coulomb_anchored(s3, s1, sc), True),
+        ("hb", lambda: macro.hoek_brown(s3, s1, sc), True),
+    ):
         if needs_sc and sc is None:
             out[name] = "no uniaxial run"
             continue
@@ -243,8 +290,9 @@ def post_peak_increment(v, folder, test):
 
 def slope_change(v, folder):
     """(mean, std, n) over the seeds of E(25-60 %) / E(5-25 %) - 1 of the uniaxial curves."""
-    return stats([r.slopes[1] / r.slopes[0] - 1 for r in v.select(folder, "uniaxial")
-                  if r.slopes and None not in r.slopes])
+    return stats(
+        [r.slopes[1] / r.slopes[0] - 1 for r in v.select(folder, "uniaxial") if r.slopes and None not in r.slopes]
+    )
 
 
 def plastic_vs_current(v):
@@ -255,16 +303,27 @@ def plastic_vs_current(v):
             key = STRENGTH[test][2]
             c, p = ({r.seed: r.result.get(key) for r in v.select(f, test)} for f in (current, plastic))
             pairs = [100 * (p[s] / c[s] - 1) for s in sorted(set(c) & set(p)) if c[s] and p[s] is not None]
-            rows.append((model, test, stats(c.values()), stats(p.values()), statistics.mean(pairs) if pairs else None,
-                         len(pairs)))
+            rows.append(
+                (
+                    model,
+                    test,
+                    stats(c.values()),
+                    stats(p.values()),
+                    statistics.mean(pairs) if pairs else None,
+                    len(pairs),
+                )
+            )
     return rows
 
 
 def as_plastic(v):
     """The Validation with the 'plastic' runs of the bilinear law in place of the 'current' ones."""
     swap = {p[2]: c[2] for p, c in zip(PLASTIC, [s for s in SETS if s[1] == "bilinear"])}
-    runs = [dataclasses.replace(r, folder=swap[r.folder]) if r.folder in swap else r
-            for r in v.runs if r.folder not in swap.values()]
+    runs = [
+        dataclasses.replace(r, folder=swap[r.folder]) if r.folder in swap else r
+        for r in v.runs
+        if r.folder not in swap.values()
+    ]
     return Validation(v.root, runs, v.missing)
 
 

@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """The prose of the study pages: markdown files with $name fields (string.Template), filled by the page writers."""
+
 import string
 from pathlib import Path
 
