@@ -229,7 +229,7 @@ def report(a):
         if not g:
             continue
         ratio = [r["steps_ratio"] for r in g]
-        mx = lambda q, c="adaptive": max(
+        mx = lambda q, c="adaptive", g=g: max(
             (abs(r[q + "_dev"][c]) for r in g if r[q + "_dev"][c] is not None), default=None
         )
         lines.append(

@@ -24,8 +24,8 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))  # yade -x: the bench folder
-from common import parse_args, write_json  # noqa: E402
 import jcfpm  # noqa: E402
+from common import parse_args, write_json  # noqa: E402
 
 
 def vgcm_scene(model, asm=None):
@@ -82,7 +82,7 @@ def main():
         scenes[m] = O.addScene()
         O.switchToScene(scenes[m])
         vgcm_scene(m)
-    for name, i in scenes.items():  # warm-up
+    for i in scenes.values():  # warm-up
         O.switchToScene(i)
         block(300)
     ms = {name: [] for name in scenes}

@@ -22,8 +22,9 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))  # yade -x: the bench folder
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(sys.argv[0])), "ref"))
-from common import parse_args, write_json  # noqa: E402
 from compare import block, kernel_block, vgcm_scene  # noqa: E402
+
+from common import parse_args, write_json  # noqa: E402
 
 
 class _MallInfo2(ctypes.Structure):
@@ -57,8 +58,9 @@ def heap_in_use():
 
 def main():
     from yade import O
-    from vgcm import config
+
     from export_flat import export
+    from vgcm import config
 
     a = parse_args(
         sys.argv[1:],

@@ -14,9 +14,9 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))  # yade -x: the bench folder
-from common import parse_args, write_json  # noqa: E402
-
 import numpy as np
+
+from common import parse_args, write_json  # noqa: E402
 
 
 def _args(argv):

@@ -14,12 +14,14 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))  # yade -x: the bench folder
-from common import parse_args, write_json  # noqa: E402
 from compare import block, vgcm_scene  # noqa: E402
+
+from common import parse_args, write_json  # noqa: E402
 
 
 def main():
     from yade import O
+
     import vgcm
     from vgcm import config
 

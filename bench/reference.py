@@ -222,7 +222,7 @@ def table(cases):
         if not b:
             lines.append(f"| {c['case']} | not run | | | | | |")
             continue
-        n = lambda o: sum(h["outcome"] == o for h in b["holds"])
+        n = lambda o, b=b: sum(h["outcome"] == o for h in b["holds"])
         runs = [r for r in c["runs"] if r["status"] == "ok"]
         default = [
             r
@@ -268,6 +268,7 @@ def moduli(cases):
     """The markdown table of E and nu of each uniaxial and direct-tension case from its kept base curves, over
     MODULUS_RANGES of the peak load (vgcm.macro.elastic_moduli), beside the base run's own (5-25 %)."""
     import numpy as np
+
     from vgcm import macro
 
     head = " | ".join(f"E, ν {100 * lo:g}–{100 * hi:g} %" for lo, hi in MODULUS_RANGES)

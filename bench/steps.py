@@ -26,6 +26,7 @@ def _args(argv):
 
 def measure(model, specimen, steps, blocks, warmup):
     from yade import O
+
     from vgcm import boundary, config
 
     test = "brazilian" if specimen == "disc" else "uniaxial"
@@ -44,6 +45,7 @@ def measure(model, specimen, steps, blocks, warmup):
     O.run(warmup, True)
     # block ends are stamped from inside the engine loop (O.run(n, True) itself polls every 40 ms)
     import builtins
+
     from yade.wrapper import PyRunner
 
     marks = []

@@ -15,19 +15,19 @@ Reference output (defaults, seed 1):
 Model: N. Monteiro Azevedo, M. L. Braga Farinha, M. Candeias, "VGCM2D-Flexible: a generalized particle
 contact model for rock fracture taking into account particle deformability" (LNEC)."""
 
+import numpy as np
 from yade import utils
 from yade.wrapper import (
-    Omega,
-    ForceResetter,
-    VgcmCollider,
     Bo1_VgcmCell_Aabb,
-    InteractionLoop,
+    ForceResetter,
     Ig2_VgcmCell_VgcmCell_VgcmGeom,
+    InteractionLoop,
     Ip2_VgcmMat_VgcmMat_VgcmPhys,
     Law2_VgcmGeom_VgcmPhys_CohesiveFrictional,
+    Omega,
+    VgcmCollider,
     VgcmIntegrator,
 )
-import numpy as np
 
 import vgcm
 from vgcm import macro, protocols

@@ -20,14 +20,14 @@ the grain structure: formulation and validation", Rock Mechanics and Rock Engine
 import numpy as np
 from yade import utils
 from yade.wrapper import (
-    Omega,
-    ForceResetter,
-    VgcmCollider,
     Bo1_VgcmCell_Aabb,
-    InteractionLoop,
+    ForceResetter,
     Ig2_VgcmCell_VgcmCell_VgcmGeom,
+    InteractionLoop,
     Ip2_VgcmMat_VgcmMat_VgcmPhys,
     Law2_VgcmGeom_VgcmPhys_CohesiveFrictional,
+    Omega,
+    VgcmCollider,
     VgcmIntegrator,
 )
 

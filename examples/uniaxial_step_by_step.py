@@ -22,16 +22,16 @@ contact model for rock fracture taking into account particle deformability" (LNE
 import numpy as np
 from yade import utils
 from yade.wrapper import (
-    Omega,
-    ForceResetter,
-    VgcmCollider,
     Bo1_VgcmCell_Aabb,
-    InteractionLoop,
+    ForceResetter,
     Ig2_VgcmCell_VgcmCell_VgcmGeom,
+    InteractionLoop,
     Ip2_VgcmMat_VgcmMat_VgcmPhys,
     Law2_VgcmGeom_VgcmPhys_CohesiveFrictional,
-    VgcmIntegrator,
+    Omega,
     PyRunner,
+    VgcmCollider,
+    VgcmIntegrator,
 )
 
 import vgcm

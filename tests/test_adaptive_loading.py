@@ -345,8 +345,8 @@ def test_adaptive_warns_where_it_is_not_validated():
     """Direct tension and the rigid brittle Brazilian test: measured no cheaper or wrong (docs/studies/adaptive-loading.md)."""
     import warnings
     from types import SimpleNamespace
+
     from vgcm import controls
-    from vgcm.loading import Loading
 
     scene = SimpleNamespace()  # the checks of 'tension' and 'uniaxial' read nothing of the scene
     with warnings.catch_warnings(record=True) as caught:
@@ -364,6 +364,7 @@ def test_adaptive_warns_where_it_is_not_validated():
 def test_brazilian_warns_for_the_rigid_brittle_disc_only(model, law, warns):
     """Measured over seeds 1-3: the rigid brittle disc +47 % / -9 % off, the rigid bilinear one within 0.02 %."""
     import warnings
+
     from vgcm import config, protocols
     from vgcm.loading import BRAZILIAN_RATE
 

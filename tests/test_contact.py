@@ -2,8 +2,6 @@
 """The VGCM contact on two cells sharing one Laguerre edge (formulation §3-5): tension, shear,
 moments, softening, energy and save/load."""
 
-import math
-
 import numpy as np
 import pytest
 
@@ -244,12 +242,11 @@ def test_circles_meeting_later_get_a_frictional_point_contact():
 def test_specimen_save_load_continues_bit_for_bit(small, tmp_path, model):
     """O.save mid-run, O.load, continue: identical to the uninterrupted run (1 thread),
     the energy bookkeeping too (the law's dissipated energies are saved with the scene)."""
-    from yade.wrapper import Omega, InteractionLoop, VgcmIntegrator
+    from yade.wrapper import InteractionLoop, Omega, VgcmIntegrator
 
     O = Omega()
     mat = vgcm.material(**vgcm.TABLE1[f"{model}-bilinear"])
     vgcm.build(small, mat, model=model)
-    top = small.params["height"]
     # squeeze: every cell gets a small random velocity, so that contacts load, soften and slide
     rng = np.random.default_rng(4)
     for b in O.bodies:

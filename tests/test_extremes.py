@@ -10,7 +10,7 @@ import pytest
 
 import vgcm
 from vgcm import loading, macro, protocols, stops
-from vgcm.boundary import Faces, BOTTOM, RIGHT, TOP, LEFT
+from vgcm.boundary import BOTTOM, LEFT, RIGHT, TOP, Faces
 
 UNBREAKABLE = dict(sigma_t=1e12, tau=1e12)
 KN, EFE = vgcm.TABLE1["flexible-brittle"]["kn"], 51.6e9
@@ -443,6 +443,7 @@ def test_an_error_yade_loses_is_still_raised(block):
     here by starting the run without waiting.  The integrator keeps the message; vgcm.run raises it."""
     import re
     import time
+
     from yade.wrapper import VgcmIntegrator
 
     vgcm.build(block, vgcm.material())

@@ -6,7 +6,6 @@ import math
 import numpy as np
 import pytest
 
-import vgcm
 from vgcm import config, lab, loading, macro
 from vgcm.loading import Loading
 

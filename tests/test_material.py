@@ -16,6 +16,7 @@ def test_defaults_are_flexible_brittle_table1():
 def test_cpp_defaults_are_the_python_table1():
     """VgcmMat's C++ defaults and vgcm.material()'s (TABLE1['flexible-brittle'] and FE_DEFAULTS) are the same set."""
     from yade.wrapper import VgcmMat
+
     from vgcm.material import FE_DEFAULTS
 
     cpp, py = VgcmMat(), dict(vgcm.TABLE1["flexible-brittle"], **FE_DEFAULTS)

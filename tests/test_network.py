@@ -12,8 +12,6 @@ import subprocess
 import time
 from pathlib import Path
 
-import pytest
-
 from vgcm import executors, jobs
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -7,8 +7,8 @@ import json
 
 import pytest
 
-from vgcm import jobs
 from test_lab_scripts import yade
+from vgcm import jobs
 
 DISC = ["diameter=0.03", "plots=False", "vtk=False"]
 
@@ -34,6 +34,7 @@ def test_a_softening_peak_before_the_first_break_is_a_strength():
     """Bilinear law: the contact points soften before they break, so the peak can come with no broken point;
     cracks after it make it a fracture (a Brazilian disc of the calibration: 0 at the peak, 73 at the end)."""
     import numpy as np
+
     from vgcm.summary import _cracks_at_peak
 
     c = {"cracks_tensile": np.array([0, 0, 0, 40, 73]), "cracks_shear": np.zeros(5, int)}
@@ -63,6 +64,7 @@ def test_a_strain_limit_after_the_peak_keeps_the_peak():
     (vgcm.stops), not on the words: a reworded message changes nothing; results written before
     stop_reason existed are read by their words."""
     from types import SimpleNamespace
+
     from vgcm import stops
     from vgcm.loading import Sampler
     from vgcm.macro import FirstPeak

@@ -9,7 +9,6 @@ import pytest
 
 import vgcm
 from vgcm import boundary, loading, macro, protocols
-from vgcm.boundary import Faces, BOTTOM, RIGHT, TOP, LEFT
 
 UNBREAKABLE = dict(sigma_t=1e12, tau=1e12)
 

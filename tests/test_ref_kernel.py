@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import vgcm
-from vgcm.boundary import Faces, BOTTOM, TOP, LEFT, RIGHT
+from vgcm.boundary import BOTTOM, LEFT, RIGHT, TOP, Faces
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "bench", "ref"))

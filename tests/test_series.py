@@ -51,10 +51,11 @@ def frames_of(pvd):
 
 def test_writer_takes_2d_and_3d_cells(tmp_path):
     """Polygons, vertices, tetrahedra and polyhedra come back with their types, points and data."""
-    from vgcm import outputs
-    from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader
-    from vtkmodules.vtkFiltersVerdict import vtkCellSizeFilter
     from vtkmodules.util.numpy_support import vtk_to_numpy
+    from vtkmodules.vtkFiltersVerdict import vtkCellSizeFilter
+    from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader
+
+    from vgcm import outputs
 
     pts = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 1, 0], [1, 0, 1], [0, 1, 1], [1, 1, 1]], float) + 2
     cube = [[[2, 4, 1, 0], [3, 5, 7, 6], [0, 1, 5, 3], [1, 4, 7, 5], [4, 2, 6, 7], [2, 0, 3, 6]]]

@@ -7,7 +7,7 @@ import pytest
 
 import vgcm
 from vgcm import loading, protocols
-from vgcm.boundary import Faces, BOTTOM, TOP
+from vgcm.boundary import BOTTOM, TOP, Faces
 
 
 @pytest.fixture(scope="module")

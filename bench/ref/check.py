@@ -60,7 +60,8 @@ def main(argv):
     ap.add_argument("--file", default="/tmp/vgcm_ref_check.bin")
     a = ap.parse_args(argv)
     from yade.wrapper import Omega
-    from vgcm.boundary import Faces, BOTTOM, TOP, LEFT, RIGHT, bottom_anchor
+
+    from vgcm.boundary import BOTTOM, LEFT, RIGHT, TOP, Faces, bottom_anchor
 
     exe = kernel_exe(a.kernel)
     O = Omega()

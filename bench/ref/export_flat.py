@@ -209,9 +209,10 @@ def read_diag(path):
 
 def default_scene(threads=None):
     """The default flexible specimen (from the scripts' assembly cache), built in YADE."""
+    from yade.wrapper import Omega
+
     import vgcm
     from vgcm import config
-    from yade.wrapper import Omega
 
     O = Omega()
     asm = config.make_specimen(config.parameters("uniaxial", []))

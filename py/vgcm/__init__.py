@@ -38,7 +38,7 @@ load their module on first use.
 import importlib
 
 from .generation import GenerationParams
-from .material import material, TABLE1
+from .material import TABLE1, material
 
 _HOME = {
     "Assembly": "assembly",

@@ -22,9 +22,9 @@
 `Adaptive` is the logic one sample at a time, without YADE; `AdaptiveControl` feeds it from the scene
 (the vgcm.loading.Control of this control); `drive` runs the phases on a `vgcm.loading.Sampler`."""
 
-from dataclasses import dataclass
 import math
 import warnings
+from dataclasses import dataclass
 
 from . import stops
 from .loading import Control, peak_skip, run_sampled
@@ -358,7 +358,8 @@ def drive(sampler, control, restore, probe):
     while True:
         first = [None, None]  # the rest's first load, the slow pass's first row
 
-        def hook(row):
+        # the hooks of this pass: first and snap bound when they are defined
+        def hook(row, first=first):
             if ctl.phase == "hold":
                 first[0] = row[sampler.key] if first[0] is None else first[0]
                 if collapsed(row[sampler.key], first[0], load):
@@ -381,7 +382,7 @@ def drive(sampler, control, restore, probe):
                         return
                 ctl.peak_confirmed(O.iter)
 
-        def fall_back(why):
+        def fall_back(why, snap=snap):
             if snap is not ctl.snapshots[0]:
                 sampler.stop = stops.late_peak(why)
             elif ctl.record["late_peak"] is None:

@@ -27,7 +27,7 @@ import os
 import numpy as np
 
 from .geometry import polygon_area
-from .mesh import CELL_DTYPE, EDGE_DTYPE, BOUNDARY_DTYPE
+from .mesh import BOUNDARY_DTYPE, CELL_DTYPE, EDGE_DTYPE
 
 _ARRAYS = {
     "cells": CELL_DTYPE,
@@ -135,8 +135,9 @@ def generate(
     before any work; bad ones raise ValueError naming them.  Must run inside
     YADE (`yade -x script.py`, or `import yadeimport`)."""
     import time
-    from .generation import GenerationParams, outline
+
     from . import packing
+    from .generation import GenerationParams, outline
 
     known = set(GenerationParams.__dataclass_fields__)
     unknown = set(options) - known
@@ -202,6 +203,7 @@ def from_circles(centers, radii, outline_pts, thickness=0.08, inner_margin=0.05,
     neighbours across the merged edge (refused naming snap when they cannot be joined).
     Bad input raises ValueError naming the parameter and its allowed range."""
     import time
+
     from . import mesh
 
     centers, radii, ol = _checked_circles(centers, radii, outline_pts, thickness, inner_margin, snap)

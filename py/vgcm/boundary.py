@@ -217,7 +217,7 @@ def add_platens(scene, radius_factor=1e4, width=2.0, friction=None):
               (Ig2_VgcmCell_VgcmCell_VgcmGeom.platenWidth)
     friction  the friction coefficient of the platen contacts, >= 0; None (default): the material's
               mu_c (Ip2_VgcmMat_VgcmMat_VgcmPhys.platenFriction = -1)"""
-    from yade.wrapper import Omega, Body, State, VgcmCell
+    from yade.wrapper import Body, Omega, State, VgcmCell
 
     if not radius_factor >= 100:
         raise ValueError(f"radius_factor must be >= 100 (a flat platen), got {radius_factor!r}")

@@ -28,8 +28,8 @@ The scene ends in the base run's final state (the crack pattern and the files ar
 `Bracket` is the logic one sample at a time, without YADE; `BracketControl` feeds it from the scene; `drive`
 runs the phases on a `vgcm.loading.Sampler`; `bracket` and `next_level` are pure functions of the holds."""
 
-from dataclasses import dataclass
 import math
+from dataclasses import dataclass
 
 from . import stops
 from .loading import Control, run_sampled

@@ -192,7 +192,7 @@ class Problem:
 
     def base(self):
         """The material keywords before the free ones: the Table-1 set, FE defaults, fixed ones."""
-        from .material import TABLE1, FE_DEFAULTS
+        from .material import FE_DEFAULTS, TABLE1
 
         kw = dict(TABLE1[self.table1], **FE_DEFAULTS)
         kw.update({k: v for k, v in self.fixed.items() if k in MATERIAL_KEYS and v is not None})
@@ -366,6 +366,7 @@ class GaussianProcess:
 
     def __init__(self, prob, candidates=512):
         import numpy as np
+
         from .executors import pydeps
 
         pydeps()

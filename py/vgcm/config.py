@@ -22,8 +22,8 @@ central horizontal band, rigid cells elsewhere (docs/studies/tradeoffs-reduced.m
 import ast
 import sys
 
-from .loading import BRAZILIAN_RATE, Loading, RATE
-from .material import TABLE1, FE_DEFAULTS
+from .loading import BRAZILIAN_RATE, RATE, Loading
+from .material import FE_DEFAULTS, TABLE1
 
 MATERIAL_KEYS = (
     "kn",
@@ -366,6 +366,7 @@ def make_scene(asm, material, p):
     """`vgcm.build` with p's model, points, threads (0: as many as yade runs), damping, mass scaling,
     new contacts, circle width and flexible band; returns the Scene."""
     from yade.wrapper import Omega
+
     from .scene import build
 
     threads = p["threads"] or Omega().numThreads
@@ -398,7 +399,9 @@ def specimen_parameters(argv=None):
     of the files without extension, default out/specimen), from their defaults, the yade-batch table
     line and argv (key=value, numbers parsed; default sys.argv[1:]); ValueError for an unknown name."""
     import dataclasses
+
     from yade import utils
+
     from .generation import GenerationParams
 
     known = {f.name: f.default for f in dataclasses.fields(GenerationParams)}

@@ -7,8 +7,8 @@ parameter and the allowed range.  `vgcm.generate` takes the same fields as
 keywords.
 """
 
-from dataclasses import dataclass, asdict
 import math
+from dataclasses import asdict, dataclass
 
 SHAPES = ("rectangle", "disc")
 

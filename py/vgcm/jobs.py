@@ -21,7 +21,6 @@ result; a failed record carries no results, so no failure enters a result as a n
 This module imports only the standard library and vgcm.stops: Dask workers (vgcm.executors) import it
 without YADE."""
 
-from dataclasses import dataclass, field
 import hashlib
 import json
 import math
@@ -31,6 +30,7 @@ import signal
 import subprocess
 import sys
 import time
+from dataclasses import dataclass, field
 
 from . import stops
 

@@ -22,9 +22,9 @@ The envelope's unconfined run is the uniaxial test: it writes OUT/uniaxial.*
 (JSON with `part_of: envelope`; the confined runs OUT/envelope_p<p>MPa.csv
 and _curve.png), so a campaign need not run it twice."""
 
-from dataclasses import dataclass
 import os
 import time
+from dataclasses import dataclass
 from typing import Callable, Optional
 
 from . import boundary, config, macro, outputs, plots, protocols

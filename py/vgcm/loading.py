@@ -26,9 +26,9 @@ vgcm.adaptive and vgcm.brackets hold the others and vgcm.controls.make picks one
 Only the standard library and vgcm.stops are imported at the top (the rates and `Loading` are
 read by code that runs without numpy or YADE)."""
 
-from dataclasses import dataclass, asdict
 import math
 import time
+from dataclasses import asdict, dataclass
 
 from . import stops
 
@@ -277,6 +277,7 @@ class Sampler:
 
     def __init__(self, name, load, measure, key, strain_key, scene, observers=()):
         from yade.wrapper import Omega
+
         from .macro import FirstPeak
 
         self.O, self.name, self.load, self.measure, self.key, self.strain_key = (
@@ -372,6 +373,7 @@ def run_sampled(sampler, every, max_steps):
     steps, until it pauses O or max_steps pass; returns the wall time [s]."""
     global _ACTIVE
     from yade.wrapper import PyRunner
+
     from .scene import run
 
     O = sampler.O

@@ -254,6 +254,7 @@ def mean_triangle_stress(asm, center=None, radius=None):
     optionally only of the triangles whose reference centroid lies within `radius` of `center`.
     The triangle stresses are rotated back from their co-rotated frames."""
     from yade.wrapper import Omega
+
     from .geometry import triangle_areas
 
     O = Omega()

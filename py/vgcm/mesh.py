@@ -18,7 +18,7 @@
 
 import numpy as np
 
-from .geometry import polygon_moments, edge_distances
+from .geometry import edge_distances, polygon_moments
 
 CELL_DTYPE = np.dtype(
     [

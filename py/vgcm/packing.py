@@ -13,9 +13,10 @@
    data then lie close together in memory (docs/studies/performance.md).
 """
 
-from dataclasses import dataclass
 import functools
 import math
+from dataclasses import dataclass
+
 import numpy as np
 
 from .generation import outline
@@ -143,21 +144,21 @@ def relax(gp, centers, radii, stages=8, stage_steps=200, check_every=200):
     """(3) restore the radii in `stages` steps and relax in YADE until at rest.
 
     Runs in a scene of its own, on one thread (`_steps`); the caller's current scene is left as it was."""
+    from yade import utils
     from yade.wrapper import (
-        Omega,
-        FrictMat,
-        ForceResetter,
-        InsertionSortCollider,
-        Bo1_Sphere_Aabb,
         Bo1_Facet_Aabb,
-        InteractionLoop,
-        Ig2_Sphere_Sphere_ScGeom,
+        Bo1_Sphere_Aabb,
+        ForceResetter,
+        FrictMat,
         Ig2_Facet_Sphere_ScGeom,
+        Ig2_Sphere_Sphere_ScGeom,
+        InsertionSortCollider,
+        InteractionLoop,
         Ip2_FrictMat_FrictMat_FrictPhys,
         Law2_ScGeom_FrictPhys_CundallStrack,
         NewtonIntegrator,
+        Omega,
     )
-    from yade import utils
 
     global _SCENE
     O = Omega()

@@ -79,7 +79,7 @@ def plot_cracks(png, result, title=""):
 
 def plot_assembly(asm, png_path, triangles=True, dpi=200, title=None):
     """Laguerre cells (filled, coloured by cell) with their inner triangles."""
-    from matplotlib.collections import PolyCollection, LineCollection
+    from matplotlib.collections import LineCollection, PolyCollection
 
     xy = asm.nodes
     lo, hi = asm.outline.min(axis=0), asm.outline.max(axis=0)
@@ -110,6 +110,7 @@ def plot_assembly(asm, png_path, triangles=True, dpi=200, title=None):
 def plot_pattern(png, scene, title=""):
     """The cells of `scene` as they are now; the cracked contact points at their current positions, by type."""
     from matplotlib.collections import PolyCollection
+
     from .scene import CRACK_TYPES
 
     asm = scene.assembly
@@ -139,7 +140,7 @@ def plot_envelope(png, sigma3, sigma1, mc=None, hb=None, sigma_c=None, title="",
     (`mohr_coulomb_anchored`, dash-dot green), hb the Hoek-Brown fit (dashed red), and range_fits
     the fits over a range of sigma_3 (`mohr_coulomb_fits`' mc_free_range, mc_anchored_range: thin
     lines over their range only).  A fit that is None or holds an `error` is not drawn."""
-    from .macro import mohr_coulomb_sigma1, hoek_brown_sigma1
+    from .macro import hoek_brown_sigma1, mohr_coulomb_sigma1
 
     plt, (fig, ax) = _figure(figsize=(6.0, 4.4))
     s3, s1 = np.asarray(sigma3) / 1e6, np.asarray(sigma1) / 1e6
@@ -193,6 +194,7 @@ def plot_calibration(folder, history, names, scales, targets):
     (dicts with misfit, params, measured); names: the free parameters; scales: name -> 'log' | 'linear';
     targets: target -> (value, (display factor, unit))."""
     import math
+
     import matplotlib
 
     matplotlib.use("Agg")

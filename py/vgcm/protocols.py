@@ -18,14 +18,13 @@ Sign convention: compression positive for stress and strain (rock
 mechanics); lateral strain is negative when the specimen widens; the
 "volumetric" strain of a 2D specimen is its areal strain eps_a + eps_l."""
 
-from dataclasses import dataclass
 import math
+from dataclasses import dataclass
 
-from .boundary import BOTTOM, RIGHT, TOP, LEFT, specimen_faces, add_platens
 from . import controls
+from .boundary import BOTTOM, LEFT, RIGHT, TOP, add_platens, specimen_faces
 from .loading import BRAZILIAN_RATE, RATE, Loading, Sampler, peak_skip, run_sampled
 from .macro import brazilian_strength
-from .scene import run
 
 
 @dataclass

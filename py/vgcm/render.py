@@ -115,10 +115,10 @@ def _ranges(frame_list, field):
 
 def _renderer(files, warp, field, scalar_range, viewport=(0, 0, 1, 1), height=900):
     """A vtkRenderer of one frame: cells, the optional field, the cracks, the caption."""
-    from vtkmodules.vtkRenderingCore import vtkDataSetMapper, vtkRenderer, vtkTextActor
-    from vtkmodules.vtkCommonCore import vtkLookupTable
-    import vtkmodules.vtkRenderingOpenGL2  # noqa: F401  (the OpenGL back end)
     import vtkmodules.vtkRenderingFreeType  # noqa: F401  (text)
+    import vtkmodules.vtkRenderingOpenGL2  # noqa: F401  (the OpenGL back end)
+    from vtkmodules.vtkCommonCore import vtkLookupTable
+    from vtkmodules.vtkRenderingCore import vtkDataSetMapper, vtkRenderer, vtkTextActor
 
     ren = vtkRenderer()
     ren.SetViewport(*viewport)
@@ -263,8 +263,8 @@ def _font(height):
 
 
 def _window(width, height):
-    from vtkmodules.vtkRenderingCore import vtkRenderWindow
     import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
+    from vtkmodules.vtkRenderingCore import vtkRenderWindow
 
     win = vtkRenderWindow()
     win.SetOffScreenRendering(1)

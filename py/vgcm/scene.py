@@ -182,6 +182,7 @@ class Scene:
         """(Nt, 3) stress (sxx, syy, sxy) of each triangle of the assembly now, in the global frame, tension > 0
         [Pa] (VgcmCell.stress rotated back from the co-rotated frames, vgcm.macro.rotate_stress); rigid cells: 0."""
         from yade.wrapper import Omega
+
         from .macro import rotate_stress
 
         O, cells = Omega(), self.assembly.cells
@@ -293,18 +294,19 @@ def build(
     Body id = cell index.  Engines: ForceResetter, VgcmCollider (new_contacts), the InteractionLoop
     (Ig2_VgcmCell_VgcmCell_VgcmGeom, Ip2_VgcmMat_VgcmMat_VgcmPhys, Law2_VgcmGeom_VgcmPhys_CohesiveFrictional),
     VgcmIntegrator; the Laguerre contacts are created bonded."""
+    from yade import utils
     from yade.wrapper import (
-        Omega,
+        Bo1_VgcmCell_Aabb,
         ForceResetter,
-        VgcmCollider,
-        InteractionLoop,
         Ig2_VgcmCell_VgcmCell_VgcmGeom,
+        InteractionLoop,
         Ip2_VgcmMat_VgcmMat_VgcmPhys,
         Law2_VgcmGeom_VgcmPhys_CohesiveFrictional,
+        Omega,
+        VgcmCollider,
         VgcmIntegrator,
-        Bo1_VgcmCell_Aabb,
     )
-    from yade import utils
+
     from .material import material as make_material
 
     if model not in MODELS:

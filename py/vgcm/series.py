@@ -160,7 +160,7 @@ class Series(Observer):
             frames.append(self.written[-1])
         self.written = []
         self.frames = []
-        for k, (row, step, paths) in enumerate(frames):  # numbered 0, 1, ... (a name is freed before it is reused)
+        for k, (_row, step, paths) in enumerate(frames):  # numbered 0, 1, ... (a name is freed before it is reused)
             new = {part: os.path.join(self.dir, f"{part}_{k:05d}.vtu") for part in paths}
             for part in paths:
                 os.replace(paths[part], new[part])
@@ -175,6 +175,7 @@ class Series(Observer):
 
     def _write(self, sampler, row, step):
         import time
+
         from .outputs import write_vtu
 
         t0 = time.time()

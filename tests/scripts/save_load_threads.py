@@ -3,12 +3,12 @@
 specimen under a random velocity field, saved at step 50 and continued; the
 reloaded run is continued too.  Prints the two states' largest differences."""
 
-import sys
 import tempfile
 
 import numpy as np
-import vgcm
 from yade.wrapper import Omega
+
+import vgcm
 
 O = Omega()
 asm = vgcm.generate(width=0.02, height=0.03, seed=7)

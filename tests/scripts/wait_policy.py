@@ -11,8 +11,9 @@ import os
 import warnings
 
 import numpy as np
-import vgcm
 from yade.wrapper import Omega
+
+import vgcm
 
 O = Omega()
 asm = vgcm.generate(width=0.02, height=0.03, seed=7)

@@ -130,7 +130,7 @@ def combined_table(picks):
         "|---|" + "---|" * (len(cols) + 2),
     ]
     flagged = False
-    for name, tol in PROFILES:
+    for name, _tol in PROFILES:
         chosen = picks[name]
         vals, ratio, worst = [], 1.0, 0.0
         for k in cols:

@@ -13,37 +13,36 @@ import statistics
 
 from .templates import fill
 from .validation_data import (  # noqa: F401  (the measured part, also used by the tests through this module)
-    TESTS,
+    BIAXIAL_MPA,
+    CAMPAIGNS,
+    E_FLAT,
+    ENVELOPE_MPA,
+    FRACTION,
+    PLASTIC,
+    QUANTITIES,
     SEEDS,
     SETS,
-    PLASTIC,
-    BIAXIAL_MPA,
-    ENVELOPE_MPA,
-    CAMPAIGNS,
-    QUANTITIES,
-    STRENGTH,
-    FRACTION,
-    SUDDEN,
-    SLOPE_RANGES,
     SINGLE_SLOPE,
+    SLOPE_RANGES,
+    STRENGTH,
+    SUDDEN,
     SWEEP_PAGE,
-    E_FLAT,
+    TESTS,
     Validation,
+    as_plastic,
     collect,
-    stats,
-    quantity,
-    envelope_points,
     envelope_bounds,
     envelope_fits,
+    envelope_points,
+    parse_sweeps,
+    plastic_vs_current,
     post_peak,
     post_peak_increment,
+    quantity,
     slope_change,
-    plastic_vs_current,
-    as_plastic,
-    parse_sweeps,
+    stats,
     wall_times,
 )
-
 
 # --- the source's findings -----------------------------------------------------------------------------------
 
@@ -318,7 +317,7 @@ def envelope_table(v):
         )
         left = (
             (
-                f"; left out (no 5 % drop before the strain limit, ≥: its largest load): σ_3 = "
+                "; left out (no 5 % drop before the strain limit, ≥: its largest load): σ_3 = "
                 + ", ".join(f"{x / 1e6:g}" for x in sorted(low))
                 + " MPa"
             )
@@ -388,7 +387,7 @@ def runs_table(v):
 
 def wall_text(v):
     out = []
-    for (campaign, table), (t, n, n_jobs) in zip(CAMPAIGNS, wall_times(v).values()):
+    for (_campaign, table), (t, n, n_jobs) in zip(CAMPAIGNS, wall_times(v).values()):
         out.append(f"* `{table}`: {n} of {n_jobs} jobs finished, wall time {t / 3600:.2f} h summed over the jobs")
     return "\n".join(out)
 

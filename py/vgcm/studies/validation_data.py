@@ -18,8 +18,8 @@ import statistics
 from types import SimpleNamespace
 
 from .. import macro
-from ..stops import no_peak_in
 from ..loading import peak_skip
+from ..stops import no_peak_in
 from .tables import read_curves
 
 TESTS = ("uniaxial", "biaxial", "tension", "brazilian")
