@@ -14,9 +14,10 @@ PKGS=(
   python3-dask python3-distributed python3-venv    # campaigns (vgcm.executors); the venv of install-python-deps.sh
   munge slurm-wlm                                  # the Slurm tests' single-node cluster (tools/local-slurm.sh)
   python3-vtk9 xvfb    # the VTK time series (vgcm.series: VTK's XML writer) and its off-screen pictures (vgcm.render)
+  clang-format         # the C++ formatter (.clang-format, tools/format.sh, the CI's gate)
 )
 # pinned: Debian 12 ships one version of each (its security updates keep the upstream version); checked below
-PINS=(python3-vtk9=9.1.0)
+PINS=(python3-vtk9=9.1.0 clang-format-14=1:14.0.6)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -36,7 +37,7 @@ if [ ${#missing[@]} -gt 0 ]; then
 else
   echo "install-deps: all ${#PKGS[@]} packages present"
 fi
-for pin in "${PINS[@]}"; do       # the versions the code was measured with (docs/lab-tests.md, VTK time series)
+for pin in "${PINS[@]}"; do       # the versions the code was measured (VTK: docs/lab-tests.md) or formatted with
   p=${pin%%=*} want=${pin#*=}
   have=$(dpkg-query -W -f='${Version}' "$p")
   case "$have" in
