@@ -29,7 +29,7 @@ try:  # under python3 (the report): the package from the source tree
 except ImportError:
     sys.path.insert(0, os.path.join(ROOT, "py"))
 from vgcm.loading import BRAZILIAN_RATE, RATE  # noqa: E402   the reference runs at half of them
-from vgcm.studies.tables import STRENGTH_KEY, read_curves  # noqa: E402
+from vgcm.results import STRENGTH_KEY, read_curves  # noqa: E402
 
 CONFINEMENT = 30e6
 SPECIMEN = {"rect": {"width": 0.04, "height": 0.08}, "disc": {"diameter": 0.04}}

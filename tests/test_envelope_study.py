@@ -1,14 +1,17 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
-"""The envelope-shape table (vgcm.studies.envelope_study) on synthetic biaxial runs: the peak read from the JSON,
+"""The envelope-shape table (studies.envelope_study) on synthetic biaxial runs: the peak read from the JSON,
 the cracks and circle contacts in the peak's row, the cracking onset, the slopes between confinements."""
 
 import csv
 import json
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from vgcm.studies import envelope_study as S
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the studies package
+from studies import envelope_study as S  # noqa: E402
 
 LOADING = dict(peak_drop=0.05, ramp_steps=100, sample_every=20)
 

@@ -1,13 +1,18 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
-"""Macro-property extraction (vgcm.macro) and the script parameters (vgcm.config), without a run."""
+"""Macro-property extraction (vgcm.macro) and the script parameters (vgcm.config), without a run; the rate table of
+the studies (studies.tables)."""
 
 import math
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from vgcm import config, lab, loading, macro
 from vgcm.loading import Loading
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the studies package
 
 
 def test_mohr_coulomb_recovers_c_and_phi_from_synthetic_peaks():
@@ -141,9 +146,9 @@ def test_script_parameters_are_checked_before_any_work():
 
 
 def test_rate_table_means_changes_and_seed_one():
-    """vgcm.studies.tables.rate_table: per rate the mean and sample std over seeds, the change of the mean from
+    """studies.tables.rate_table: per rate the mean and sample std over seeds, the change of the mean from
     the next faster rate, and seed 1's own change; the strength key follows the test."""
-    from vgcm.studies import tables
+    from studies import tables
 
     R = 6.25e-7
     runs = []
@@ -165,7 +170,7 @@ def test_rate_table_means_changes_and_seed_one():
 
 def test_rate_table_groups_by_model_and_law_when_they_vary():
     """Two models (the law from the material record): one row group per (model, law, test), the change per model."""
-    from vgcm.studies import tables
+    from studies import tables
 
     R = 6.25e-7
     runs = [

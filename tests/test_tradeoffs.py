@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
-"""The speed/accuracy study (vgcm.studies; docs/studies/tradeoffs-*.md): the analysis and its pages on synthetic
+"""The speed/accuracy study (the studies package; docs/studies/tradeoffs-*.md): the analysis and its pages on synthetic
 results, the tables, the committed pages against their templates, the scripts under a plain interpreter, and the
 mixed scene of the `flexible_band` parameter (validation; the command-line path on small specimens)."""
 
@@ -16,13 +16,15 @@ import pytest
 import vgcm
 from vgcm import config, lab
 from vgcm.material import FE_DEFAULTS
-from vgcm.studies import sweeps
-from vgcm.studies import tradeoffs as T
-from vgcm.studies import tradeoffs_check as Check
-from vgcm.studies import tradeoffs_page as Doc
-from vgcm.studies.templates import fill
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))  # the studies package
+from studies import sweeps  # noqa: E402
+from studies import tradeoffs as T  # noqa: E402
+from studies import tradeoffs_check as Check  # noqa: E402
+from studies import tradeoffs_page as Doc  # noqa: E402
+from studies.templates import fill  # noqa: E402
+
 BUILD = Path(os.environ.get("VGCM_BUILD_DIR", ROOT / "build"))
 YADE = BUILD / "bin" / "yade"
 SMALL = [
@@ -182,7 +184,7 @@ def test_tables_are_generated_and_parse():
     for setup, s in T.SETUPS.items():
         path = ROOT / s["table"]
         assert path.read_text() == T.table_text(setup), (
-            f"regenerate {s['table']}: python3 scripts/tradeoffs.py --tables"
+            f"regenerate {s['table']}: python3 studies/scripts/tradeoffs.py --tables"
         )
         rows = TableParamReader(str(path)).paramDict()
         n_values = sum(len(T.knob_values(k)) - 1 for k in T.KNOBS) + 1  # the baseline once
@@ -263,7 +265,7 @@ def test_run_time_prefers_cpu_seconds():
     assert T.run_time(d) == 10.0 and not T.wall_only([d])
 
 
-# ---- the recommendations checked as combined settings (vgcm.studies.tradeoffs_check)
+# ---- the recommendations checked as combined settings (studies.tradeoffs_check)
 
 FULL = {k: T.SETUPS["full"]["base"][k] for k in ("width", "height", "diameter")}
 
@@ -399,13 +401,13 @@ def test_committed_pages_follow_the_template(setup):
     text = (ROOT / T.SETUPS[setup]["page"]).read_text()
     assert f"the {setup} table" in text
     assert Doc.render(_page_fields(text)) == text, (
-        "regenerate the page: python3 scripts/tradeoffs.py ... (its docstring)"
+        "regenerate the page: python3 studies/scripts/tradeoffs.py ... (its docstring)"
     )
 
 
 def test_committed_check_page_follows_the_template():
     text = (ROOT / Check.PAGE).read_text()
-    check, source = re.search(rf"python3 scripts/tradeoffs_check.py (\S+) {Check.PAGE} (\S+)\n", text).groups()
+    check, source = re.search(rf"python3 studies/scripts/tradeoffs_check.py (\S+) {Check.PAGE} (\S+)\n", text).groups()
     fields = dict(
         source=source,
         check=check,
@@ -425,18 +427,19 @@ def test_committed_check_page_follows_the_template():
 
 def test_studies_need_neither_numpy_nor_yade():
     code = (
-        "import sys; sys.path.insert(0, 'py'); import vgcm.studies.tradeoffs_page, vgcm.studies.tradeoffs_check, "
-        "vgcm.studies.tables, vgcm.studies.sweeps; "
+        "import sys; sys.path[:0] = ['.', 'py']; import studies.tradeoffs_page, studies.tradeoffs_check, "
+        "studies.tables, studies.sweeps, vgcm.results; "
         "bad = [m for m in ('numpy', 'yade', 'matplotlib') if m in sys.modules]; assert not bad, bad"
     )
     r = subprocess.run([sys.executable, "-S", "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=60)
     assert r.returncode == 0, r.stderr
 
 
-def _plain(script, *args, cwd):
-    """Run a script under python3 -S: the standard library only (no site-packages, so no numpy, no YADE)."""
+def _plain(script, *args, cwd, folder="studies/scripts"):
+    """Run a script of `folder` under python3 -S: the standard library only (no site-packages, so no numpy, no
+    YADE)."""
     r = subprocess.run(
-        [sys.executable, "-S", str(ROOT / "scripts" / script), *map(str, args)],
+        [sys.executable, "-S", str(ROOT / folder / script), *map(str, args)],
         cwd=cwd,
         capture_output=True,
         text=True,
@@ -460,7 +463,7 @@ def test_scripts_run_on_the_standard_library(batch, one_knob, tmp_path):
     assert (tmp_path / Check.TABLE).read_text() == Check.table_text(settings, str(one_knob))
     assert "| brazilian | 1/256 | 3 |" in _plain("rate_table.py", batch, cwd=tmp_path)
     assert (batch / "rates.md").exists()
-    _plain("summarize.py", batch, cwd=tmp_path)
+    _plain("summarize.py", batch, cwd=tmp_path, folder="scripts")
     assert len((batch / "summary.md").read_text().splitlines()) == 2 + 16  # 8 folders, two tests each
 
 

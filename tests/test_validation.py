@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
-"""The validation page (vgcm.studies.validation, docs/validation.md) on synthetic campaign folders: the seed
+"""The validation page (studies.validation, docs/validation.md) on synthetic campaign folders: the seed
 statistics, the envelope fits, the post-peak ratios and slopes measured on the CSV curves, the verdicts of the
 source's findings (and that they flip with the numbers), missing runs counted, and the page and script."""
 
@@ -13,9 +13,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from vgcm.studies import validation as V
-
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))  # the studies package
+from studies import validation as V  # noqa: E402
+
 LOADING = dict(peak_drop=0.05, ramp_steps=100, sample_every=20, stop_fraction=0.7, post_peak_strain=1.5)
 K = {"flexible-brittle": 4.5, "rigid-brittle": 4.5, "flexible-bilinear-current": 5.0, "rigid-bilinear-current": 4.0}
 #: per folder: E, slope change, sigma_c, sigma_t,dir, sigma_t,ind, post-peak ratio (seed 1; seed s: x (1 + 0.01 (s - 1)))
@@ -329,7 +330,7 @@ def test_page_and_script(tmp_path):
     res = subprocess.run(
         [
             sys.executable,
-            str(ROOT / "scripts" / "validation.py"),
+            str(ROOT / "studies" / "scripts" / "validation.py"),
             f"runs={tmp_path / 'runs'}",
             f"out={tmp_path / 'page.md'}",
         ],
@@ -345,6 +346,6 @@ def test_committed_page_keeps_the_template_prose():
     """docs/validation.md is generated: every line of the template without a field is in it as it is (the runs are
     not in the repository, so the numbers cannot be checked here)."""
     page = set((ROOT / "docs" / "validation.md").read_text(encoding="utf-8").splitlines())
-    template = (ROOT / "py" / "vgcm" / "studies" / "templates" / "validation.md").read_text(encoding="utf-8")
+    template = (ROOT / "studies" / "templates" / "validation.md").read_text(encoding="utf-8")
     lost = [ln for ln in template.splitlines() if "$" not in ln and ln not in page]
-    assert not lost, "regenerate the page: build/bin/yade -n -x scripts/validation.py"
+    assert not lost, "regenerate the page: build/bin/yade -n -x studies/scripts/validation.py"

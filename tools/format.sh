@@ -18,7 +18,7 @@ esac
 ruff=${VGCM_VENV:-$HOME/.cache/vgcm/venv}/bin/ruff
 [ -x "$ruff" ] || { echo "format: no $ruff; run tools/install-python-deps.sh" >&2; exit 2; }
 command -v clang-format >/dev/null || { echo "format: no clang-format; run tools/install-deps.sh" >&2; exit 2; }
-py=(py scripts tests bench examples tools cmake)
+py=(py scripts studies tests bench examples tools cmake)
 mapfile -t cxx < <(find pkg bench/ref \( -name '*.hpp' -o -name '*.cpp' \) | sort)
 if [ $check = 1 ]; then
   rc=0

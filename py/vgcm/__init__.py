@@ -26,7 +26,7 @@ Where things are:
     config       the scripts' parameters: defaults, parsing, checks
     lab          the registry of lab tests and the whole runs the scripts make
     summary      the macro-properties of one loading run as the lab tests report them, and their stdout lines
-    studies      analyses of batches of runs (trade-offs, tables, sweeps)
+    results      finished runs read back from their folders, and the summary table of a batch
     jobs, executors   campaigns of lab tests as jobs (resumable), run by Dask (local or Slurm) or yade-batch
     calibrate    calibration of micro-parameters to lab targets
 
@@ -71,10 +71,10 @@ _MODULES = (
     "plots",
     "protocols",
     "render",
+    "results",
     "scene",
     "series",
     "stops",
-    "studies",
     "summary",
 )
 

@@ -3,7 +3,7 @@
 per run the peak, its strain, the cracks and circle contacts at the peak, and the stress at which
 the cracking starts; per pair of neighbouring confinements the slope of the envelope.
 
-    yade -n -x scripts/envelope_study.py runs/envelope-convexity     -> runs/envelope-convexity/envelope.md
+    yade -n -x studies/scripts/envelope_study.py runs/envelope-convexity     -> runs/envelope-convexity/envelope.md
 
 A run is OUT/biaxial.json with OUT/biaxial.csv (columns eps_a, load = sigma_a - p, sigma_a,
 cracks_tensile, cracks_shear, optionally circle_contacts); runs are grouped by the folder that
@@ -14,9 +14,9 @@ import json
 import os
 from types import SimpleNamespace
 
-from ..loading import peak_skip
-from ..macro import post_peak_ratio
-from .tables import read_curves
+from vgcm.loading import peak_skip
+from vgcm.macro import post_peak_ratio
+from vgcm.results import read_curves
 
 #: the cracking onset: the first sample whose crack count reaches this fraction of the count at the peak
 ONSET_FRACTION = 0.1

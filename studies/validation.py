@@ -3,9 +3,9 @@
 campaigns, against the source's qualitative findings (formulation §10).  The prose is templates/validation.md;
 this module and validation_data make the measured parts.  Needs numpy and scipy (vgcm.macro), not YADE.
 
-    yade -n -x scripts/validation.py [runs=runs] [out=docs/validation.md]
+    yade -n -x studies/scripts/validation.py [runs=runs] [out=docs/validation.md]
 
-The runs and what is measured on them: vgcm.studies.validation_data; here the verdicts on the findings, the
+The runs and what is measured on them: studies.validation_data; here the verdicts on the findings, the
 tables and the page."""
 
 import os
@@ -202,7 +202,7 @@ def finding_sweep_e(rows):
 def finding_sweep_nu(rows):
     if rows is None:
         return [("sweeps", None)], f"no elastic-sweep table in {SWEEP_PAGE}"
-    from ..material import FE_DEFAULTS
+    from vgcm.material import FE_DEFAULTS
 
     pts = _series(rows, "flexible-nufe")
     if "flexible-kn1" in rows:  # the default set: nu_fe of the inner mesh

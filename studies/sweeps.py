@@ -4,13 +4,13 @@ against K_n and eta (rigid and flexible) and against nu_fe (flexible).  A run be
 parameter it varies when the other two have their defaults (the model's Table-1 set, vgcm.material.TABLE1, and
 the inner mesh's FE_DEFAULTS).  The plots need matplotlib (imported when plotting).
 
-    yade -n -x scripts/sweep_plots.py runs/sweeps   -> runs/sweeps/sweep_kn.png, sweep_eta.png, sweep_nufe.png, sweeps.md"""
+    yade -n -x studies/scripts/sweep_plots.py runs/sweeps   -> runs/sweeps/sweep_kn.png, sweep_eta.png, sweep_nufe.png, sweeps.md"""
 
 import glob
 import json
 import os
 
-from ..material import FE_DEFAULTS, TABLE1
+from vgcm.material import FE_DEFAULTS, TABLE1
 
 #: (material key varied, axis label, models, PNG name)
 SWEEPS = (

@@ -1,18 +1,24 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
-"""The speed/accuracy trade-offs (vgcm.studies.tradeoffs): the yade-batch tables, and the page of a finished batch.
+"""The speed/accuracy trade-offs (studies.tradeoffs): the yade-batch tables, and the page of a finished batch.
 
-    python3 scripts/tradeoffs.py --tables      # rewrite scripts/tables/tradeoffs.txt and tradeoffs-reduced.txt
-    python3 scripts/tradeoffs.py runs/tradeoffs-reduced docs/studies/tradeoffs-reduced.md --table scripts/tables/tradeoffs-reduced.txt
-    python3 scripts/tradeoffs.py runs/tradeoffs docs/studies/tradeoffs-full.md --table scripts/tables/tradeoffs.txt
+    python3 studies/scripts/tradeoffs.py --tables      # rewrite scripts/tables/tradeoffs.txt and tradeoffs-reduced.txt
+    python3 studies/scripts/tradeoffs.py runs/tradeoffs-reduced docs/studies/tradeoffs-reduced.md --table scripts/tables/tradeoffs-reduced.txt
+    python3 studies/scripts/tradeoffs.py runs/tradeoffs docs/studies/tradeoffs-full.md --table scripts/tables/tradeoffs.txt
 
 Plain python3 (standard library only, no YADE), from the repository root."""
 
 import argparse
+import os
 import sys
-from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "py"))
-from vgcm.studies import tradeoffs, tradeoffs_page  # noqa: E402
+# the repository root (yade -x runs this file as __main__ with __file__ = the yade launcher's): the studies package
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(sys.argv[0]))))
+sys.path.insert(0, ROOT)
+try:  # under yade: the installed vgcm
+    import vgcm  # noqa: F401
+except ImportError:  # under python3: the source tree's
+    sys.path.insert(0, os.path.join(ROOT, "py"))
+from studies import tradeoffs, tradeoffs_page  # noqa: E402
 
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
 ap.add_argument("folder", nargs="?", help="a finished batch: OUT folders with uniaxial.json and brazilian.json")

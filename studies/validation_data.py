@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
-"""The measured part of the validation page (vgcm.studies.validation): the runs of the two campaigns, read and
+"""The measured part of the validation page (studies.validation): the runs of the two campaigns, read and
 checked against their paths, their curve measures (post-peak ratio, pre-peak slopes), the seed statistics, the
 envelope points and fits, the two readings' differences, the sweep table of studies/table1-campaign.md, the wall
 times.  Needs numpy and scipy (vgcm.macro), not YADE.
@@ -17,10 +17,10 @@ import re
 import statistics
 from types import SimpleNamespace
 
-from .. import macro
-from ..loading import peak_skip
-from ..stops import no_peak_in
-from .tables import read_curves
+from vgcm import macro
+from vgcm.loading import peak_skip
+from vgcm.results import read_curves
+from vgcm.stops import no_peak_in
 
 TESTS = ("uniaxial", "biaxial", "tension", "brazilian")
 SEEDS = (1, 2, 3)
