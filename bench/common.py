@@ -1,15 +1,26 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """Shared bits of the bench scripts (run as yade -n -x bench/NAME.py key=value ...)."""
 
+from vgcm.parameters import literal, parse
+
 
 def parse_args(argv, defaults, script):
-    """key=value arguments over `defaults` (each converted to its default's type); unknown keys are refused."""
+    """key=value arguments over `defaults` (vgcm.parameters.parse; each value converted to its default's type:
+    a text stays a text, "1,2" included); unknown keys are refused."""
+    try:
+        given = parse(argv, defaults, aliases={}, literals=False)
+    except ValueError as e:
+        raise SystemExit(f"{script}: {e}") from None
     out = dict(defaults)
-    for a in argv:
-        k, _, v = a.partition("=")
-        if k not in out:
-            raise SystemExit(f"{script}: unknown parameter {k!r}; known: {sorted(out)}")
-        out[k] = type(out[k])(v)
+    for k, v in given.items():
+        kind = type(defaults[k])
+        if kind is bool:
+            v = literal(v)
+            if not isinstance(v, bool):
+                raise SystemExit(f"{script}: {k} must be True or False, got {v!r}")
+            out[k] = v
+        else:
+            out[k] = kind(v)
     return out
 
 

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """The biaxial test (formulation §8) with the Table-1 parameters.
-Every parameter: vgcm.config.PARAMETERS and vgcm.config.TEST_PARAMETERS["biaxial"].
+Every parameter (declared in vgcm.parameters): docs/parameters.md, or vgcm.config.defaults("biaxial").
 
     yade -n -x scripts/biaxial.py [model=flexible] [law=brittle] [seed=1] [OUT=out] [key=value ...]
     yade-batch scripts/tables/table1.txt scripts/biaxial.py

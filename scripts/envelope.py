@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """The envelope test (formulation §8) with the Table-1 parameters.
-Every parameter: vgcm.config.PARAMETERS and vgcm.config.TEST_PARAMETERS["envelope"].
+Every parameter (declared in vgcm.parameters): docs/parameters.md, or vgcm.config.defaults("envelope").
 
     yade -n -x scripts/envelope.py [model=flexible] [law=brittle] [seed=1] [OUT=out] [key=value ...]
     yade-batch scripts/tables/table1.txt scripts/envelope.py

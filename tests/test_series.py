@@ -211,7 +211,7 @@ def test_vtk_every_is_checked(value):
 
     p = config.defaults("uniaxial")
     p["vtk_every"] = value
-    with pytest.raises(ValueError, match="vtk_every must be an integer >= 0"):
+    with pytest.raises(ValueError, match="vtk_every must be >= 0 \\(an integer\\)"):
         config.check(p)
 
 

@@ -27,7 +27,8 @@ Body id = cell index (as `vgcm.build` makes them)."""
 
 import numpy as np
 
-from .scene import check_circle_width, vertices_xy
+from . import parameters
+from .scene import vertices_xy
 
 BOTTOM, RIGHT, TOP, LEFT = 0, 1, 2, 3
 AXES = {"x": 0, "y": 1}
@@ -201,7 +202,7 @@ def bottom_anchor(faces):
     return [faces.vertices[BOTTOM][int(np.argmin(abs(pos[:, 0] - mid)))]]
 
 
-def add_platens(scene, radius_factor=1e4, width=2.0, friction=None):
+def add_platens(scene, radius_factor=1e4, width=None, friction=None):
     """Two rigid loading platens on the disc of `scene` (Brazilian test, formulation §8), appended
     after its cells: returns (top id, bottom id), also kept as `scene.platens`.
 
@@ -212,17 +213,17 @@ def add_platens(scene, radius_factor=1e4, width=2.0, friction=None):
     a plane by a^2/(2 R_p) (1.6e-8 m at a = 5 mm for the default D = 80 mm).  Each platen starts
     touching the outermost circle (zero overlap).
 
-    width     the width of a platen contact as a multiple of the disc cell's radius, > 0 (default 2:
-              the cell's diameter, as any circle contact); sets its stiffness k_n = K_n x width x t
-              (Ig2_VgcmCell_VgcmCell_VgcmGeom.platenWidth)
+    width     the width of a platen contact as a multiple of the disc cell's radius, > 0; None: the default
+              of Ig2_VgcmCell_VgcmCell_VgcmGeom.platenWidth (2: the cell's diameter, as any circle contact);
+              sets its stiffness k_n = K_n x width x t (the script parameter platen_width)
     friction  the friction coefficient of the platen contacts, >= 0; None (default): the material's
-              mu_c (Ip2_VgcmMat_VgcmMat_VgcmPhys.platenFriction = -1)"""
+              mu_c (Ip2_VgcmMat_VgcmMat_VgcmPhys.platenFriction = -1); the script parameter platen_friction"""
     from yade.wrapper import Body, Omega, State, VgcmCell
 
     if not radius_factor >= 100:
         raise ValueError(f"radius_factor must be >= 100 (a flat platen), got {radius_factor!r}")
-    width = check_circle_width(width, "width", "the disc cell's radius")
-    friction = check_platen_friction(friction, "friction")
+    width = float(parameters.check("platen_width", parameters.default("platen_width") if width is None else width))
+    friction = parameters.check("platen_friction", friction)
     if scene.collider is None:
         raise ValueError(
             "add_platens: the scene was built with new_contacts=False: the platens touch the disc through new "
@@ -271,14 +272,3 @@ def add_platens(scene, radius_factor=1e4, width=2.0, friction=None):
     ip2[0].platenFriction = -1.0 if friction is None else friction
     scene.platens = tuple(ids)
     return scene.platens
-
-
-def check_platen_friction(friction, name="platen friction"):
-    """None (the material's mu_c), else the friction coefficient as a float; ValueError unless a finite number >= 0."""
-    if friction is None:
-        return None
-    import numbers
-
-    if isinstance(friction, bool) or not isinstance(friction, numbers.Real) or not (0 <= friction < float("inf")):
-        raise ValueError(f"{name} must be None (the material's mu_c) or a friction coefficient >= 0, got {friction!r}")
-    return float(friction)

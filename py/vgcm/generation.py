@@ -10,6 +10,8 @@ keywords.
 import math
 from dataclasses import asdict, dataclass
 
+from .parameters import LAB, check
+
 SHAPES = ("rectangle", "disc")
 
 
@@ -23,7 +25,7 @@ class GenerationParams:
     porosity     generation porosity n in (0, 1): the particle count is
                  N = round((1 - n) A / (pi r_mean^2)), r_mean = (dmin + dmax)/4
     seed         integer >= 0; same seed -> identical assembly
-    thickness    out-of-plane thickness t (contact area A_c = W t)
+    thickness    out-of-plane thickness t (contact area A_c = W t); None: VgcmMat.thickness's default
     segments     disc only: polygon sides of the outline (default: sides no
                  longer than dmin/4); the relative area error of the outline
                  against the circle is ~ (2 pi/segments)^2 / 6
@@ -36,14 +38,14 @@ class GenerationParams:
     """
 
     shape: str = "rectangle"
-    width: float = 0.08
-    height: float = 0.16
-    diameter: float = 0.08
-    dmin: float = 0.002
-    dmax: float = 0.004
-    porosity: float = 0.10
-    seed: int = 1
-    thickness: float = 0.08
+    width: float = LAB["width"].default
+    height: float = LAB["height"].default
+    diameter: float = LAB["diameter"].default
+    dmin: float = LAB["dmin"].default
+    dmax: float = LAB["dmax"].default
+    porosity: float = LAB["porosity"].default
+    seed: int = LAB["seed"].default
+    thickness: float = None
     segments: int = 0
     unbalanced: float = 0.01
     max_steps: int = 200000
@@ -51,6 +53,10 @@ class GenerationParams:
     snap: float = 1e-9
 
     def __post_init__(self):
+        if self.thickness is None:  # the material's (vgcm.material.FE_DEFAULTS)
+            from .material import FE_DEFAULTS
+
+            object.__setattr__(self, "thickness", FE_DEFAULTS["thickness"])
         _check(self)
 
     def as_dict(self):
@@ -82,14 +88,12 @@ def _check(gp):
     if gp.shape not in SHAPES:
         raise ValueError(f"shape must be one of {SHAPES}, got {gp.shape!r}")
     names = ("width", "height") if gp.shape == "rectangle" else ("diameter",)
-    for name in names + ("dmin", "dmax", "thickness", "unbalanced", "inner_margin"):
+    for name in names + ("dmin", "dmax", "porosity", "seed", "thickness"):  # the script parameters' own ranges
+        object.__setattr__(gp, name, check(name, getattr(gp, name)))
+    for name in ("unbalanced", "inner_margin"):
         _positive(name, getattr(gp, name))
     if gp.dmin > gp.dmax:
         raise ValueError(f"dmin must be <= dmax, got dmin={gp.dmin!r} > dmax={gp.dmax!r}")
-    if not isinstance(gp.porosity, (int, float)) or not 0 < gp.porosity < 1:
-        raise ValueError(f"porosity must lie in (0, 1), got {gp.porosity!r}")
-    if not isinstance(gp.seed, int) or isinstance(gp.seed, bool) or gp.seed < 0:
-        raise ValueError(f"seed must be an integer >= 0, got {gp.seed!r}")
     for name in names:
         if getattr(gp, name) < gp.dmax:
             raise ValueError(

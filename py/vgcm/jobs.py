@@ -33,6 +33,7 @@ import time
 from dataclasses import dataclass, field
 
 from . import stops
+from .parameters import literal
 
 #: the umask of a job's process: its folder, log and files are its owner's only (inputs and results a
 #: user may not want to share on a cluster node)
@@ -365,31 +366,16 @@ def table_jobs(path):
         if not script:
             raise ValueError(f"{path}:{line}: the table needs a !SCRIPT column (the lab test of each line)")
         row.pop("description", None)
-        params = {k: _literal(v) for k, v in row.items() if not k.startswith("!")}
+        params = {k: literal(v) for k, v in row.items() if not k.startswith("!")}
         seed = params.pop("seed", 1)
         job_out = params.pop("OUT", "")
         out.append(Job(os.path.splitext(os.path.basename(script))[0], params, seed, script, job_out))
     return out
 
 
-def _literal(text):
-    import ast
-
-    try:
-        return ast.literal_eval(text)
-    except (ValueError, SyntaxError):
-        return text
-
-
 def settings_from(argv, known):
     """key=value arguments (Python literals; bare words strings) -> dict; ValueError for a key not in
-    `known` (None: any key)."""
-    kv = {}
-    for a in argv:
-        k, eq, v = a.partition("=")
-        if not eq:
-            raise ValueError(f"arguments are key=value, got {a!r}")
-        if known is not None and k not in known:
-            raise ValueError(f"unknown setting {k!r}; known: {', '.join(known)}")
-        kv[k] = _literal(v)
-    return kv
+    `known` (None: any key): vgcm.parameters.parse."""
+    from .parameters import parse
+
+    return parse(argv, known, what="setting", aliases={})

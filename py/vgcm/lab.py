@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """The lab tests as whole runs, and their registry.
 
-    TESTS[name]      what each test is: its own parameters (beside vgcm.config.PARAMETERS), its
+    TESTS[name]      what each test is: its own parameters (declared in vgcm.parameters), its
                      specimen ('rectangle' or 'disc') and how it runs
     run(test, p)     parameters -> specimen -> scene -> procedure (vgcm.protocols) -> macro-properties
                      (vgcm.summary, vgcm.macro) -> files in p['OUT']; returns the JSON dict
@@ -27,7 +27,7 @@ import time
 from dataclasses import dataclass
 from typing import Callable, Optional
 
-from . import boundary, config, macro, outputs, plots, protocols
+from . import boundary, config, macro, outputs, parameters, plots, protocols
 from .summary import describe, macro_summary
 
 
@@ -35,16 +35,22 @@ from .summary import describe, macro_summary
 class LabTest:
     """One lab test of the registry.
 
-    parameters  its own parameters and their defaults (beside vgcm.config.PARAMETERS)
+    name        its name (vgcm.parameters.TESTS)
     specimen    'rectangle' or 'disc'
     procedure   (scene, p, load, observers) -> vgcm.protocols.Result, for a test that is one loading run
                 (observers: vgcm.loading.Observer's of the loading, `LabRun.observers`)
-    runner      the whole run (_one, _envelope): (LabRun) -> the JSON dict"""
+    runner      the whole run (_one, _envelope): (LabRun) -> the JSON dict
+    parameters  its own parameters and their defaults, beside those every test shares (declared in
+                vgcm.parameters)"""
 
-    parameters: dict
+    name: str
     specimen: str
     runner: Callable
     procedure: Optional[Callable] = None
+
+    @property
+    def parameters(self):
+        return config.TEST_PARAMETERS[self.name]
 
 
 @dataclass
@@ -217,16 +223,15 @@ def _platens(scene, p):
     return scene
 
 
-P = config.TEST_PARAMETERS  # each test's own parameters and defaults (vgcm.config)
 TESTS = {
     "uniaxial": LabTest(
-        P["uniaxial"],
+        "uniaxial",
         "rectangle",
         _one,
         lambda scene, p, load, obs: protocols.compression(scene, load=load, observers=obs),
     ),
     "biaxial": LabTest(
-        P["biaxial"],
+        "biaxial",
         "rectangle",
         _one,
         lambda scene, p, load, obs: protocols.compression(
@@ -234,24 +239,24 @@ TESTS = {
         ),
     ),
     "tension": LabTest(
-        P["tension"],
+        "tension",
         "rectangle",
         _one,
         lambda scene, p, load, obs: protocols.compression(scene, tension=True, load=load, observers=obs),
     ),
     "brazilian": LabTest(
-        P["brazilian"], "disc", _one, lambda scene, p, load, obs: protocols.brazilian(_platens(scene, p), load, obs)
+        "brazilian", "disc", _one, lambda scene, p, load, obs: protocols.brazilian(_platens(scene, p), load, obs)
     ),
-    "envelope": LabTest(P["envelope"], "rectangle", _envelope),
+    "envelope": LabTest("envelope", "rectangle", _envelope),
     # the uniaxial test with control='bracket' (vgcm.brackets): hold tests at `levels`, or by bisection if ()
     "holds": LabTest(
-        P["holds"],
+        "holds",
         "rectangle",
         _one,
         lambda scene, p, load, obs: protocols.compression(scene, load=load, observers=obs),
     ),
 }
-assert set(TESTS) == set(P)
+assert tuple(TESTS) == parameters.TESTS
 
 
 def run(test, p):

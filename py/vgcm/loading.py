@@ -8,8 +8,7 @@ servo, stop rules), and the stepping loop that samples the curves.
 
 Loading is by prescribed velocity: `Loading.rate` metres per step (the velocity
 is rate / O.dt).  The source's rate is not quasi-static in this model, and neither are the
-defaults: against the hold-test brackets of the quasi-static strength (docs/studies/reference.md)
-the default σ_c of the main job reads 4.3 % high, and the other tests -4.6 to +2.8 %.  `Loading.control = 'adaptive'` spends the
+defaults (docs/studies/reference.md measures by how much).  `Loading.control = 'adaptive'` spends the
 steps where the strength is decided instead (`vgcm.adaptive`); 'bracket' brackets the quasi-static
 strength by hold tests (`vgcm.brackets`).
 
@@ -23,158 +22,60 @@ or after `Loading.max_steps` steps (vgcm.stops: the reasons as values; those two
 The controls (`Loading.control`) share one interface, `Control`; `Constant` is the constant rate,
 vgcm.adaptive and vgcm.brackets hold the others and vgcm.controls.make picks one.
 
-Only the standard library and vgcm.stops are imported at the top (the rates and `Loading` are
-read by code that runs without numpy or YADE)."""
+Only the standard library, vgcm.stops and vgcm.parameters are imported at the top (the rates and
+`Loading` are read by code that runs without numpy or YADE)."""
 
 import math
 import time
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, fields
 
 from . import stops
-
-SOURCE_RATE = 6.25e-7
-#: default loading rate of the compression and tension tests [m per step]
-RATE = SOURCE_RATE / 64
-#: default loading rate of the Brazilian test [m per step] (its strength needs a slower rate than sigma_c)
-BRAZILIAN_RATE = SOURCE_RATE / 256
+from .parameters import BRAZILIAN_RATE, CONTROLS, LAB, RATE, SOURCE_RATE  # noqa: F401  (re-exported)
 
 
-#: the values of Loading.control
-CONTROLS = ("constant", "adaptive", "bracket")
+def _d(name):
+    return LAB[name].default
 
 
 @dataclass
 class Loading:
-    """How a test is driven and when it stops.
+    """How a test is driven and when it stops.  Each field is the script parameter of the same name
+    (vgcm.parameters, where its default, range and doc line are declared); the fields:
+    """
 
-    rate           platen (face) displacement per step [m]; velocity = rate / O.dt
-    ramp_steps     the velocity grows linearly from 0 to rate/O.dt over this many steps (a
-                   sudden start sends a stress wave of about E v/c through the specimen and
-                   cracks it near the loaded face), >= 1
-    peak_drop      the peak is the first maximum after which the load falls by more than this
-                   fraction of it (a Brazilian disc splits, then the platens compact the halves
-                   and the load rises again: the first peak is the strength), in (0, 1); no
-                   peak is sought during the velocity ramp
-    stop_fraction  stop after the peak once the load is below this fraction of it, in (0, 1)
-    post_peak_strain  ... or once the strain exceeds this multiple of the strain at the peak, > 1
-    max_strain     stop at this axial strain (Brazilian: platen displacement / D), > 0
-    max_steps      step budget of the loading phase, >= 1
-    sample_every   steps between two points of the curves, >= 1
-    iso_steps      biaxial: steps of the linear ramp of the isotropic pressure, >= 1
-    iso_tolerance  biaxial: the isotropic phase ends when the axial reaction is within this
-                   relative tolerance of p (and at least after iso_steps), in (0, 1)
-    servo          quasi-static servo: 0 = constant rate; > 0: at every sample the loading
-                   speed is rate x clip(2 - u/servo, 0, 1), u = VgcmIntegrator.unbalanced (the
-                   unbalanced force ratio): full speed while u <= servo, held while u >= 2 servo
-                   (after a crack burst the specimen relaxes before it is loaded further); it acts
-                   after the start-up ramp, and the speed changes by at most
-                   rate x sample_every/ramp_steps per sample, >= 0
-    progress       seconds of wall time between progress lines on stdout; 0: silent
-    control        'constant' (default): the speed is the ramp (and the servo); 'adaptive': a fast
-                   pass, a probe of E and nu at rest, a rewind, a hold, a slow pass and the rest
-                   after the peak (`vgcm.adaptive`); the fields below act only then
-    fast           adaptive: the fast pass loads at fast x rate until the peak is confirmed (the
-                   peak_drop rule), >= 1
-    slow           adaptive: the slow pass (from the rewind to its confirmed peak) loads at slow x rate,
-                   in (0, 1] (0.5: the quasi-static reference of docs/studies/quasi-static.md, half the
-                   default)
-    after_peak     adaptive: once the slow pass has confirmed the peak (strength, strain at the peak
-                   and E are then decided), the loading goes on to the stop rules at after_peak x
-                   rate, > 0
-    rewind         adaptive: after the fast pass, the scene goes back to its last snapshot from which
-                   the face, braked over ramp_steps, stops at an axial strain <= rewind x the strain
-                   at the fast pass's peak, in (0, 1)
-    fallback       adaptive: if the load at rest falls below stop_fraction x its value when the hold
-                   began, or the slow pass's peak comes within its restart ramp, the hold began past
-                   the quasi-static peak: the scene goes back to <= fallback x that hold's strain, and
-                   the hold and slow pass run again, as often as needed, in (0, 1)
-    probe          adaptive, tests that measure E and nu: after the fast pass the specimen rests at a
-                   load of (0.4 to 1) x probe x the fast peak, and E and nu are the secants from the
-                   start of the loading to the settled state, in [0, 1); 0: E and nu from the
-                   curve (modulus_range)
-    snapshot_every adaptive: steps between two snapshots (O.saveTmp) of the fast pass, >= sample_every
-    settle_steps   adaptive: a rest (probe, hold) ends once no point has broken for this many
-                   steps and the unbalanced force ratio is <= settle_unbalanced, >= sample_every
-    settle_unbalanced  adaptive: see settle_steps, > 0
-    hold_max       adaptive: ... or after this many steps of rest (a hold ended so falls back), >= 1;
-                   bracket: a hold neither stable nor failed after hold_max steps of rest gets hold_max
-                   more, then is unclassified
-    levels         bracket: the strains to hold at (increasing, > 0; Brazilian: platen approach / D), or ()
-                   to choose them by bisection (`vgcm.brackets`)
-    bracket_width  bracket: the bisection ends once the bracket is this wide relative to its middle, in (0, 1)
-    max_holds      bracket: ... or after this many holds, >= 1
-
-    Why the adaptive control is built so, and what it was measured to give: docs/studies/adaptive-loading.md."""
-
-    rate: float = RATE
-    ramp_steps: int = 1000
-    peak_drop: float = 0.05
-    stop_fraction: float = 0.7
-    post_peak_strain: float = 1.5
-    max_strain: float = 0.02
-    max_steps: int = 400000
-    sample_every: int = 20
-    iso_steps: int = 2000
-    iso_tolerance: float = 0.005
-    servo: float = 0.0
-    progress: float = 10.0
-    control: str = "constant"
-    fast: float = 4.0
-    slow: float = 0.5
-    rewind: float = 0.9
-    fallback: float = 0.9
-    probe: float = 0.25
-    snapshot_every: int = 500
-    settle_steps: int = 1000
-    settle_unbalanced: float = 1e-4
-    hold_max: int = 20000
-    after_peak: float = 4.0
-    levels: tuple = ()
-    bracket_width: float = 0.005
-    max_holds: int = 10
+    rate: float = _d("rate")
+    ramp_steps: int = _d("ramp_steps")
+    peak_drop: float = _d("peak_drop")
+    stop_fraction: float = _d("stop_fraction")
+    post_peak_strain: float = _d("post_peak_strain")
+    max_strain: float = _d("max_strain")
+    max_steps: int = _d("max_steps")
+    sample_every: int = _d("sample_every")
+    iso_steps: int = _d("iso_steps")
+    iso_tolerance: float = _d("iso_tolerance")
+    servo: float = _d("servo")
+    progress: float = _d("progress")
+    control: str = _d("control")
+    fast: float = _d("fast")
+    slow: float = _d("slow")
+    rewind: float = _d("rewind")
+    fallback: float = _d("fallback")
+    probe: float = _d("probe")
+    snapshot_every: int = _d("snapshot_every")
+    settle_steps: int = _d("settle_steps")
+    settle_unbalanced: float = _d("settle_unbalanced")
+    hold_max: int = _d("hold_max")
+    after_peak: float = _d("after_peak")
+    levels: tuple = _d("levels")
+    bracket_width: float = _d("bracket_width")
+    max_holds: int = _d("max_holds")
 
     def __post_init__(self):
-        if self.control not in CONTROLS:
-            raise ValueError(f"control must be one of {', '.join(map(repr, CONTROLS))}, got {self.control!r}")
-        checks = (
-            ("rate", self.rate > 0, "> 0 [m per step]"),
-            ("ramp_steps", self.ramp_steps >= 1, ">= 1"),
-            ("peak_drop", 0 < self.peak_drop < 1, "in (0, 1)"),
-            ("stop_fraction", 0 < self.stop_fraction < 1, "in (0, 1)"),
-            ("post_peak_strain", self.post_peak_strain > 1, "> 1"),
-            ("max_strain", self.max_strain > 0, "> 0"),
-            ("max_steps", self.max_steps >= 1, ">= 1"),
-            ("sample_every", self.sample_every >= 1, ">= 1"),
-            ("iso_steps", self.iso_steps >= 1, ">= 1"),
-            ("iso_tolerance", 0 < self.iso_tolerance < 1, "in (0, 1)"),
-            ("servo", self.servo >= 0, ">= 0 (0: constant rate)"),
-            ("progress", self.progress >= 0, ">= 0 [s]"),
-            ("fast", self.fast >= 1, ">= 1 (a multiple of rate)"),
-            ("slow", 0 < self.slow <= 1, "in (0, 1] (a fraction of rate)"),
-            ("rewind", 0 < self.rewind < 1, "in (0, 1) (a fraction of the strain at the fast peak)"),
-            ("fallback", 0 < self.fallback < 1, "in (0, 1) (a fraction of the failed hold's strain)"),
-            ("probe", 0 <= self.probe < 1, "in [0, 1) (a fraction of the fast peak load; 0: no probe)"),
-            ("snapshot_every", self.snapshot_every >= self.sample_every, ">= sample_every [steps]"),
-            ("settle_steps", self.settle_steps >= self.sample_every, ">= sample_every [steps]"),
-            ("settle_unbalanced", self.settle_unbalanced > 0, "> 0"),
-            ("hold_max", self.hold_max >= 1, ">= 1 [steps]"),
-            ("after_peak", self.after_peak > 0, "> 0 (a multiple of rate)"),
-            ("bracket_width", 0 < self.bracket_width < 1, "in (0, 1) (relative to the bracket's middle)"),
-            ("max_holds", self.max_holds >= 1, ">= 1"),
-        )
-        for name, ok, allowed in checks:
-            v = getattr(self, name)
-            if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v) or not ok:
-                raise ValueError(f"{name} must be {allowed}, got {v!r}")
-        try:
-            levels = tuple(float(e) for e in self.levels)
-        except (TypeError, ValueError):
-            levels = None
-        if levels is None or any(not (math.isfinite(e) and e > 0) for e in levels) or list(levels) != sorted(levels):
-            raise ValueError(
-                f"levels must be () or increasing strains > 0 (e.g. levels=(5.3e-3, 5.4e-3)), got {self.levels!r}"
-            )
-        self.levels = levels
+        for f in fields(self):  # each field's own range (vgcm.parameters)
+            setattr(self, f.name, LAB[f.name].check(getattr(self, f.name)))
+        for name in ("snapshot_every", "settle_steps"):  # the rules that tie two fields together
+            if getattr(self, name) < self.sample_every:
+                raise ValueError(f"{name} must be >= sample_every [steps], got {getattr(self, name)!r}")
         if self.control != "constant" and self.servo > 0:
             raise ValueError(
                 f"servo must be 0 with control={self.control!r} (the control sets the speed), got servo={self.servo!r}"
@@ -182,6 +83,11 @@ class Loading:
 
     def as_dict(self):
         return asdict(self)
+
+
+Loading.__doc__ += "\n".join("    " + LAB[f.name].line() for f in fields(Loading)) + (
+    "\n\n    Why the adaptive control is built so, and what it was measured to give: docs/studies/adaptive-loading.md."
+)
 
 
 def peak_skip(load):

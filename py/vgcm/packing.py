@@ -21,6 +21,9 @@ import numpy as np
 
 from .generation import outline
 
+#: the damping of the cohesionless relaxation of the sphere packing (YADE's NewtonIntegrator), not the loading's
+RELAXATION_DAMPING = 0.7
+
 
 @dataclass
 class Packing:
@@ -183,7 +186,7 @@ def relax(gp, centers, radii, stages=8, stage_steps=200, check_every=200):
                 [Ip2_FrictMat_FrictMat_FrictPhys()],
                 [Law2_ScGeom_FrictPhys_CundallStrack()],
             ),
-            NewtonIntegrator(damping=0.7, gravity=(0, 0, 0)),
+            NewtonIntegrator(damping=RELAXATION_DAMPING, gravity=(0, 0, 0)),
         ]
         O.dt = 0.5 * utils.PWaveTimeStep()
         bodies = [O.bodies[i] for i in ids]

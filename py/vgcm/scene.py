@@ -16,6 +16,7 @@ import warnings
 
 import numpy as np
 
+from . import parameters
 from .geometry import polygon_moments
 
 # libgomp's wait policy, read once when YADE loads it (build/bin/yade and tools/yade-batch set it)
@@ -84,6 +85,7 @@ MODELS = {  # model -> (flexible cells, Lobatto points forced)
     "pcm-flexible": (True, 1),
     "pcm-rigid": (False, 1),
 }
+assert tuple(MODELS) == parameters.MODELS
 
 #: crack type codes of `Scene.contact_points` (0: not cracked)
 CRACK_TYPES = {1: "tensile", 2: "shear"}
@@ -265,32 +267,33 @@ def build(
     asm,
     material=None,
     model="flexible",
-    points=3,
+    points=None,
     threads=None,
-    damping=0.7,
-    mass_scaling=True,
+    damping=None,
+    mass_scaling=None,
     new_contacts=True,
     flexible=None,
-    circle_width=2.0,
+    circle_width=None,
 ):
     """Turn an Assembly into a running YADE scene (the current scene is reset); returns its `Scene`.
 
     asm           a vgcm.Assembly (vgcm.generate)
     material      a VgcmMat (vgcm.material); default: the flexible-brittle set of Table 1
     model         'flexible' | 'rigid' | 'pcm-flexible' | 'pcm-rigid' (formulation §1)
-    points        Lobatto points per Laguerre edge: 1, 2, 3 or 5 (PCM models: 1)
+    points        Lobatto points per Laguerre edge: 1, 2, 3 or 5 (PCM models: 1); None: the plugin's default
+                  (Ig2_VgcmCell_VgcmCell_VgcmGeom.points, 3)
     threads       OpenMP threads; None (default): the count yade runs with (O.numThreads, yade -j N); a
                   different count is refused
-    damping       local non-viscous damping alpha (F3), in [0, 1)
-    mass_scaling  True: Gershgorin mass scaling and O.dt = 1 (quasi-static); False: real masses and
+    damping       local non-viscous damping alpha (F3), in [0, 1); None: VgcmIntegrator.damping's default (0.7)
+    mass_scaling  None: VgcmIntegrator.massScaling's default (True); True: Gershgorin mass scaling and O.dt = 1 (quasi-static); False: real masses and
                   O.dt = 0.72 x the critical step (0.9 x VgcmIntegrator.dtSafety)
     new_contacts  detect contacts between cells that were not Laguerre neighbours (VgcmCollider, margin
                   2 % of the smallest radius); False runs no collider at all
     flexible      optional per-cell booleans: a mixed scene (flexible where True, rigid elsewhere);
                   default: all cells as the model says
     circle_width  width of a circle contact (cells that were not Laguerre neighbours) as a multiple of the
-                  smaller radius, > 0 (Ig2_VgcmCell_VgcmCell_VgcmGeom.circleWidth; 2: the smaller diameter);
-                  a stiffness choice: k_n = K_n x width x thickness, the contact is cohesionless
+                  smaller radius, > 0; None: Ig2_VgcmCell_VgcmCell_VgcmGeom.circleWidth's default (2: the smaller
+                  diameter); a stiffness choice: k_n = K_n x width x thickness, the contact is cohesionless
     Body id = cell index.  Engines: ForceResetter, VgcmCollider (new_contacts), the InteractionLoop
     (Ig2_VgcmCell_VgcmCell_VgcmGeom, Ip2_VgcmMat_VgcmMat_VgcmPhys, Law2_VgcmGeom_VgcmPhys_CohesiveFrictional),
     VgcmIntegrator; the Laguerre contacts are created bonded."""
@@ -309,22 +312,25 @@ def build(
 
     from .material import material as make_material
 
-    if model not in MODELS:
-        raise ValueError(f"model must be one of {sorted(MODELS)}, got {model!r}")
+    model = parameters.check("model", model)
     model_flexible, forced = MODELS[model]
     mask = np.full(len(asm.cells), model_flexible) if flexible is None else np.asarray(flexible, bool)
     if mask.shape != (len(asm.cells),):
         raise ValueError(f"flexible must hold one boolean per cell ({len(asm.cells)}), got shape {mask.shape}")
-    if points not in (1, 2, 3, 5):
-        raise ValueError(f"points must be 1, 2, 3 or 5, got {points!r}")
-    if forced is not None and points not in (forced, 3):
+    # a keyword left None takes the registry's default (for these, the plugin attribute's, vgcm.parameters)
+    points, damping, mass_scaling, circle_width = (
+        parameters.check(name, parameters.default(name) if value is None else value)
+        for name, value in (
+            ("points", points),
+            ("damping", damping),
+            ("mass_scaling", mass_scaling),
+            ("circle_width", circle_width),
+        )
+    )
+    if forced is not None and points not in (forced, parameters.default("points")):
         raise ValueError(f"points must be {forced} for model={model!r} (point contact), got {points!r}")
     points = forced or points
-    if not 0 <= damping < 1:
-        raise ValueError(f"damping must lie in [0, 1), got {damping!r}")
-    check_circle_width(circle_width)
-    if not isinstance(new_contacts, bool):
-        raise ValueError(f"new_contacts must be True or False, got {new_contacts!r}")
+    parameters.check("new_contacts", new_contacts)
     O = Omega()
     threads = O.numThreads if threads is None else threads
     if threads != O.numThreads:
@@ -363,17 +369,6 @@ def build(
         O.dt = 0.9 * integrator.dtSafety * integrator.criticalDt
         integrator.refreshMasses()
     return Scene(asm, mat, model, points, mask)
-
-
-def check_circle_width(value, name="circle_width", of="the smaller radius"):
-    """ValueError unless `value` (a contact width as a multiple of a radius) is a finite number > 0."""
-    import numbers
-
-    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not (0 < value < float("inf")):
-        raise ValueError(
-            f"{name} must be a number > 0 (the contact width as a multiple of {of}; 2: the diameter), got {value!r}"
-        )
-    return float(value)
 
 
 def run(steps, intended_stop=None):
