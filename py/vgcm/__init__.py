@@ -23,7 +23,9 @@ Where things are:
     macro        macro-properties from the curves: E, nu, peak, Mohr-Coulomb, Hoek-Brown
     outputs      every file written (JSON, CSV, VTK);  plots: every PNG
     series       the VTK time series of a run (frames for ParaView);  render: its pictures, by VTK off screen
-    config       the scripts' parameters: defaults, parsing, checks
+    parameters   every script parameter declared once (default, range, doc, check), the key=value parser;
+                 rules: the allowed ranges
+    config       a lab test's parameters: the script's values, the checks that tie two together, the objects they make
     lab          the registry of lab tests and the whole runs the scripts make
     summary      the macro-properties of one loading run as the lab tests report them, and their stdout lines
     results      finished runs read back from their folders, and the summary table of a batch
@@ -68,10 +70,12 @@ _MODULES = (
     "mesh",
     "outputs",
     "packing",
+    "parameters",
     "plots",
     "protocols",
     "render",
     "results",
+    "rules",
     "scene",
     "series",
     "stops",

@@ -23,12 +23,24 @@ Only the standard library is imported (the rates and the loading defaults are re
 without numpy or YADE)."""
 
 import ast
-import math
-import numbers
 import sys
 import warnings
 from dataclasses import dataclass, field
-from typing import Any, Callable, Optional
+from typing import Any, Optional
+
+from .rules import (
+    BOOL,
+    TEXT,
+    Rule,
+    as_levels,
+    choice,
+    fit_range_ok,
+    fraction_pair_ok,
+    integer,
+    levels_ok,
+    pressures_ok,
+    real,
+)
 
 SOURCE_RATE = 6.25e-7
 #: default loading rate of the compression and tension tests [m per step]: the source's rate / 64
@@ -42,98 +54,6 @@ LAWS = ("brittle", "bilinear")
 CONTROLS = ("constant", "adaptive", "bracket")
 #: confined tests (biaxial, envelope) reach their peak later (1.6-2.1 % strain at 30 MPa)
 CONFINED = ("biaxial", "envelope")
-
-
-# ---------------------------------------------------------------------------------------------- rules
-@dataclass(frozen=True)
-class Rule:
-    """An allowed range: `text` for messages and docs, `ok(value)`, `convert(value)` once accepted."""
-
-    text: str
-    ok: Callable[[Any], bool]
-    convert: Callable[[Any], Any] = lambda v: v
-
-    def __call__(self, name, value):
-        if not self.ok(value):
-            raise ValueError(f"{name} must be {self.text}, got {value!r}")
-        return self.convert(value)
-
-
-def _is_real(v):
-    return isinstance(v, numbers.Real) and not isinstance(v, bool) and math.isfinite(v)
-
-
-def _bound_text(lo, hi, lo_open, hi_open):
-    if hi is None:
-        return f"{'>' if lo_open else '>='} {lo:g}"
-    if lo is None:
-        return f"{'<' if hi_open else '<='} {hi:g}"
-    return f"in {'(' if lo_open else '['}{lo:g}, {hi:g}{')' if hi_open else ']'}"
-
-
-def real(lo=None, hi=None, lo_open=False, hi_open=False, unit="", none=None):
-    """A finite number in a range; `none`: None is allowed too and means this (text)."""
-
-    def inside(v):
-        return (
-            _is_real(v)
-            and (lo is None or (v > lo if lo_open else v >= lo))
-            and (hi is None or (v < hi if hi_open else v <= hi))
-        )
-
-    text = "a number" if lo is None and hi is None else _bound_text(lo, hi, lo_open, hi_open)
-    text += f" [{unit}]" if unit else ""
-    if none is not None:
-        return Rule(f"None ({none}) or {text}", lambda v: v is None or inside(v))
-    return Rule(text, inside)
-
-
-def integer(lo=None, hi=None, unit=""):
-    """An integer (not a bool) in [lo, hi]."""
-
-    def inside(v):  # 1e6 is an integer too
-        whole = isinstance(v, numbers.Integral) or (_is_real(v) and float(v).is_integer())
-        return whole and not isinstance(v, bool) and (lo is None or v >= lo) and (hi is None or v <= hi)
-
-    text = f"{_bound_text(lo, hi, False, False)} (an integer)" if lo is not None or hi is not None else "an integer"
-    return Rule((f"{text} [{unit}]" if unit else text), inside, int)
-
-
-def choice(*values):
-    """One of `values`."""
-    return Rule("one of " + ", ".join(map(repr, values)), lambda v: any(v == c and type(v) is type(c) for c in values))
-
-
-BOOL = Rule("True or False", lambda v: isinstance(v, bool))
-TEXT = Rule("a string", lambda v: isinstance(v, str))
-
-
-def fraction_pair(v):
-    return isinstance(v, (tuple, list)) and len(v) == 2 and all(_is_real(x) for x in v) and 0 <= v[0] < v[1] <= 1
-
-
-def _pressures(v):
-    return isinstance(v, (tuple, list)) and len(v) >= 2 and all(_is_real(x) and x >= 0 for x in v)
-
-
-def _fit_range(v):
-    return v is None or (
-        isinstance(v, (tuple, list)) and len(v) == 2 and all(_is_real(x) for x in v) and 0 <= v[0] < v[1]
-    )
-
-
-def _levels(v):
-    if _is_real(v):  # a single number is one level
-        v = (v,)
-    try:
-        lv = tuple(float(e) for e in v)
-    except (TypeError, ValueError):
-        return False
-    return all(math.isfinite(e) and e > 0 for e in lv) and list(lv) == sorted(lv)
-
-
-def _as_levels(v):
-    return (float(v),) if _is_real(v) else tuple(float(e) for e in v)
 
 
 # ----------------------------------------------------------------------------------------- declarations
@@ -392,7 +312,7 @@ _DECLARED = [
         (),
         "bracket: the strains to hold at (increasing, > 0; Brazilian: platen approach / D), or () to "
         "choose them by bisection (vgcm.brackets)",
-        Rule("() or increasing strains > 0 (e.g. levels=(5.3e-3, 5.4e-3))", _levels, _as_levels),
+        Rule("() or increasing strains > 0 (e.g. levels=(5.3e-3, 5.4e-3))", levels_ok, as_levels),
         loading=True,
     ),
     _p(
@@ -415,7 +335,7 @@ _DECLARED = [
         "modulus_range",
         (0.05, 0.25),
         "E, nu: regression over this range of the peak load (vgcm.macro)",
-        Rule("(lo, hi) with 0 <= lo < hi <= 1 (fractions of the peak load)", fraction_pair),
+        Rule("(lo, hi) with 0 <= lo < hi <= 1 (fractions of the peak load)", fraction_pair_ok),
     ),
     # the specimen (vgcm.GenerationParams)
     _p("dmin", 0.002, "smallest grain diameter", real(0, lo_open=True, unit="m"), unit="m"),
@@ -515,7 +435,7 @@ _DECLARED = [
         "confinements",
         (0.0, 5e6, 10e6, 20e6, 30e6),
         "envelope: the pressures sigma_3, the first 0 (the uniaxial test)",
-        Rule("a list of two or more pressures >= 0 [Pa]", _pressures),
+        Rule("a list of two or more pressures >= 0 [Pa]", pressures_ok),
         unit="Pa",
         tests=("envelope",),
     ),
@@ -524,7 +444,7 @@ _DECLARED = [
         None,
         "envelope: None, or (lo, hi): the Mohr-Coulomb fits again over the peaks with lo <= sigma_3 "
         "<= hi (vgcm.macro.mohr_coulomb_fits)",
-        Rule("None (every confinement) or (lo, hi) [Pa] on sigma_3 with 0 <= lo < hi", _fit_range),
+        Rule("None (every confinement) or (lo, hi) [Pa] on sigma_3 with 0 <= lo < hi", fit_range_ok),
         unit="Pa",
         tests=("envelope",),
     ),
