@@ -5,6 +5,7 @@ collected from a campaign's runs into bench/reference/<case>.json, and the table
     python3 bench/reference.py collect runs/reference [version=DESCRIBE]   # -> bench/reference/*.json
     python3 bench/reference.py table                                      # the markdown table
     python3 bench/reference.py moduli                                     # E and nu over three load ranges
+    python3 bench/reference.py rates                                      # E and nu at every rate run
 
 A case is (test, model, law, seed[, confinement]).  Its file holds the bracket (lower, upper, width, why the
 search ended, every hold), the base run (rate, steps, peak, E, nu and its curves down-sampled to <= 20 kB),
@@ -65,6 +66,30 @@ def downsample(path):
     return {c: [int(float(rows[i][c])) if c in whole else float(rows[i][c]) for i in keep] for c in cols}
 
 
+#: the pre-peak curve of a constant-rate run (E and nu under any definition): <= ELASTIC_ROWS rows, two thirds
+#: of them up to ELASTIC_DENSE x the peak load (where the elastic ranges lie)
+ELASTIC_ROWS, ELASTIC_DENSE = 150, 0.3
+
+
+def elastic_part(path):
+    """The CSV's step, eps_a, eps_l and load columns from the start to the peak row, down-sampled to
+    <= ELASTIC_ROWS rows, denser below ELASTIC_DENSE x the peak load."""
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    if not rows or "eps_l" not in rows[0]:
+        return {}
+    load = [float(r["load"]) for r in rows]
+    peak = max(range(len(rows)), key=lambda i: load[i])
+    knee = next((i for i in range(peak + 1) if load[i] >= ELASTIC_DENSE * load[peak]), peak)
+    dense, rest = 2 * ELASTIC_ROWS // 3, ELASTIC_ROWS // 3
+    keep = set(range(0, knee + 1, max(1, -(-(knee + 1) // dense))))
+    keep |= set(range(knee, peak + 1, max(1, -(-(peak + 1 - knee) // rest)))) | {peak}
+    keep = sorted(keep)
+    out = {c: [float(rows[i][c]) for i in keep] for c in ("eps_a", "eps_l", "load")}
+    out["step"] = [int(float(rows[i]["step"])) for i in keep]
+    return out
+
+
 def _rate_label(rate, test):
     return f"1/{SOURCE_RATE / rate:g}"
 
@@ -123,6 +148,8 @@ def collect(work, version=""):
             "cpu_time_s": data.get("cpu_time_s"),
             "wall_time_s": data.get("wall_time_s"),
         }
+        if run["control"] != "bracket" and test in ("uniaxial", "tension", "biaxial"):
+            run["elastic"] = elastic_part(os.path.join(r["out"], f"{test}.csv"))
         if run["control"] == "bracket":
             ctl = data["control"]
             shift = data["peak_stress"] - data["peak_deviator"] if "peak_deviator" in data else 0.0  # biaxial: sigma_1
@@ -289,11 +316,54 @@ def moduli(cases):
     return "\n".join(lines)
 
 
+#: the definitions compared by `moduli_by_rate`
+DEFINITIONS = ((0.02, 0.10), (0.05, 0.25))
+
+
+def _fit(curves, lo, hi, sign):
+    import numpy as np
+
+    from vgcm import macro
+
+    try:
+        E, nu = macro.elastic_moduli(
+            sign * np.array(curves["eps_a"]), np.array(curves["load"]), sign * np.array(curves["eps_l"]), lo=lo, hi=hi
+        )
+        return E, nu
+    except ValueError:
+        return None
+
+
+def moduli_by_rate(cases):
+    """The markdown table of E and nu over each of DEFINITIONS at every rate a case was run at (the base run's
+    curves and each constant run's pre-peak curve), for the compression and direct-tension cases."""
+    head = " | ".join(f"{100 * lo:g}–{100 * hi:g} %: E [GPa], ν by rate" for lo, hi in DEFINITIONS)
+    lines = [f"| case | {head} |", "|---|" + "---|" * len(DEFINITIONS)]
+    for c in cases:
+        if c["test"] not in ("uniaxial", "tension", "biaxial") or not c.get("base"):
+            continue
+        sign = -1.0 if c["test"] == "tension" else 1.0
+        curves = [(c["base"]["rate_label"], c["base"]["curves"])]
+        curves += [(r["rate_label"], r["elastic"]) for r in c["runs"] if r.get("elastic")]
+        curves.sort(key=lambda rc: -float(rc[0].split("/")[1]))  # slowest first
+        cells = []
+        for lo, hi in DEFINITIONS:
+            fits = [(label, _fit(cv, lo, hi, sign)) for label, cv in curves]
+            cells.append(
+                "; ".join(f"{label}: {f[0] / 1e9:.2f}, {f[1]:.4f}" if f else f"{label}: –" for label, f in fits)
+            )
+        lines.append(f"| {c['case']} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 def main(argv):
-    if not argv or argv[0] not in ("collect", "table", "moduli"):
-        raise SystemExit("usage: python3 bench/reference.py collect WORK [version=V] | table | moduli")
+    if not argv or argv[0] not in ("collect", "table", "moduli", "rates"):
+        raise SystemExit("usage: python3 bench/reference.py collect WORK [version=V] | table | moduli | rates")
     if argv[0] == "moduli":
         print(moduli(load_cases()))
+        return
+    if argv[0] == "rates":
+        print(moduli_by_rate(load_cases()))
         return
     if argv[0] == "collect":
         if len(argv) < 2:

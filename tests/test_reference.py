@@ -135,3 +135,26 @@ def test_moduli_of_a_linear_curve():
     case = {"case": "uniaxial-x-s1", "test": "uniaxial", "base": {"E": 25e9, "nu": 0.25, "curves": curves}}
     row = reference.moduli([case]).splitlines()[-1]
     assert row == "| uniaxial-x-s1 | 25.00, 0.250 | 25.00, 0.250 | 25.00, 0.250 | 25.00, 0.250 |"
+
+
+def test_the_elastic_part_is_small_dense_below_the_knee_and_ends_at_the_peak(tmp_path):
+    rows = ["step,eps_a,eps_l,load"] + [
+        f"{20 * i},{i * 1e-7:.10g},{-i * 2e-8:.10g},{(1000 - abs(i - 7000) / 7) * 1e5:.10g}" for i in range(12000)
+    ]
+    (tmp_path / "u.csv").write_text("\n".join(rows) + "\n")
+    c = reference.elastic_part(tmp_path / "u.csv")
+    assert len(c["load"]) <= reference.ELASTIC_ROWS + 2 and c["load"][-1] == max(c["load"]) == 1000 * 1e5
+    below = sum(v < reference.ELASTIC_DENSE * 1000 * 1e5 for v in c["load"])
+    assert below >= reference.ELASTIC_ROWS // 2  # two thirds of the rows where the elastic ranges lie
+    E, nu = reference._fit(c, 0.02, 0.10, 1.0)
+    assert E == pytest.approx((1e5 / 7) / 1e-7, rel=1e-9) and nu == pytest.approx(0.2, rel=1e-9)
+
+
+@pytest.mark.parametrize("case", [c for c in reference.load_cases() if any(r.get("elastic") for r in c["runs"])])
+def test_the_kept_pre_peak_curves_give_each_run_s_own_moduli(case):
+    """The regression over the run's own range (5-25 %) on its kept curve gives the E and nu it reported."""
+    sign = -1.0 if case["test"] == "tension" else 1.0
+    for r in case["runs"]:
+        if r.get("elastic") and r.get("E"):
+            E, nu = reference._fit(r["elastic"], 0.05, 0.25, sign)
+            assert E == pytest.approx(r["E"], rel=5e-3) and nu == pytest.approx(r["nu"], rel=5e-3), r["rate_label"]
