@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # vgcm — a frozen copy of the code for a long campaign, so that editing or rebuilding the tree
 # does not change the jobs of a campaign under way (docs/campaigns.md, "Frozen copies").
-#   tools/freeze.sh NAME        ->  ~/.cache/vgcm/frozen/NAME/{src,prefix,yade,VERSION}
+#   tools/freeze.sh NAME        ->  ~/.cache/vgcm/frozen/NAME/{src,prefix,yade,VERSION,PHYSICS}
 # src: the committed tree (HEAD); prefix: a copy of build/prefix with HEAD's py/vgcm in it and every path
 # pointed at the copy (refused when pkg/ differs from HEAD: the plugin was built from the working tree);
 # yade: the launcher to run the campaign with (and VGCM_YADE for its jobs):
@@ -31,4 +31,6 @@ printf '#!/bin/sh\n# vgcm frozen copy %s\n: "${OMP_WAIT_POLICY:=passive}"\nexpor
   "$name" "$dest/prefix" "$lib" "$launcher" > "$dest/yade"
 chmod +x "$dest/yade"
 git -C "$root" describe --always --dirty > "$dest/VERSION"
-echo "freeze: $dest ($(cat "$dest/VERSION")); run from $dest/src with VGCM_YADE=$dest/yade"
+"$root/tools/physics-id.sh" "$dest/src" > "$dest/PHYSICS"
+echo "freeze: $dest ($(cat "$dest/VERSION"), physics $(cat "$dest/PHYSICS")); run from $dest/src with VGCM_YADE=$dest/yade"
+echo "freeze: a page of these runs says: Runs: code $(cat "$dest/VERSION"), physics $(cat "$dest/PHYSICS")."

@@ -1,0 +1,53 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""tools/stale-pages.sh and tools/physics-id.sh: the pages whose runs predate the current physics."""
+
+import shutil
+import subprocess
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _run(*args):
+    return subprocess.run([str(ROOT / "tools" / "stale-pages.sh"), *args], capture_output=True, text=True)
+
+
+def _id(root):
+    return subprocess.run([str(ROOT / "tools" / "physics-id.sh"), str(root)], capture_output=True, text=True).stdout.strip()
+
+
+def test_the_physics_id_follows_the_pins_only(tmp_path):
+    (tmp_path / "tests" / "reference").mkdir(parents=True)
+    (tmp_path / "tests" / "reference" / "a.json").write_text('{"E": 1}\n')
+    first = _id(tmp_path)
+    assert len(first) == 12 and int(first, 16) >= 0
+    (tmp_path / "README.md").write_text("anything else\n")
+    assert _id(tmp_path) == first
+    (tmp_path / "tests" / "reference" / "a.json").write_text('{"E": 2}\n')
+    assert _id(tmp_path) != first
+    assert _id(ROOT) == _id(ROOT)
+
+
+def test_pages_are_current_stale_or_unstamped(tmp_path):
+    (tmp_path / "tests" / "reference").mkdir(parents=True)
+    shutil.copy(ROOT / "tests" / "reference" / "main.json", tmp_path / "tests" / "reference")
+    now = _id(tmp_path)
+    studies = tmp_path / "docs" / "studies"
+    studies.mkdir(parents=True)
+    (studies / "a.md").write_text(f"# A\n\nRuns: code v1-2-gabc, physics {now}.\n")
+    (studies / "b.md").write_text("# B\n\nRuns: code v0-9-gdef, physics 0123456789ab.\n")
+    (studies / "c.md").write_text("# C\n\nno stamp\n")
+    (tmp_path / "docs" / "user-guide.md").write_text("# a page without runs\n")
+    r = _run(str(tmp_path))
+    assert r.returncode == 0
+    lines = dict(line.split(None, 1)[::-1] for line in r.stdout.splitlines())
+    assert lines["docs/studies/a.md  (code v1-2-gabc)"] == "current"
+    assert any(k.startswith("docs/studies/b.md") and v == "stale" for k, v in lines.items())
+    assert lines["docs/studies/c.md"] == "unstamped" and "user-guide" not in r.stdout
+    assert _run("--check", str(tmp_path)).returncode == 1
+
+
+def test_this_repository_s_reference_page_is_stamped():
+    r = _run()
+    line = next(ln for ln in r.stdout.splitlines() if ln.split()[1] == "docs/studies/reference.md")
+    assert line.startswith(("current", "stale")) and "code 09b6ecc" in line
