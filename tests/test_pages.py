@@ -13,7 +13,9 @@ def _run(*args):
 
 
 def _id(root):
-    return subprocess.run([str(ROOT / "tools" / "physics-id.sh"), str(root)], capture_output=True, text=True).stdout.strip()
+    return subprocess.run(
+        [str(ROOT / "tools" / "physics-id.sh"), str(root)], capture_output=True, text=True
+    ).stdout.strip()
 
 
 def test_the_physics_id_follows_the_pins_only(tmp_path):
