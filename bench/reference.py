@@ -6,6 +6,7 @@ collected from a campaign's runs into bench/reference/<case>.json, and the table
     python3 bench/reference.py table                                      # the markdown table
     python3 bench/reference.py moduli                                     # E and nu over three load ranges
     python3 bench/reference.py rates                                      # E and nu at every rate run
+    python3 bench/reference.py errors                                     # -> py/vgcm/reference_errors.json
 
 A case is (test, model, law, seed[, confinement]).  Its file holds the bracket (lower, upper, width, why the
 search ended, every hold), the base run (rate, steps, peak, E, nu and its curves down-sampled to <= 20 kB),
@@ -316,6 +317,46 @@ def moduli(cases):
     return "\n".join(lines)
 
 
+#: the compact table of the reference that the library reads (vgcm.evidence)
+ERRORS = os.path.join(ROOT, "py", "vgcm", "reference_errors.json")
+
+
+def errors(cases):
+    """{case: test, model, law, seed, confinement, bracket (low, high), width, and for each constant rate run
+    (rate -> strength, error against the bracket)}: what vgcm.evidence checks a constant-rate run against."""
+    out = {}
+    for c in cases:
+        b = c.get("bracket")
+        if not b or b["lower"] is None:
+            continue
+        out[c["case"]] = {
+            "test": c["test"],
+            "model": c["model"],
+            "law": c["law"],
+            "seed": c["seed"],
+            "confinement": c["confinement"],
+            "bracket": list(interval(b)),
+            "width": b["width"],
+            "rates": {
+                repr(float(r["rate"])): {"strength": r["strength"], "error": r.get("error_vs_bracket")}
+                for r in c["runs"]
+                if r["status"] == "ok" and r["control"] == "constant"
+            },
+        }
+    return out
+
+
+def write_errors(cases, path=ERRORS):
+    with open(path, "w") as f:
+        json.dump(
+            {"source": "bench/reference (docs/studies/reference.md)", "cases": errors(cases)},
+            f,
+            indent=1,
+            sort_keys=True,
+        )
+        f.write("\n")
+
+
 #: the definitions compared by `moduli_by_rate`
 DEFINITIONS = ((0.02, 0.10), (0.05, 0.25))
 
@@ -357,8 +398,12 @@ def moduli_by_rate(cases):
 
 
 def main(argv):
-    if not argv or argv[0] not in ("collect", "table", "moduli", "rates"):
-        raise SystemExit("usage: python3 bench/reference.py collect WORK [version=V] | table | moduli | rates")
+    if not argv or argv[0] not in ("collect", "table", "moduli", "rates", "errors"):
+        raise SystemExit("usage: python3 bench/reference.py collect WORK [version=V] | table | moduli | rates | errors")
+    if argv[0] == "errors":
+        write_errors(load_cases())
+        print(f"wrote {ERRORS}")
+        return
     if argv[0] == "moduli":
         print(moduli(load_cases()))
         return
@@ -371,6 +416,8 @@ def main(argv):
         kv = dict(a.split("=", 1) for a in argv[2:])
         cases = collect(argv[1], kv.get("version", ""))
         print(f"wrote {len(cases)} cases to {REFERENCE}")
+        write_errors(load_cases())
+        print(f"wrote {ERRORS}")
     print(table(load_cases()))
 
 

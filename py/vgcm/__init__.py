@@ -28,6 +28,7 @@ Where things are:
     config       a lab test's parameters: the script's values, the checks that tie two together, the objects they make
     lab          the registry of lab tests and the whole runs the scripts make
     summary      the macro-properties of one loading run as the lab tests report them, and their stdout lines
+    evidence     how quasi-static a result is: its control's holds, or the committed reference's error at its rate
     results      finished runs read back from their folders, and the summary table of a batch
     jobs, executors   campaigns of lab tests as jobs (resumable), run by Dask (local or Slurm) or yade-batch
     calibrate    calibration of micro-parameters to lab targets
@@ -59,6 +60,7 @@ _MODULES = (
     "calibrate",
     "config",
     "controls",
+    "evidence",
     "executors",
     "generation",
     "geometry",

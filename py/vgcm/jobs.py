@@ -204,7 +204,8 @@ def finish(job, out, code, wall, log_path):
 
 def failure(data):
     """Why the JSON of a finished run is not a result ('' if it is): no confirmed peak, a peak
-    without a crack (`not_a_strength`, vgcm.lab), or a non-finite number."""
+    without a crack (`not_a_strength`, vgcm.lab), a control that could not establish its quasi-static
+    evidence (vgcm.evidence), or a non-finite number."""
     for run in [data] + list(data.get("runs") or []):
         if run.get("not_a_strength"):
             where = f" at confinement {run['confinement'] / 1e6:g} MPa" if "confinement" in run else ""
@@ -213,6 +214,9 @@ def failure(data):
         if stops.no_peak_in(run):
             where = f" at confinement {run['confinement'] / 1e6:g} MPa" if "confinement" in run else ""
             return f"no peak{where}: the run ended on '{stop}'"
+        qs = run.get("quasi_static") or {}
+        if qs.get("established") is False:  # vgcm.evidence: a control that could not bracket its strength
+            return f"no quasi-static evidence ({qs.get('method')}): {qs.get('why')}"
     for k, v in results(data).items():
         if isinstance(v, float) and not math.isfinite(v):
             return f"{k} = {v} (not finite)"

@@ -8,7 +8,7 @@ lines on stdout.
 
 The measurements themselves are vgcm.macro's; vgcm.lab writes the files."""
 
-from . import macro, stops
+from . import evidence, macro, stops
 
 
 def macro_summary(res, p):
@@ -28,7 +28,7 @@ def macro_summary(res, p):
             tensile_strength_indirect=s,
             peak_load=float(c["P"][i]) if i is not None else float(c["P"].max()),
         )
-        summary.update(_evidence(res, c["eps_a"], c["sigma_t"], s, e))
+        summary.update(_evidence(res, c["eps_a"], c["sigma_t"], s, e, p))
         summary.update(_circle_contacts(c, i))
         summary.update(_cracks_at_peak(c, i, "the disc turned or slid between the platens (raise platen_friction)"))
         return summary
@@ -57,7 +57,7 @@ def macro_summary(res, p):
     else:
         s3 = res.extra["confinement"]
         summary.update(peak_stress=s + s3, peak_deviator=s, confinement=s3, iso_steps=res.extra["iso_steps"])
-    summary.update(_evidence(res, strain, c["load"], s, e))
+    summary.update(_evidence(res, strain, c["load"], s, e, p))
     i = _peak_row(strain, c["load"], s, e)
     summary.update(_circle_contacts(c, i))
     summary.update(_cracks_at_peak(c, i, "the specimen moved as a rigid body or its faces slipped"))
@@ -106,13 +106,14 @@ def _circle_contacts(c, i):
     }
 
 
-def _evidence(res, strain, load, peak, peak_strain):
+def _evidence(res, strain, load, peak, peak_strain, p):
     """What says how the run was loaded and how quasi-static its peak is: `loading` (every field of its
     vgcm.loading.Loading: the control and its settings), `control` (adaptive: steps per phase, the
     rewind and the hold, vgcm.adaptive.Adaptive.record; constant: None) and `quasi_static` at the peak
     sample: speed_at_peak (the speed factor, a multiple of loading.rate), rate_at_peak [m per step],
     rate_at_peak_vs_default (over the test's default rate, vgcm.loading.RATE or BRAZILIAN_RATE),
-    unbalanced_at_peak (VgcmIntegrator.unbalanced)."""
+    unbalanced_at_peak (VgcmIntegrator.unbalanced), and the evidence that the peak is quasi-static
+    (vgcm.evidence.check: the method, and the reference cases or the holds it rests on)."""
     x = res.extra
     if "loading" not in x:
         return {}
@@ -127,6 +128,7 @@ def _evidence(res, strain, load, peak, peak_strain):
             "rate_at_peak_vs_default": rate / x["default_rate"],
             "unbalanced_at_peak": float(c["unbalanced"][i]),
         }
+    qs = dict(qs or {}, **evidence.check(res.name, p, x["control"], x.get("confinement", 0.0)))
     return {"loading": x["loading"], "control": x["control"], "quasi_static": qs}
 
 
@@ -147,6 +149,8 @@ def describe(data):
     for k in ("peak_stress", "tensile_strength_direct", "tensile_strength_indirect", "sigma_c", "c"):
         if k in data:
             lines.append(f"  {k} = {m(k)}")
+    if evidence.line(data.get("quasi_static")):
+        lines.append(evidence.line(data["quasi_static"]))
     for k, unit in (("phi_deg", "deg"), ("hb_m", "")):
         if k in data:
             lines.append(f"  {k} = {data[k]:.2f} {unit}")
