@@ -95,3 +95,23 @@ def test_a_strain_limit_after_the_peak_keeps_the_peak():
         json.loads(json.dumps({"stop": stop})) == {"stop": str(stop)}
         and pickle.loads(pickle.dumps(stop)).why is stop.why
     )
+
+
+def test_a_drop_without_a_crack_confirms_no_peak():
+    """A confined specimen's faces wobble after the isotropic phase: a small maximum, then a dip with no broken
+    point, is no peak; the load rises past it and the real peak, with cracks, is found."""
+    from vgcm import macro
+
+    load = [0.0, 0.1, 0.3, 0.09, 0.05, 0.5, 1.0, 2.0, 3.0, 2.8, 2.0]
+    strain = [1e-5 * i for i in range(len(load))]
+    cracks = [0, 0, 0, 0, 0, 0, 0, 1, 5, 40, 90]
+    assert macro.peak(strain, load, skip=1, cracks=cracks) == (3.0, 8e-5)
+    assert macro.peak(strain, load, skip=1) == (0.3, 2e-5)  # without crack counts: the old reading
+    rule = macro.FirstPeak(0.05, 1)
+    assert [rule.add(v, e, n) for v, e, n in zip(load, strain, cracks)][4] is None
+    assert rule.found == (3.0, 8e-5)
+    # a softening peak confirmed once the first point breaks, at its own maximum
+    rule = macro.FirstPeak(0.05, 1)
+    for v, n in ((1.0, 0), (2.0, 0), (1.8, 0), (1.7, 0), (1.6, 3)):
+        rule.add(v, 0.0, n)
+    assert rule.found == (2.0, 0.0)

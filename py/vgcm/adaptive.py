@@ -373,7 +373,8 @@ def drive(sampler, control, restore, probe):
                 first[1] = len(sampler.rows) - 1
                 ctl.record["peak_from"] = first[1]
                 sampler.peak = PeakRule(load.peak_drop, 0)
-                sampler.peak.add(row[sampler.key], abs(row[sampler.strain_key]))
+                cracks = row["cracks_tensile"] + row["cracks_shear"] if sampler.cracked_peak else None
+                sampler.peak.add(row[sampler.key], abs(row[sampler.strain_key]), cracks)
             if sampler.peak.found is not None and ctl.phase == "slow":
                 why = late_peak(sampler.peak, load)
                 if why:

@@ -179,9 +179,12 @@ class Sampler:
     hook        None, or a callable of each row, called after the peak rule and before the stop rules;
                 a control's (it may set `stop`, and then no stop rule is looked at)
     observers   what watches the run without changing it (`Observer`s: a VTK time series,
-                vgcm.series.Series): each sees every row after the hook, and the end (`finish`)"""
+                vgcm.series.Series): each sees every row after the hook, and the end (`finish`)
+    cracked_peak  True: the peak rule confirms a peak only once a contact point has broken (a confined
+                specimen's faces wobble after the isotropic phase: a dip with no crack is no peak;
+                vgcm.macro.FirstPeak)"""
 
-    def __init__(self, name, load, measure, key, strain_key, scene, observers=()):
+    def __init__(self, name, load, measure, key, strain_key, scene, observers=(), cracked_peak=False):
         from yade.wrapper import Omega
 
         from .macro import FirstPeak
@@ -197,6 +200,7 @@ class Sampler:
         self.scene = scene
         self.rows, self.stop, self.start = [], "", self.O.iter
         self.peak = FirstPeak(load.peak_drop, peak_skip(load))
+        self.cracked_peak = cracked_peak
         self.hook = None
         self.observers = tuple(observers)
         self.t0 = self.tlast = time.time()
@@ -214,7 +218,8 @@ class Sampler:
             self.stop = stops.NON_FINITE
             self.O.pause()
             return
-        first = self.peak.add(v, abs(eps))  # (load, |strain|) at the peak, once confirmed
+        cracks = row["cracks_tensile"] + row["cracks_shear"] if self.cracked_peak else None
+        first = self.peak.add(v, abs(eps), cracks)  # (load, |strain|) at the peak, once confirmed
         if self.hook is not None:
             self.hook(row)
         for o in self.observers:

@@ -37,13 +37,14 @@ import math
 import numpy as np
 
 
-def elastic_moduli(eps_a, load, eps_l=None, lo=0.1, hi=0.5, skip=5, drop=0.05):
-    """(E, nu) by regression over the rising branch between lo and hi x the peak load (`peak`).
-    nu is None without eps_l.  Raises ValueError if fewer than 3 samples fall in the range."""
+def elastic_moduli(eps_a, load, eps_l=None, lo=0.1, hi=0.5, skip=5, drop=0.05, cracks=None):
+    """(E, nu) by regression over the rising branch between lo and hi x the peak load (`peak`; cracks: the
+    broken points at each sample, or None).  nu is None without eps_l.  Raises ValueError if fewer than 3
+    samples fall in the range."""
     eps_a, load = np.asarray(eps_a, float), np.asarray(load, float)
     if not 0 <= lo < hi <= 1:
         raise ValueError(f"need 0 <= lo < hi <= 1, got lo={lo!r}, hi={hi!r}")
-    top, _ = peak(eps_a, load, drop=drop, skip=skip)
+    top, _ = peak(eps_a, load, drop=drop, skip=skip, cracks=cracks)
     ip = int(np.nonzero(load == top)[0][0])
     sel = np.zeros(len(load), bool)
     sel[: ip + 1] = (load[: ip + 1] >= lo * top) & (load[: ip + 1] <= hi * top)
@@ -71,29 +72,40 @@ def secant_moduli(origin, state, sign=1.0):
 
 class FirstPeak:
     """The peak rule, one sample at a time: the first maximum followed by a drop of `drop` x it,
-    ignoring maxima among the first `skip` samples.  Used by `peak` and by the running tests
-    (vgcm.loading.Sampler), which stop on it."""
+    ignoring maxima among the first `skip` samples; given the crack counts (the confined tests), confirmed
+    only once a contact point has broken (after the isotropic phase the faces wobble: a dip with no crack
+    is no fracture, the maximum stays a candidate and the load may rise past it).  Used by `peak` and by the running tests (vgcm.loading.Sampler), which stop on it."""
 
     def __init__(self, drop=0.05, skip=5):
         self.drop, self.skip = drop, skip
         self.n, self.max, self.max_index, self.max_strain = 0, -np.inf, -1, None
         self.found = None  # (load, strain) once confirmed
 
-    def add(self, load, strain):
-        """Feed one sample; returns the confirmed peak (load, strain) or None."""
+    def add(self, load, strain, cracks=None):
+        """Feed one sample (cracks: broken contact points so far, None: not counted); returns the confirmed
+        peak (load, strain) or None."""
         if load > self.max:
             self.max, self.max_index, self.max_strain = load, self.n, strain
         self.n += 1
-        if self.found is None and self.max > 0 and self.max_index >= self.skip and load < (1 - self.drop) * self.max:
+        if (
+            self.found is None
+            and self.max > 0
+            and self.max_index >= self.skip
+            and load < (1 - self.drop) * self.max
+            and (cracks is None or cracks > 0)
+        ):
             self.found = (self.max, self.max_strain)
         return self.found
 
 
-def peak(strain, load, drop=0.05, skip=5):
-    """(peak load, strain at the peak) by `FirstPeak`; without a confirmed peak, the largest load."""
+def peak(strain, load, drop=0.05, skip=5, cracks=None):
+    """(peak load, strain at the peak) by `FirstPeak` (cracks: the broken points at each sample, or None);
+    without a confirmed peak, the largest load."""
+    load, strain = np.asarray(load, float), np.asarray(strain, float)
+    counts = [None] * len(load) if cracks is None else np.asarray(cracks)
     fp = FirstPeak(drop, skip)
-    for v, e in zip(np.asarray(load, float), np.asarray(strain, float)):
-        if fp.add(v, e):
+    for v, e, n in zip(load, strain, counts):
+        if fp.add(v, e, n):
             break
     return tuple(float(x) for x in (fp.found or (fp.max, fp.max_strain)))
 

@@ -129,7 +129,7 @@ def compression(scene, confinement=0.0, tension=False, load=None, observers=()):
         if pressure > 0:
             faces.set_pressure({RIGHT: pressure, LEFT: pressure})
 
-    sampler = Sampler(name, load, measure, "load", "eps_a", scene, observers)
+    sampler = Sampler(name, load, measure, "load", "eps_a", scene, observers, cracked_peak=pressure > 0)
     wall, steps = control.drive(sampler, restore, True)
     sampler.finish(load.max_steps)
     c = sampler.curves()
@@ -147,6 +147,7 @@ def compression(scene, confinement=0.0, tension=False, load=None, observers=()):
             "velocity": velocity,
             "peak_drop": load.peak_drop,
             "peak_skip": peak_skip(load),
+            "cracked_peak": sampler.cracked_peak,
             **_control(load, control, RATE),
         },
     )

@@ -43,7 +43,14 @@ def macro_summary(res, p):
     )
     try:
         summary["E"], summary["nu"] = macro.elastic_moduli(
-            strain, c["load"], lat, lo=lo, hi=hi, skip=res.extra["peak_skip"], drop=res.extra["peak_drop"]
+            strain,
+            c["load"],
+            lat,
+            lo=lo,
+            hi=hi,
+            skip=res.extra["peak_skip"],
+            drop=res.extra["peak_drop"],
+            cracks=_cracks(res),
         )
     except ValueError as err:  # keep the strengths of a long run; say why E is missing
         summary["E"], summary["nu"], summary["modulus_error"] = None, None, str(err)
@@ -68,7 +75,20 @@ def _peak(res, strain, load):
     """(peak load, strain at the peak) by vgcm.macro.peak, sought from the control's `peak_from` row on (after an
     adaptive rewind the earlier rows carry the fast pass's overstress)."""
     k = res.extra.get("peak_from", 0)
-    return macro.peak(strain[k:], load[k:], drop=res.extra["peak_drop"], skip=0 if k else res.extra["peak_skip"])
+    return macro.peak(
+        strain[k:],
+        load[k:],
+        drop=res.extra["peak_drop"],
+        skip=0 if k else res.extra["peak_skip"],
+        cracks=None if _cracks(res) is None else _cracks(res)[k:],
+    )
+
+
+def _cracks(res):
+    """The broken contact points at each sample of the curves, where the peak rule asks for a crack (a confined
+    test, vgcm.loading.Sampler.cracked_peak); else None."""
+    c = res.curves
+    return c["cracks_tensile"] + c["cracks_shear"] if res.extra.get("cracked_peak") else None
 
 
 def _cracks_at_peak(c, i, cause):
