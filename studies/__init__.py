@@ -1,8 +1,9 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """Studies made from finished batches of lab runs: the pages of docs/studies/ and docs/validation.md.  Not part of
 the installed package: the scripts in studies/scripts/ put the repository root on sys.path and import the library as
-`vgcm` (the installed one under yade, else py/).  Without YADE, so the page scripts run under a plain python3:
-standard library only, except `validation` and `envelope_study` (numpy and scipy, through vgcm.macro).
+`vgcm` (the installed one under yade, else py/).  The modules import neither YADE nor numpy, except `validation` and
+`envelope_study` (numpy and scipy, through vgcm.macro), so the tables and the check run under a plain python3; a page
+that quotes a Table-1 value (the trade-off pages) is written under YADE, where vgcm.TABLE1 reads the plugin.
 
     tradeoffs        the speed/accuracy knobs, their yade-batch tables and the analysis of a batch
     tradeoffs_page   the trade-off page of an analysis (docs/studies/tradeoffs-*.md; prose in templates/)

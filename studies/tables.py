@@ -10,6 +10,7 @@ import os
 import statistics
 
 from vgcm.loading import SOURCE_RATE
+from vgcm.parameters import default
 from vgcm.results import STRENGTH_KEY, load_runs
 
 
@@ -23,8 +24,8 @@ def rate_table(jsons, key=None, source_rate=SOURCE_RATE):
     groups, steps_of = {}, {}
     # the runs' model and law (the law from the material when params leave it at its default)
     kind = lambda d: (
-        d["params"].get("model", "flexible"),
-        (d.get("material") or {}).get("law") or d["params"].get("law", "brittle"),
+        d["params"].get("model", default("model")),
+        (d.get("material") or {}).get("law") or d["params"].get("law", default("law")),
     )
     kinds = {kind(d) for d in jsons}
     for d in jsons:

@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """The trade-off page (docs/studies/tradeoffs-*.md) of an Analysis (studies.tradeoffs): the knob tables, what
 the numbers say, the recommendations.  The prose is templates/tradeoffs.md (string.Template); this module makes
-the measured parts.  Standard library only; `python3 studies/scripts/tradeoffs.py FOLDER PAGE.md [--table TABLE]`."""
+the measured parts.  Standard library only, but the prose quotes the Table-1 K_n (vgcm.TABLE1, the plugin's), so the
+page is written under YADE: `build/bin/yade -n -x studies/scripts/tradeoffs.py FOLDER PAGE.md [--table TABLE]`."""
 
 import os
 
@@ -275,7 +276,7 @@ def missing(a, table):
 def regenerate_cmd(setup):
     """The commands that make the page of a setup (SETUPS) from the repository root."""
     s = SETUPS[setup]
-    return f"build/bin/yade-batch -j 2 {s['table']} && python3 studies/scripts/tradeoffs.py {s['out']} {s['page']} --table {s['table']}"
+    return f"build/bin/yade-batch -j 2 {s['table']} && build/bin/yade -n -x studies/scripts/tradeoffs.py {s['out']} {s['page']} --table {s['table']}"
 
 
 def results(a):
@@ -340,7 +341,9 @@ def measured(a, folder, table=None):
             if wall
             else ""
         ),
-        page_cmd=regenerate_cmd(a.setup) if a.setup else f"python3 studies/scripts/tradeoffs.py {folder} PAGE.md",
+        page_cmd=regenerate_cmd(a.setup)
+        if a.setup
+        else f"build/bin/yade -n -x studies/scripts/tradeoffs.py {folder} PAGE.md",
         setup_text="the " + a.setup + " table" if a.setup else "an unrecognised baseline",
         runs_text=f"{len(a.runs)} finished runs"
         + (f", {cpu / 60:.1f} CPU minutes in all (runs without their specimens)" if cpu else ""),

@@ -449,14 +449,24 @@ def _plain(script, *args, cwd, folder="studies/scripts"):
     return r.stdout
 
 
-def test_scripts_run_on_the_standard_library(batch, one_knob, tmp_path):
+def test_study_scripts_write_the_tables_and_pages(batch, one_knob, tmp_path):
+    """The tables, the check table, the rate table and the summary under python3 -S (the standard library only);
+    the trade-off page under YADE."""
     (tmp_path / "scripts" / "tables").mkdir(parents=True)
     out = _plain("tradeoffs.py", "--tables", cwd=tmp_path)
     for s in T.SETUPS.values():
         assert f"wrote {s['table']} (102 lines)" in out
         assert (tmp_path / s["table"]).read_text() == (ROOT / s["table"]).read_text()
     table = ROOT / T.SETUPS["reduced"]["table"]
-    _plain("tradeoffs.py", batch, tmp_path / "page.md", "--table", table, cwd=tmp_path)
+    r = subprocess.run(  # the page quotes the Table-1 K_n, the plugin's: under YADE
+        [str(YADE), "-n", "-x", str(ROOT / "studies" / "scripts" / "tradeoffs.py"), batch, tmp_path / "page.md"]
+        + ["--table", table],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
     assert (tmp_path / "page.md").read_text() == Doc.document(T.Analysis(T.load(batch)), str(batch), str(table))
     _plain("tradeoffs_check.py", "--table", one_knob, cwd=tmp_path)
     settings = Check.profile_settings(T.Analysis(T.load(one_knob)))

@@ -2,10 +2,11 @@
 """The speed/accuracy trade-offs (studies.tradeoffs): the yade-batch tables, and the page of a finished batch.
 
     python3 studies/scripts/tradeoffs.py --tables      # rewrite scripts/tables/tradeoffs.txt and tradeoffs-reduced.txt
-    python3 studies/scripts/tradeoffs.py runs/tradeoffs-reduced docs/studies/tradeoffs-reduced.md --table scripts/tables/tradeoffs-reduced.txt
-    python3 studies/scripts/tradeoffs.py runs/tradeoffs docs/studies/tradeoffs-full.md --table scripts/tables/tradeoffs.txt
+    build/bin/yade -n -x studies/scripts/tradeoffs.py runs/tradeoffs-reduced docs/studies/tradeoffs-reduced.md --table scripts/tables/tradeoffs-reduced.txt
+    build/bin/yade -n -x studies/scripts/tradeoffs.py runs/tradeoffs docs/studies/tradeoffs-full.md --table scripts/tables/tradeoffs.txt
 
-Plain python3 (standard library only, no YADE), from the repository root."""
+--tables under a plain python3 (standard library only); the page under YADE (it quotes the Table-1 K_n, which is
+the plugin's).  From the repository root."""
 
 import argparse
 import os
