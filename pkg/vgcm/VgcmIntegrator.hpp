@@ -65,37 +65,21 @@ public:
 
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(VgcmIntegrator, GlobalEngine,
-		"Moves VGCM2D cells (:yref:`VgcmCell`) in place of :yref:`NewtonIntegrator` (formulation §6, §7): for "
-		"flexible cells the gathered contact forces (F23, F24) and the forces of the co-rotational constant-strain "
-		"triangles of the inner mesh (plane stress, :yref:`VgcmMat`), for rigid cells the contact resultant and the "
-		"forces and torques in ``O.forces``; then local non-viscous damping and explicit centred differences.\n\n"
-		"Co-rotational rather than small-strain: fragments rotate as rigid pieces after cracking, and a small-strain "
-		"triangle turns a rigid rotation $\\theta$ into a spurious strain $\\approx\\theta^2/2$. Each triangle's "
-		"rotation is the polar rotation of its deformation gradient; strain and stress are small-strain in that frame, "
-		"so without rotation the forces are exactly $-K_e u$.\n\n"
-		"Damping (F3-F5): $F^d = -\\alpha |F| \\operatorname{sign}(v)$ per component, with $v$ the velocity at the "
-		"current time, predicted as $v^{n-1/2} + F\\Delta t/2m$ (as YADE's :yref:`NewtonIntegrator`); the stored "
-		"half-step velocity would destabilise the modes near the stability limit, whose velocity changes sign every "
-		"step.\n\n"
-		"Mass scaling (F25, F26): node mass $m = 0.25 (1+\\alpha) K_t (\\Delta t/s)^2$, $K_t$ the Gershgorin row sum of "
-		"the node's stiffness (inner elements, and contacts once they act on the node), $s$ = "
-		":yref:`massSafety<VgcmIntegrator.massSafety>`. With $\\Delta t = 1$, $s = 1$ and $\\alpha = 0$ this is the "
-		"source's $m = 0.25 K_t$; $s < 1$ keeps the highest mode off the stability limit $\\omega\\Delta t = 2$, and "
-		"$(1+\\alpha)$ accounts for the damping force, which adds up to $\\alpha|F|$ to a decelerating force (an "
-		"effective stiffness $(1+\\alpha)K$). Without mass scaling the masses are real (lumped $\\rho t A/3$) and "
-		":yref:`criticalDt<VgcmIntegrator.criticalDt>` $= \\min 2\\sqrt{m/((1+\\alpha)K_t)}$; a step above "
-		":yref:`dtSafety<VgcmIntegrator.dtSafety>` times it stops the run with an error.\n\n"
-		"Every step is checked (the stability guard: non-finite states and contact forces, energy blow-up; "
-		"docs/design.md). The equations: docs/formulation.md; the measurements behind these choices: "
-		"docs/studies/implementation-choices.md.",
+		"Moves VGCM2D cells (:yref:`VgcmCell`) in place of :yref:`NewtonIntegrator` (formulation §6, §7). Each step, for "
+		"flexible cells: the contact forces gathered from the law's point records onto the triangle nodes (F23, F24) and the "
+		"forces of the co-rotational constant-strain triangles of the inner mesh (plane stress, :yref:`VgcmMat`); for rigid "
+		"cells: the contact resultant and the forces and torques in ``O.forces``; then local non-viscous damping (F3-F5) and "
+		"explicit centred differences (F1, F2). The node masses are Gershgorin-scaled (F25, F26) or real "
+		"(:yref:`massScaling<VgcmIntegrator.massScaling>`), and every step is checked by the stability guard (non-finite "
+		"states and contact forces, energy blow-up). The equations: docs/formulation.md; why it is built so: docs/design.md.",
 		((Real,damping,0.7,,"$\\alpha$: local non-viscous damping coefficient (F3-F5) [-], in [0, 1)."))
 		((bool,massScaling,true,,"True: Gershgorin mass scaling for quasi-static runs (F25, F26; O.dt = 1 by convention); False: real (lumped) masses and a checked time step."))
-		((Real,massSafety,0.9,,"Mass scaling: $s$, O.dt as a fraction of the Gershgorin critical step [-], in (0, 1]; $m = 0.25 (1+\\alpha) K_t (\\Delta t/s)^2$."))
-		((bool,adaptDt,true,,"Without mass scaling: when new contacts lower the critical step below O.dt / :yref:`dtSafety<VgcmIntegrator.dtSafety>`, O.dt is lowered to 0.9 x dtSafety x the new critical step (the velocities in m/s are kept), as codes with an automatic step do; False: the run stops with an error. An O.dt set too large by the user always stops the run."))
+		((Real,massSafety,0.9,,"Mass scaling: $s$, O.dt as a fraction of the Gershgorin critical step [-], in (0, 1]; node mass $m = 0.25 (1+\\alpha) K_t (\\Delta t/s)^2$, $K_t$ the Gershgorin row sum of the node's stiffness."))
+		((bool,adaptDt,true,,"Without mass scaling: when new contacts lower the critical step below O.dt / :yref:`dtSafety<VgcmIntegrator.dtSafety>`, O.dt is lowered to 0.9 x dtSafety x the new critical step (the velocities in m/s are kept); False: the run stops with an error. An O.dt set too large by the user always stops the run."))
 		((Real,dtSafety,0.8,,"Without mass scaling: the largest admissible O.dt as a fraction of :yref:`criticalDt<VgcmIntegrator.criticalDt>` [-], in (0, 1]."))
-		((Real,minEdgeRatio,1e-6,,"Mass scaling: the shortest edge a flexible cell may have, as a fraction of its circle diameter $2R$ [-], in [0, 1) (0: no check). The fan triangle of a shorter edge is a needle whose Gershgorin row, and so the scaled mass of the edge's two nodes, grows as 1/edge, and their slow motion does not settle. A cell with a shorter edge is refused before the first step, naming it; merge such vertices when generating (``snap``). The measurements behind the default: docs/studies/implementation-choices.md."))
-		((Real,blowupFactor,1e4,,"Stability guard: the run stops with an error if the mechanical energy (kinetic $\\sum \\tfrac12 m |v|^2$, inner meshes, contact springs) grows geometrically by this factor over :yref:`blowupWindow<VgcmIntegrator.blowupWindow>` steps, by its fourth root in each quarter of them [-], > 1. Loading adds only the boundaries' work, and cracks, friction and damping remove energy: only an unstable mode multiplies it."))
-		((int,blowupWindow,8,,"Stability guard: steps over which :yref:`blowupFactor<VgcmIntegrator.blowupFactor>` is checked, >= 0 (rounded up to a multiple of 4); 0 disables the energy check (non-finite positions, velocities and contact forces always stop the run). A mode just above the stability limit grows too slowly to be seen and ends as a non-finite value, which is caught."))
+		((Real,minEdgeRatio,1e-6,,"Mass scaling: the shortest edge a flexible cell may have, as a fraction of its circle diameter $2R$ [-], in [0, 1) (0: no check). A cell with a shorter edge is refused before the first step, naming it; merge such vertices when generating (``snap``)."))
+		((Real,blowupFactor,1e4,,"Stability guard: the run stops with an error if the mechanical energy (kinetic $\\sum \\tfrac12 m |v|^2$, inner meshes, contact springs) grows geometrically by this factor over :yref:`blowupWindow<VgcmIntegrator.blowupWindow>` steps, by its fourth root in each quarter of them [-], > 1."))
+		((int,blowupWindow,8,,"Stability guard: steps over which :yref:`blowupFactor<VgcmIntegrator.blowupFactor>` is checked, >= 0 (rounded up to a multiple of 4); 0 disables the energy check (non-finite positions, velocities and contact forces always stop the run)."))
 		((Real,criticalDt,0,Attr::readonly,"Critical time step $\\min_i 2\\sqrt{m_i/((1+\\alpha)K_{t,i})}$ of the current masses [s]."))
 		((Real,unbalanced,0,Attr::readonly,"Unbalanced force ratio of the last step [-], >= 0, as YADE's ``unbalancedForce``: $\\sum_i |F_i|$ over the free nodes of flexible cells and the dynamic rigid cells (the undamped resultant of the free components) divided by $\\sum_J |F^{[J]}|$ over all contact points; 0 without contact forces. Quasi-static loading keeps it small (``vgcm.loading.Loading.servo``)."))
 		((Real,kinetic,0,Attr::readonly,"Kinetic energy $\\sum \\tfrac12 m\\, v^{n-1/2}\\cdot v^{n+1/2}$ after the last step (with the integrator's masses) [J]; with :yref:`elastic<VgcmIntegrator.elastic>` exactly conserved by the scheme for a linear undamped system."))
@@ -103,7 +87,7 @@ public:
 		((Real,dampingWork,0,Attr::readonly,"Work done by the damping forces since the start [J], <= 0."))
 		((Real,massDt,-1,Attr::readonly,"The O.dt the masses were computed for [s] (internal; -1: not yet)."))
 		((long,nCells,-1,Attr::readonly,"Number of cells the masses were computed for (internal; -1: not yet)."))
-		((string,lastError,"",,"The message of the last error that stopped the run in this engine (stability guard, bad input), empty if none. ``vgcm.run`` raises it: YADE's ``O.run(n, True)`` can return without raising when the engine thread stopped on the error before the wait began (docs/design.md). Cleared by ``vgcm.run`` before it starts."))
+		((string,lastError,"",,"The message of the last error that stopped the run in this engine (stability guard, bad input), empty if none. ``vgcm.run`` raises it (docs/design.md, YADE's lost errors) and clears it before it starts."))
 		,
 		/* ctor */,
 		.def("refreshMasses", static_cast<void (VgcmIntegrator::*)()>(&VgcmIntegrator::refreshMasses), "Recompute the node masses (scaled or real) and :yref:`criticalDt<VgcmIntegrator.criticalDt>` now.")
