@@ -26,7 +26,9 @@ public:
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(VgcmMat, Material,
 		"Material of VGCM2D cells (rigid or flexible) and of their edge contacts (formulation §4, §6, §9). "
 		"Defaults: the flexible-brittle set of Table 1 (granite). Call :yref:`VgcmMat.validate` (done by "
-		"``vgcm.material`` and when a scene is built) to check every value.",
+		"``vgcm.material`` and when a scene is built) to check every value. ``vgcm.material`` and the lab scripts take "
+		"these attributes as keywords in snake_case (sigmaT: ``sigma_t``, feYoung: ``fe_young``, fePoisson: ``fe_poisson``; "
+		"the others by the same name).",
 		((Real,kn,211.56e8*1e3,,"$K_n$: normal contact stiffness per unit contact area [Pa/m]; $k_n^J = K_n A_c^J$ (F27). Must be > 0."))
 		((Real,eta,0.285,,"$\\eta = k_s/k_n$: shear to normal stiffness ratio (F28) [-]. Must be >= 0."))
 		((Real,mu,0.40,,"$\\mu_c$: contact friction coefficient (F30) [-]. Must be >= 0."))
