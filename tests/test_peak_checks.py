@@ -115,3 +115,15 @@ def test_a_drop_without_a_crack_confirms_no_peak():
     for v, n in ((1.0, 0), (2.0, 0), (1.8, 0), (1.7, 0), (1.6, 3)):
         rule.add(v, 0.0, n)
     assert rule.found == (2.0, 0.0)
+
+
+def test_the_progress_line_s_eta_is_bounded_by_the_stop_rules():
+    from vgcm.loading import Loading, eta_bound
+
+    L = Loading(max_strain=0.02, max_steps=400_000, post_peak_strain=1.5)
+    # before the peak: max_strain (1e-4 strain per second: 150 s) or the step budget (1000 steps/s: 300 s)
+    assert eta_bound(L, 5e-3, 1e-4, None, 100_000, 1000.0) == 150.0
+    assert eta_bound(L, 5e-3, 1e-4, None, 390_000, 1000.0) == 10.0
+    # after the peak at 5.4e-3: 1.5 x 5.4e-3 = 8.1e-3, i.e. 25 s from 5.6e-3
+    assert eta_bound(L, 5.6e-3, 1e-4, (127e6, 5.4e-3), 100_000, 1000.0) == pytest.approx(25.0)
+    assert eta_bound(L, 9e-3, 1e-4, (127e6, 5.4e-3), 100_000, 1000.0) == 0.0

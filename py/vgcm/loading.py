@@ -96,6 +96,18 @@ def peak_skip(load):
     return max(5, int(math.ceil(load.ramp_steps / load.sample_every)))
 
 
+def eta_bound(load, strain, strain_rate, peak, step, step_rate):
+    """Seconds left at most, at the run's mean speeds (strain and steps per second): to the first stop rule
+    that must fire, the step budget, max_strain, and once the peak (load, strain) is confirmed,
+    post_peak_strain x its strain."""
+    inf = float("inf")
+    bounds = [(load.max_strain - strain) / strain_rate if strain_rate > 0 else inf]
+    bounds.append((load.max_steps - step) / step_rate if step_rate > 0 else inf)
+    if peak is not None and strain_rate > 0:
+        bounds.append((load.post_peak_strain * peak[1] - strain) / strain_rate)
+    return max(0.0, min(bounds))
+
+
 class Control:
     """The interface of a loading control, all that vgcm.protocols and vgcm.lab know of one
     (`vgcm.controls.make(load, scene)` gives the one of `load.control`):
@@ -234,12 +246,12 @@ class Sampler:
                 self.stop = stops.strain_limit(L.max_strain, first is not None)
         if self.load.progress and (time.time() - self.tlast >= self.load.progress or self.stop):
             self.tlast = time.time()
-            rate = abs(eps) / max(time.time() - self.t0, 1e-9)
-            eta = (self.load.max_strain - abs(eps)) / rate if rate > 0 else float("inf")
+            elapsed = max(time.time() - self.t0, 1e-9)
+            eta = eta_bound(self.load, abs(eps), abs(eps) / elapsed, first, row["step"], row["step"] / elapsed)
             print(
                 f"[{self.name}] step {row['step']:7d}  strain {eps:.4e}  load {v / 1e6:9.3f} MPa  "
                 f"(peak {self.peak.max / 1e6:.3f})  cracks {row['cracks_tensile']} tensile, {row['cracks_shear']} shear  "
-                f"ETA <= {eta:.0f} s",
+                f"ETA <= {eta:.0f} s" + ("" if first else " (before the peak: to max_strain or the step budget)"),
                 flush=True,
             )
         if self.stop:
