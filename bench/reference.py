@@ -2,7 +2,8 @@
 """The converged reference (docs/studies/reference.md): hold brackets of the quasi-static strength per case,
 collected from a campaign's runs into bench/reference/<case>.json, and the table of them.
 
-    python3 bench/reference.py collect runs/reference [version=DESCRIBE]   # -> bench/reference/*.json
+    python3 bench/reference.py collect runs/reference [version=DESCRIBE] [WORK2 [version=V2] ...]
+                                                                          # -> bench/reference/*.json
     python3 bench/reference.py table                                      # the markdown table
     python3 bench/reference.py moduli                                     # E and nu over three load ranges
     python3 bench/reference.py rates                                      # E and nu at every rate run
@@ -95,16 +96,19 @@ def _rate_label(rate, test):
     return f"1/{SOURCE_RATE / rate:g}"
 
 
-def collect(work, version=""):
-    """bench/reference/<case>.json from the jobs of campaign folder `work` (its journal)."""
+def collect(works):
+    """bench/reference/<case>.json from the jobs of the campaign folders `works` ([(folder, code version)]: their
+    journals; a case run by several code versions names them all)."""
     records = {}
-    with open(os.path.join(work, "journal.jsonl")) as f:
-        for line in f:
-            try:
-                r = json.loads(line)
-            except ValueError:
-                continue
-            records[r["key"]] = r
+    for work, version in works:
+        with open(os.path.join(work, "journal.jsonl")) as f:
+            for line in f:
+                try:
+                    r = json.loads(line)
+                except ValueError:
+                    continue
+                r["_version"] = version
+                records[(work, r["key"])] = r
     cases = {}
     for r in records.values():
         p = {k: _literal(v) for k, v in r["params"].items()}
@@ -114,6 +118,7 @@ def collect(work, version=""):
         c = cases.setdefault(
             name,
             {
+                "_versions": set(),
                 "case": name,
                 "test": test,
                 "model": p.get("model", "flexible"),
@@ -123,6 +128,7 @@ def collect(work, version=""):
                 "runs": [],
             },
         )
+        c["_versions"].add(r["_version"])
         if r["status"] != "ok":
             c["runs"].append(
                 {
@@ -203,7 +209,7 @@ def collect(work, version=""):
         for run in c["runs"]:
             if b and run["status"] == "ok":
                 run["error_vs_bracket"] = error_vs(run["strength"], *b["interval"])
-        c["version"] = version
+        c["version"] = " + ".join(sorted(c.pop("_versions")))
         with open(os.path.join(REFERENCE, name + ".json"), "w") as f:
             json.dump(c, f, indent=1, sort_keys=True)
             f.write("\n")
@@ -411,10 +417,17 @@ def main(argv):
         print(moduli_by_rate(load_cases()))
         return
     if argv[0] == "collect":
-        if len(argv) < 2:
-            raise SystemExit("usage: python3 bench/reference.py collect WORK [version=V]")
-        kv = dict(a.split("=", 1) for a in argv[2:])
-        cases = collect(argv[1], kv.get("version", ""))
+        works = []  # WORK [version=V] [WORK2 [version=V2] ...]
+        for a in argv[1:]:
+            if a.startswith("version="):
+                if not works:
+                    raise SystemExit("collect: version= follows the folder it names")
+                works[-1] = (works[-1][0], a.split("=", 1)[1])
+            else:
+                works.append((a, ""))
+        if not works:
+            raise SystemExit("usage: python3 bench/reference.py collect WORK [version=V] [WORK2 [version=V2] ...]")
+        cases = collect(works)
         print(f"wrote {len(cases)} cases to {REFERENCE}")
         write_errors(load_cases())
         print(f"wrote {ERRORS}")

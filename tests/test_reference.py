@@ -99,7 +99,7 @@ def test_collect_takes_the_bracket_of_the_slowest_base(tmp_path, monkeypatch):
         ),
     ]
     (work / "journal.jsonl").write_text("\n".join(json.dumps(r) for r in recs) + "\n")
-    cases = reference.collect(str(work), "v1")
+    cases = reference.collect([(str(work), "v1")])
     c = cases["tension-flexible-brittle-s1"]
     assert c["bracket"]["upper"] == 8.6e6 and c["base"]["rate_label"] == "1/512"
     assert [o["rate_label"] for o in c["other_brackets"]] == ["1/128"]
