@@ -180,7 +180,7 @@ int contactStep(Scene& s, int64_t k)
 	const int                a = s.ids[2 * k], b = s.ids[2 * k + 1];
 	const int32_t *          nA = &s.triNodes[6 * k], *nB = nA + 3;
 	const vgcm::ContactFrame fr = vgcm::contactFrame(circleCenter(s, a), s.R[a], circleCenter(s, b), s.R[b]); // (F7, F8)
-	if (!(s.flags[k] & 1) && fr.overlap < 0) {                                                                // a circle contact ends (YADE resets it)
+	if (!(s.flags[k] & 3) && fr.overlap < 0) { // a cohesionless circle contact ends (YADE resets it); a bonded one stays
 		s.alive[k] = 0;
 		for (int j = s.ptOff[k]; j < s.ptOff[k + 1]; j++)
 			s.F[j] = Vector2r::Zero();

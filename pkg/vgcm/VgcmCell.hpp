@@ -74,7 +74,7 @@ public:
 		((vector<Vector3r>,stress,,,"Flexible: per triangle (sxx, syy, sxy) in the triangle's co-rotated frame, from the last step [Pa]."))
 		((Real,elasticEnergy,0,Attr::readonly,"Flexible: elastic energy of the inner mesh at the last step [J]."))
 		((Real,kineticEnergy,0,Attr::readonly,"Kinetic energy at the last step, with the half-step velocities [J]."))
-		((bool,platen,false,,"True for a loading platen of the Brazilian test (set by ``vgcm.boundary.add_platens``: a non-dynamic rigid cell with a huge radius): its contacts take the width :yref:`platenWidth<Ig2_VgcmCell_VgcmCell_VgcmGeom.platenWidth>` and the friction :yref:`platenFriction<Ip2_VgcmMat_VgcmMat_VgcmPhys.platenFriction>`, and :yref:`circleContacts<Law2_VgcmGeom_VgcmPhys_CohesiveFrictional.circleContacts>` leaves them out."))
+		((bool,platen,false,,"True for a loading platen of the Brazilian test (set by ``vgcm.boundary.add_platens``: a non-dynamic rigid cell with a huge radius): its contacts take the width :yref:`platenWidth<Ig2_VgcmCell_VgcmCell_VgcmGeom.platenWidth>`, the law :yref:`platenLaw<Ip2_VgcmMat_VgcmMat_VgcmPhys.platenLaw>` and the friction :yref:`platenFriction<Ip2_VgcmMat_VgcmMat_VgcmPhys.platenFriction>`, and :yref:`circleContacts<Law2_VgcmGeom_VgcmPhys_CohesiveFrictional.circleContacts>` leaves them out."))
 		,
 		/* ctor */ createIndex();
 		,

@@ -63,12 +63,22 @@ void Ig2_VgcmCell_VgcmCell_VgcmGeom::checkWidths() const
 		        + number(platenWidth));
 }
 
-void Ip2_VgcmMat_VgcmMat_VgcmPhys::checkFriction() const
+void Ip2_VgcmMat_VgcmMat_VgcmPhys::checkPlaten() const
 {
 	if (!(platenFriction == -1 || (platenFriction >= 0 && std::isfinite(platenFriction))))
 		throw std::invalid_argument(
 		        "Ip2_VgcmMat_VgcmMat_VgcmPhys.platenFriction must be -1 (the material's mu) or >= 0 (the friction "
 		        "coefficient of the platen contacts), got "
+		        + number(platenFriction));
+	if (platenLaw != "frictional" && platenLaw != "material")
+		throw std::invalid_argument(
+		        "Ip2_VgcmMat_VgcmMat_VgcmPhys.platenLaw must be 'frictional' (cohesionless platen contacts) or 'material' "
+		        "(bonded, the material's law), got '"
+		        + platenLaw + "'");
+	if (platenLaw == "material" && platenFriction != -1)
+		throw std::invalid_argument(
+		        "Ip2_VgcmMat_VgcmMat_VgcmPhys.platenFriction must be -1 with platenLaw='material' (the material's law "
+		        "has its own friction), got "
 		        + number(platenFriction));
 }
 
@@ -162,7 +172,7 @@ bool Ig2_VgcmCell_VgcmCell_VgcmGeom::go(
 void Ip2_VgcmMat_VgcmMat_VgcmPhys::go(const shared_ptr<Material>& m1, const shared_ptr<Material>& m2, const shared_ptr<Interaction>& I)
 {
 	if (I->phys) return;
-	checkFriction();
+	checkPlaten();
 	const auto* a = static_cast<const VgcmMat*>(m1.get());
 	const auto* b = static_cast<const VgcmMat*>(m2.get());
 	if (a != b
@@ -171,15 +181,16 @@ void Ip2_VgcmMat_VgcmMat_VgcmPhys::go(const shared_ptr<Material>& m1, const shar
 		throw std::invalid_argument("Ip2_VgcmMat_VgcmMat_VgcmPhys: the two cells of a contact must have the same VgcmMat parameters");
 	const auto* g = dynamic_cast<const VgcmGeom*>(I->geom.get());
 	if (!g) throw std::logic_error("Ip2_VgcmMat_VgcmMat_VgcmPhys: needs a VgcmGeom");
-	auto       p  = shared_ptr<VgcmPhys>(new VgcmPhys);
-	const auto pp = a->pointParams(1.0); // per unit area
-	p->eta        = a->eta;
-	p->mu         = a->mu;
-	if (platenFriction >= 0 && !g->laguerre && (vgcmIsPlaten(*scene, I->getId1()) || vgcmIsPlaten(*scene, I->getId2())))
-		p->mu = platenFriction; // a contact with a platen: its own friction
-	p->sigmaT        = a->sigmaT;
-	p->tau           = a->tau;
-	p->cohesive      = g->laguerre;
+	auto       p      = shared_ptr<VgcmPhys>(new VgcmPhys);
+	const auto pp     = a->pointParams(1.0); // per unit area
+	p->eta            = a->eta;
+	p->mu             = a->mu;
+	const bool platen = !g->laguerre && (vgcmIsPlaten(*scene, I->getId1()) || vgcmIsPlaten(*scene, I->getId2()));
+	if (platenFriction >= 0 && platen) p->mu = platenFriction; // a frictional platen contact: its own friction
+	p->sigmaT = a->sigmaT;
+	p->tau    = a->tau;
+	// (F29, F30) bonded: Laguerre neighbours, and a platen contact with the material's law (formulation §8)
+	p->cohesive      = g->laguerre || (platen && platenLaw == "material");
 	p->bilinear      = pp.bilinear && p->cohesive;
 	p->unf           = p->bilinear ? pp.unf : 0;
 	p->usf           = p->bilinear ? pp.usf : 0;

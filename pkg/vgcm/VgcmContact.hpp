@@ -6,7 +6,9 @@
 // (x, theta of the body) or flexible (the triangle that owns the contact edge,
 // with linear shape functions, F12-F13).  Laguerre neighbours get a cohesive
 // contact with 1 (PCM), 2, 3 or 5 Lobatto points; cells that meet later (as
-// circles) get a cohesionless frictional PCM contact.
+// circles) get a cohesionless frictional PCM contact, and so does a cell that
+// meets a Brazilian platen unless Ip2's platenLaw is 'material' (then a bonded
+// PCM contact with the material's law).
 //
 // Model: N. Monteiro Azevedo, M. L. Braga Farinha, M. Candeias, "VGCM2D-Flexible: a generalized particle
 // contact model for rock fracture taking into account particle deformability" (LNEC) [flexible cells];
@@ -165,7 +167,7 @@ public:
 		((Real,usf,0,,"Bilinear: total shear displacement at zero strength $2G_{f,s}/\\tau$ [m]."))
 		((bool,bilinear,false,,"Bilinear softening law (else brittle)."))
 		((bool,currentDamage,false,,"Bilinear: damage from the current displacements :yref:`un<VgcmPhys.un>`, :yref:`us<VgcmPhys.us>` (:yref:`VgcmMat.damage` = ``'current'``), else from the plastic ones."))
-		((bool,cohesive,true,,"Created bonded (Laguerre neighbours); False: frictional only from the start."))
+		((bool,cohesive,true,,"Created bonded (Laguerre neighbours, and platen contacts with :yref:`platenLaw<Ip2_VgcmMat_VgcmMat_VgcmPhys.platenLaw>` ``'material'``); False: frictional only from the start. A contact created bonded is never erased: once broken it keeps its crack opening (F16)."))
 		((vector<Real>,dn,,,"Bilinear: $D_n$ per point [-], in [0, 1]."))
 		((vector<Real>,ds,,,"Bilinear: $D_s$ per point [-], in [0, 1]."))
 		((vector<Real>,un,,,"Damage from the current displacements: total normal opening $U_n$ per point (> 0 opening) [m]; empty otherwise."))
@@ -233,9 +235,10 @@ public:
 	void                   go(const shared_ptr<Material>& m1, const shared_ptr<Material>& m2, const shared_ptr<Interaction>& I) override;
 	OpenMPAccumulator<int> created; // contacts created: VgcmIntegrator refreshes the masses when it changes
 	long                   getCreated() const { return long(created.get()); }
-	//! throws std::invalid_argument unless platenFriction is -1 (the material's) or >= 0 (finite)
-	void checkFriction() const;
-	void postLoad(Ip2_VgcmMat_VgcmMat_VgcmPhys&) { checkFriction(); }
+	//! throws std::invalid_argument unless platenFriction is -1 (the material's) or >= 0 (finite), platenLaw is
+	//! 'frictional' or 'material', and platenFriction is -1 with 'material'
+	void checkPlaten() const;
+	void postLoad(Ip2_VgcmMat_VgcmMat_VgcmPhys&) { checkPlaten(); }
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Ip2_VgcmMat_VgcmMat_VgcmPhys, IPhysFunctor,
 		"Creates :yref:`VgcmPhys` from two :yref:`VgcmMat` (F27-F30). Both cells of a contact must share one material "
@@ -243,7 +246,18 @@ public:
 		((Real,platenFriction,-1,Attr::triggerPostLoad,"Friction coefficient of the contacts with a platen (:yref:`VgcmCell.platen`, the Brazilian test) [-]: "
 			"-1 (default): the material's $\\mu_c$ (:yref:`VgcmMat.mu`); >= 0: this value (0: frictionless platens). Any other "
 			"value is refused (std::invalid_argument naming it) whenever a contact is created. The bodies are reached through the "
-			"scene (the functor gets the materials only)."))
+			"scene (the functor gets the materials only). With :yref:`platenLaw<Ip2_VgcmMat_VgcmMat_VgcmPhys.platenLaw>` "
+			"``'material'`` it must be -1 (the material's law has its own friction)."))
+		((std::string,platenLaw,"frictional",Attr::triggerPostLoad,"The law of the contacts with a platen (:yref:`VgcmCell.platen`, the Brazilian "
+			"test; formulation §8), one point of area $A = \\bar W t$ with $\\bar W$ = :yref:`platenWidth<Ig2_VgcmCell_VgcmCell_VgcmGeom.platenWidth>` "
+			"x the cell's radius in either law. ``'frictional'`` (default): cohesionless from the start, as any circle contact: "
+			"$k_n = K_n A$, $k_s = \\eta k_n$, no tensile strength nor cohesion, friction "
+			":yref:`platenFriction<Ip2_VgcmMat_VgcmMat_VgcmPhys.platenFriction>`; it ends when the circles part. "
+			"``'material'``: the material's own law at that point (:yref:`VgcmMat`: tensile strength $\\sigma_{n,t} A$ (F29), "
+			"cohesion $\\tau A$ and friction $\\mu_c$ (F30), with the bilinear law its softening and damage), created bonded "
+			"whenever the circles first overlap and never erased afterwards (as a Laguerre contact: a broken one keeps its crack "
+			"opening, F16, and carries compression and friction once closed, so it cannot bond again). Any other value is refused "
+			"(std::invalid_argument naming it) whenever a contact is created."))
 		,
 		/* ctor */,
 		.add_property("created", &Ip2_VgcmMat_VgcmMat_VgcmPhys::getCreated, "Number of contacts (VgcmPhys) created so far by this functor.")

@@ -20,8 +20,10 @@ bool Law2_VgcmGeom_VgcmPhys_CohesiveFrictional::go(shared_ptr<IGeom>& ig, shared
 	const auto&  A  = *static_cast<const VgcmCell*>(bA->shape.get());
 	const auto&  B  = *static_cast<const VgcmCell*>(bB->shape.get());
 	const State &sA = *bA->state, &sB = *bB->state;
-	vgcm::updateGeom(g, A, sA, B, sB);  // (F7-F13) current positions; for a contact created this step the same again
-	if (!g.laguerre && g.overlap < 0) { // a circle contact ends when the circles part (YADE resets it)
+	vgcm::updateGeom(g, A, sA, B, sB); // (F7-F13) current positions; for a contact created this step the same again
+	// a cohesionless circle contact ends when the circles part (YADE resets it); one created bonded (a material
+	// platen contact) stays, as a Laguerre contact does, and carries its bond's tension or its crack opening
+	if (!g.laguerre && !p.cohesive && g.overlap < 0) {
 		ended += 1;
 		return false;
 	}

@@ -61,7 +61,8 @@ public:
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Law2_VgcmGeom_VgcmPhys_CohesiveFrictional, LawFunctor,
 		"VGCM2D contact law (formulation §3-5) on :yref:`VgcmGeom` + :yref:`VgcmPhys`, for rigid and flexible cells "
 		"alike: brittle Mohr-Coulomb with tension cut-off or bilinear softening at each local point; broken points "
-		"stay as pure-friction contacts (interactions on Laguerre edges are never erased). Every point reaching "
+		"stay as pure-friction contacts (contacts created bonded, on Laguerre edges or with a material platen, are never "
+		"erased; a cohesionless circle contact ends when its circles part). Every point reaching "
 		"$D = 1$ is recorded (:yref:`cracks<Law2_VgcmGeom_VgcmPhys_CohesiveFrictional.cracks>`). The name follows "
 		"YADE's Law2_<geometry>_<physics>_<law>: cohesive (bonded Laguerre edges) and frictional (broken points and "
 		"circle contacts).\n\n"

@@ -21,7 +21,7 @@ conditions, for flexible and rigid cells alike:
 
 `specimen_faces` holds the bottom face of a rectangular specimen as the
 compression and tension tests do; `add_platens` adds the two rigid platens of
-the Brazilian test to a disc (with their contact width and friction).
+the Brazilian test to a disc (with their contact width, friction and law).
 
 Body id = cell index (as `vgcm.build` makes them)."""
 
@@ -202,28 +202,34 @@ def bottom_anchor(faces):
     return [faces.vertices[BOTTOM][int(np.argmin(abs(pos[:, 0] - mid)))]]
 
 
-def add_platens(scene, radius_factor=1e4, width=None, friction=None):
+def add_platens(scene, radius_factor=1e4, width=None, friction=None, law=None):
     """Two rigid loading platens on the disc of `scene` (Brazilian test, formulation §8), appended
     after its cells: returns (top id, bottom id), also kept as `scene.platens`.
 
     A platen is a non-dynamic rigid VgcmCell (`VgcmCell.platen` = True) whose generating circle has
-    radius R_p = radius_factor x D: platen-cell contacts are then the model's cohesionless
-    one-point (PCM) circle contacts, created as the disc flattens (by VgcmCollider: the scene must
-    be built with new_contacts=True).  Over a contact zone of half-width a the platen departs from
-    a plane by a^2/(2 R_p) (1.6e-8 m at a = 5 mm for the default D = 80 mm).  Each platen starts
-    touching the outermost circle (zero overlap).
+    radius R_p = radius_factor x D: platen-cell contacts are then one-point (PCM) circle contacts,
+    created as the disc flattens (by VgcmCollider: the scene must be built with new_contacts=True).
+    Over a contact zone of half-width a the platen departs from a plane by a^2/(2 R_p) (1.6e-8 m at
+    a = 5 mm for the default D = 80 mm).  Each platen starts touching the outermost circle (zero overlap).
 
     width     the width of a platen contact as a multiple of the disc cell's radius, > 0; None: the default
               of Ig2_VgcmCell_VgcmCell_VgcmGeom.platenWidth (2: the cell's diameter, as any circle contact);
               sets its stiffness k_n = K_n x width x t (the script parameter platen_width)
     friction  the friction coefficient of the platen contacts, >= 0; None (default): the material's
-              mu_c (Ip2_VgcmMat_VgcmMat_VgcmPhys.platenFriction = -1); the script parameter platen_friction"""
+              mu_c (Ip2_VgcmMat_VgcmMat_VgcmPhys.platenFriction = -1); the script parameter platen_friction
+    law       the law of the platen contacts: 'frictional' (cohesionless, friction only) or 'material' (bonded
+              when they form, the material's own law: tensile strength, cohesion, friction, the bilinear
+              softening; friction must then be None); None: the default of
+              Ip2_VgcmMat_VgcmMat_VgcmPhys.platenLaw ('frictional'); the script parameter platen_law"""
     from yade.wrapper import Body, Omega, State, VgcmCell
 
     if not radius_factor >= 100:
         raise ValueError(f"radius_factor must be >= 100 (a flat platen), got {radius_factor!r}")
     width = float(parameters.check("platen_width", parameters.default("platen_width") if width is None else width))
     friction = parameters.check("platen_friction", friction)
+    law = check_platen_law(
+        parameters.check("platen_law", parameters.default("platen_law") if law is None else law), friction
+    )
     if scene.collider is None:
         raise ValueError(
             "add_platens: the scene was built with new_contacts=False: the platens touch the disc through new "
@@ -270,5 +276,17 @@ def add_platens(scene, radius_factor=1e4, width=None, friction=None):
         ids.append(O.bodies.append(b))
     ig2[0].platenWidth = width
     ip2[0].platenFriction = -1.0 if friction is None else friction
+    ip2[0].platenLaw = law
     scene.platens = tuple(ids)
     return scene.platens
+
+
+def check_platen_law(law, friction):
+    """The rule that ties the two platen parameters: ValueError if platen_law 'material' comes with a
+    platen_friction (not None: the material's law has its own friction, mu_c); returns the law."""
+    if law == "material" and friction is not None:
+        raise ValueError(
+            f"platen_friction must be None with platen_law='material' (the material's law has its own friction, "
+            f"mu_c), got {friction!r}"
+        )
+    return law

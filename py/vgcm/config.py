@@ -96,13 +96,18 @@ def check_series(p):
 
 
 def check_contacts(p):
-    """ValueError unless new_contacts, circle_width and (Brazilian) platen_width and platen_friction are in
-    their ranges; the Brazilian test needs new_contacts=True (its platens touch the disc through new contacts
-    only)."""
-    for name in ("new_contacts", "circle_width", "platen_width", "platen_friction"):
+    """ValueError unless new_contacts, circle_width and (Brazilian) platen_width, platen_friction and platen_law
+    are in their ranges; platen_law 'material' takes no platen_friction (vgcm.boundary.check_platen_law); the
+    Brazilian test needs new_contacts=True (its platens touch the disc through new contacts only)."""
+    from .boundary import check_platen_law
+
+    for name in ("new_contacts", "circle_width", "platen_width", "platen_friction", "platen_law"):
         if name in p:
             _parameters.check(name, p[name])
-    if ("platen_width" in p or "platen_friction" in p) and not p.get("new_contacts", True):  # the Brazilian test
+    if "platen_law" in p:
+        check_platen_law(p["platen_law"], p.get("platen_friction"))
+    brazilian = "platen_width" in p or "platen_friction" in p or "platen_law" in p
+    if brazilian and not p.get("new_contacts", True):
         raise ValueError("new_contacts=False: the Brazilian platens touch the disc through new (circle) contacts only")
 
 

@@ -218,8 +218,8 @@ def _envelope(run):
 
 
 def _platens(scene, p):
-    """The Brazilian platens on the disc of `scene`, with p's platen_width and platen_friction."""
-    boundary.add_platens(scene, width=p["platen_width"], friction=p["platen_friction"])
+    """The Brazilian platens on the disc of `scene`, with p's platen_width, platen_friction and platen_law."""
+    boundary.add_platens(scene, width=p["platen_width"], friction=p["platen_friction"], law=p["platen_law"])
     return scene
 
 

@@ -51,6 +51,8 @@ BRAZILIAN_RATE = SOURCE_RATE / 256
 TESTS = ("uniaxial", "biaxial", "tension", "brazilian", "envelope", "holds")
 MODELS = ("flexible", "rigid", "pcm-flexible", "pcm-rigid")
 LAWS = ("brittle", "bilinear")
+#: the laws of the Brazilian platen contacts (Ip2_VgcmMat_VgcmMat_VgcmPhys.platenLaw, formulation §8)
+PLATEN_LAWS = ("frictional", "material")
 CONTROLS = ("constant", "adaptive", "bracket")
 #: confined tests (biaxial, envelope) reach their peak later (1.6-2.1 % strain at 30 MPa)
 CONFINED = ("biaxial", "envelope")
@@ -118,6 +120,7 @@ def _p(name, default, doc, rule=None, **kw):
 
 
 _IG2 = "Ig2_VgcmCell_VgcmCell_VgcmGeom"
+_IP2 = "Ip2_VgcmMat_VgcmMat_VgcmPhys"
 
 _DECLARED = [
     # the run
@@ -462,6 +465,15 @@ _DECLARED = [
         "Brazilian: the platen contacts' friction coefficient",
         real(0, none="the material's mu_c"),
         tests=("brazilian",),
+    ),
+    _p(
+        "platen_law",
+        Cxx(_IP2, "platenLaw"),
+        "Brazilian: the platen contacts' law, cohesionless ('frictional') or the material's own, bonded when they "
+        "form ('material'; platen_friction must then be None; formulation §8)",
+        choice(*PLATEN_LAWS),
+        tests=("brazilian",),
+        cxx=f"{_IP2}.platenLaw",
     ),
 ]
 

@@ -178,7 +178,8 @@ def brazilian(scene, load=None, observers=()):
     """Brazilian test of the disc of `scene`: the top platen moves down at `load.rate` per step, the
     bottom one is fixed (the platens of `vgcm.boundary.add_platens`, added here unless `scene.platens`
     holds them).  P = mean of the two platen reactions; curves: step, delta (platen approach [m]),
-    eps_a = delta / D, P [N], sigma_t = 2P/(pi D t) [Pa], cracks_tensile, cracks_shear; observers as compression's."""
+    eps_a = delta / D, P [N], sigma_t = 2P/(pi D t) [Pa], cracks_tensile, cracks_shear; observers as compression's.
+    extra['cracks']: where and when each contact point broke (`crack_sites`)."""
     from yade.wrapper import Omega
 
     if scene.platens is None:
@@ -226,9 +227,28 @@ def brazilian(scene, load=None, observers=()):
             "velocity": velocity,
             "peak_drop": load.peak_drop,
             "peak_skip": peak_skip(load),
+            "cracks": crack_sites(scene, 0.5 * (lo + hi), 0.5 * dia, sampler.start),
             **_control(load, control, BRAZILIAN_RATE),
         },
     )
+
+
+def crack_sites(scene, centre, radius, start):
+    """The crack log of `scene` (Law2_VgcmGeom_VgcmPhys_CohesiveFrictional.cracks, in the order the points broke) as
+    rows (step, x, y, type, platen): the step from `start` (O.iter when the loading began), the position from the
+    disc's `centre` in units of its `radius`, 'tensile' or 'shear', and whether it is a platen contact's point (those
+    break only with platen_law='material')."""
+    platens = set(scene.platens or ())
+    return [
+        (
+            int(c["iter"]) - start,
+            (c["pos"][0] - centre[0]) / radius,
+            (c["pos"][1] - centre[1]) / radius,
+            c["type"],
+            bool(platens & {c["id1"], c["id2"]}),
+        )
+        for c in scene.law.cracks
+    ]
 
 
 def _control(load, control, default_rate):

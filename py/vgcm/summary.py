@@ -31,6 +31,8 @@ def macro_summary(res, p):
         summary.update(_evidence(res, c["eps_a"], c["sigma_t"], s, e, p))
         summary.update(_circle_contacts(c, i))
         summary.update(_cracks_at_peak(c, i, "the disc turned or slid between the platens (raise platen_friction)"))
+        if "cracks" in res.extra:
+            summary.update(crack_start(res.extra["cracks"], int(c["step"][i]) if i is not None else None))
         return summary
     tension = res.name == "tension"
     strain = -c["eps_a"] if tension else c["eps_a"]
@@ -103,6 +105,39 @@ def _cracks_at_peak(c, i, cause):
     cracks_at_end = int(c["cracks_tensile"][-1]) + int(c["cracks_shear"][-1])  # broken points stay broken
     why = "" if cracks_at_end else f"no crack at the peak nor after it: {cause}; the peak is not a strength"
     return {"cracks_at_peak": n, "not_a_strength": why}
+
+
+#: the number of the disc's first broken points that say where its fracture starts (`crack_start`)
+FIRST_CRACKS = 10
+
+
+def crack_start(sites, peak_step):
+    """Where a Brazilian disc starts to break, from its crack sites (vgcm.protocols.crack_sites) and the step of
+    the peak (None without one): platen_cracks and platen_cracks_at_peak, the broken points of platen contacts
+    (counted in `cracks` too); first_cracks, the disc's first FIRST_CRACKS broken points (platen contacts left
+    out) as [step, x/R, y/R, type] from the disc's centre (y along the load); crack_start {depth: the median of
+    their |y|/R (0 the centre, 1 a platen), where: 'centre' below 1/2, else 'platen', depth_at_peak: the same
+    median over every broken point of the disc by the peak (None without one)} (None before any crack)."""
+    import statistics
+
+    disc = [s for s in sites if not s[4]]
+    first = [[s[0], s[1], s[2], s[3]] for s in disc[:FIRST_CRACKS]]
+    if not first:
+        start = None
+    else:
+        depth = statistics.median(abs(s[2]) for s in first)
+        by_peak = [abs(s[2]) for s in disc if peak_step is not None and s[0] <= peak_step]
+        start = {
+            "depth": depth,
+            "where": "centre" if depth < 0.5 else "platen",
+            "depth_at_peak": statistics.median(by_peak) if by_peak else None,
+        }
+    return {
+        "platen_cracks": sum(s[4] for s in sites),
+        "platen_cracks_at_peak": sum(s[4] and s[0] <= peak_step for s in sites) if peak_step is not None else None,
+        "first_cracks": first,
+        "crack_start": start,
+    }
 
 
 def _peak_row(strain, load, peak, peak_strain):
