@@ -196,4 +196,4 @@ def test_the_reference_lines_name_every_parameter_once():
 
 def test_the_parameters_page_is_current():
     page = (ROOT / "docs" / "parameters.md").read_text()
-    assert page == parameters.page(), "regenerate: build/bin/yade -n -x py/vgcm/parameters.py docs/parameters.md"
+    assert page == parameters.page(), "regenerate: build/bin/yade -n -x scripts/parameters_page.py"

@@ -397,7 +397,7 @@ _DECLARED = [
         None,
         "how the bilinear law grows its damage: from the current or the plastic displacements",
         Rule(
-            "None (the default, 'current') or one of 'current', 'plastic'", lambda v: v in (None, "current", "plastic")
+            "'plastic' or 'current' (None: VgcmMat's default, 'current')", lambda v: v in (None, "current", "plastic")
         ),
         cxx="VgcmMat.damage",
     ),
@@ -607,7 +607,7 @@ checked before any work (`vgcm.config.check`).  A default written as a class att
 own (read from it).  The material keys left None take the Table-1 set that `model` and `law` select
 ([formulation §9](formulation.md#9-parameters-table-1-of-the-source)).
 
-This page is generated: `build/bin/yade -n -x py/vgcm/parameters.py docs/parameters.md`
+This page is generated: `build/bin/yade -n -x scripts/parameters_page.py`
 (tests/test_parameters.py fails when it is not current).
 
 """
@@ -616,8 +616,3 @@ This page is generated: `build/bin/yade -n -x py/vgcm/parameters.py docs/paramet
 def page():
     """docs/parameters.md."""
     return PAGE_HEADER + markdown()
-
-
-if __name__ == "__main__":  # build/bin/yade -n -x py/vgcm/parameters.py docs/parameters.md
-    with open(sys.argv[1], "w") as f:
-        f.write(page())
