@@ -33,6 +33,14 @@ def direct(model, law, seed):
     return default, (d["bracket"]["lower"], d["bracket"]["upper"])
 
 
+def brazilian_reference(model, law, seed):
+    """sigma_t,ind of the default-rate (1/256) run of bench/reference [Pa]: the frictional law's, the same code
+    path (a frictional case of the campaign reproduces it to the last bit)."""
+    with open(os.path.join(ROOT, "bench", "reference", f"brazilian-{model}-{law}-s{seed}.json")) as f:
+        d = json.load(f)
+    return next(r["strength"] for r in d["runs"] if r["rate_label"] == "1/256" and r["status"] == "ok")
+
+
 def case(folder, platen, model, law, seed):
     """The figures of one Brazilian run, or None if it has not run."""
     path = os.path.join(folder, platen, f"{model}-{law}", f"s{seed}", "brazilian.json")
@@ -42,7 +50,6 @@ def case(folder, platen, model, law, seed):
         d = json.load(f)
     if d.get("not_a_strength"):
         return None
-    start = d["crack_start"]
     return {
         "sigma_t_ind": d["tensile_strength_indirect"],
         "steps": d["steps"],
@@ -50,8 +57,7 @@ def case(folder, platen, model, law, seed):
         "cracks_at_peak": d["cracks_at_peak"],
         "platen_cracks_at_peak": d["platen_cracks_at_peak"],
         "platen_cracks": d["platen_cracks"],
-        "crack_start": start,
-        "pattern": os.path.join(os.path.dirname(path), "brazilian_pattern.png"),
+        "crack_start": d["crack_start"],
     }
 
 
@@ -59,35 +65,37 @@ def mean_std(xs):
     xs = [x for x in xs if x is not None]
     if not xs:
         return None
-    return (statistics.mean(xs), statistics.stdev(xs) if len(xs) > 1 else 0.0, len(xs))
+    return [statistics.mean(xs), statistics.stdev(xs) if len(xs) > 1 else 0.0, len(xs)]
 
 
 def collect(folder):
-    out = {"cases": {}, "sets": {}}
+    """{cases: {'<platen law>/<set>/s<seed>': figures}, sets: {'<platen law>/<set>': over the seeds}, pairs}: a
+    frictional case not run takes its strength from bench/reference (`from_reference`)."""
+    out = {"cases": {}, "sets": {}, "pairs": {}}
     for model, law in SETS:
         name = f"{model}-{law}"
-        dirs = {s: direct(model, law, s) for s in SEEDS}
-        for platen in PLATEN_LAWS:
-            rows = {}
-            for s in SEEDS:
+        rows = {platen: {} for platen in PLATEN_LAWS}
+        for s in SEEDS:
+            d, (lo, hi) = direct(model, law, s)
+            for platen in PLATEN_LAWS:
                 c = case(folder, platen, model, law, s)
+                if c is None and platen == "frictional":
+                    c = {"sigma_t_ind": brazilian_reference(model, law, s), "from_reference": True}
                 if c is None:
                     continue
-                d, (lo, hi) = dirs[s]
-                c.update(
-                    sigma_t_dir=d,
-                    sigma_t_dir_bracket=[lo, hi],
-                    ratio=c["sigma_t_ind"] / d,
-                    ratio_vs_bracket=c["sigma_t_ind"] / (0.5 * (lo + hi)),
-                )
-                rows[s] = c
-                out["cases"][f"{platen}/{name}/s{s}"] = {k: v for k, v in c.items() if k != "pattern"}
+                c.update(sigma_t_dir=d, sigma_t_dir_bracket=[lo, hi], ratio=c["sigma_t_ind"] / d)
+                rows[platen][s] = c
+                out["cases"][f"{platen}/{name}/s{s}"] = c
+            f, m = rows["frictional"].get(s), rows["material"].get(s)
+            if f and m:
+                out["pairs"][f"{name}/s{s}"] = m["sigma_t_ind"] / f["sigma_t_ind"] - 1
+        for platen in PLATEN_LAWS:
+            r = rows[platen]
             out["sets"][f"{platen}/{name}"] = {
-                "sigma_t_ind": mean_std([r["sigma_t_ind"] for r in rows.values()]),
-                "ratio": mean_std([r["ratio"] for r in rows.values()]),
-                "seeds": sorted(rows),
-                "below_direct": [s for s, r in rows.items() if r["sigma_t_ind"] < r["sigma_t_dir"]],
-                "starts": {s: r["crack_start"]["where"] for s, r in rows.items()},
+                "sigma_t_ind": mean_std([c["sigma_t_ind"] for c in r.values()]),
+                "ratio": mean_std([c["ratio"] for c in r.values()]),
+                "seeds": sorted(r),
+                "below_direct": [k for k, c in r.items() if c["sigma_t_ind"] < c["sigma_t_dir"]],
             }
     return out
 
@@ -105,12 +113,12 @@ def montage(folder, png):
         for j, (model, law) in enumerate(SETS):
             ax = axes[i][j]
             ax.set_axis_off()
-            path = os.path.join(folder, platen, f"{model}-{law}", "s1", "brazilian_pattern.png")
+            path = os.path.join(folder, platen, f"{model}-{law}", "s1", "brazilian_pattern.png")  # seed 1
             if os.path.exists(path):
                 ax.imshow(mpimg.imread(path))
             ax.set_title(f"{platen} platens: {model}, {law}", fontsize=8)
     fig.tight_layout()
-    fig.savefig(png, dpi=110)
+    fig.savefig(png, dpi=85)
     plt.close(fig)
 
 
@@ -118,48 +126,82 @@ def mpa(ms):
     return "-" if ms is None else f"{ms[0] / 1e6:.2f} ± {ms[1] / 1e6:.2f} ({ms[2]})"
 
 
+def _start(c):
+    if c is None:
+        return "-"
+    if c.get("from_reference"):
+        return "(not run)"
+    s = c["crack_start"]
+    return f"{s['where']} {s['depth']:.2f}, {s['depth_at_peak']:.2f}"
+
+
 def page_tables(data):
+    """The page's two tables: per set (over the seeds) and per case (paired by seed)."""
     lines = [
-        "| set | platen law | σ_t,ind [MPa] | σ_t,ind / σ_t,dir | seeds with σ_t,ind < σ_t,dir | crack starts (s1, s2, s3) |",
-        "|---|---|---|---|---|---|",
+        "| set | platen law | σ_t,ind [MPa] | σ_t,ind / σ_t,dir | σ_t,ind < σ_t,dir |",
+        "|---|---|---|---|---|",
     ]
     for model, law in SETS:
         for platen in PLATEN_LAWS:
             s = data["sets"][f"{platen}/{model}-{law}"]
             r = s["ratio"]
             ratio = "-" if r is None else f"{r[0]:.3f} ± {r[1]:.3f}"
-            starts = ", ".join(s["starts"].get(k, "-") for k in SEEDS)
             lines.append(
                 f"| {model}, {law} | {platen} | {mpa(s['sigma_t_ind'])} | {ratio} | "
-                f"{len(s['below_direct'])} of {len(s['seeds'])} | {starts} |"
+                f"{len(s['below_direct'])} of {len(s['seeds'])} seeds |"
             )
     lines += [
         "",
-        "| case | σ_t,ind [MPa] | σ_t,dir [MPa] (bracket) | ratio | cracks at the peak (platen) | "
-        "depth: first 10, all by the peak | steps | wall [s] |",
+        "| set | seed | σ_t,dir [MPa] (bracket) | frictional: σ_t,ind [MPa] (ratio) | material: σ_t,ind [MPa] (ratio) | "
+        "change | start, frictional: where, depth of the first 10, by the peak | start, material |",
         "|---|---|---|---|---|---|---|---|",
     ]
-    for k, c in data["cases"].items():
-        lo, hi = c["sigma_t_dir_bracket"]
-        n = c["cracks_at_peak"]["tensile"] + c["cracks_at_peak"]["shear"]
-        lines.append(
-            f"| {k} | {c['sigma_t_ind'] / 1e6:.3f} | {c['sigma_t_dir'] / 1e6:.2f} ({lo / 1e6:.2f}–{hi / 1e6:.2f}) | "
-            f"{c['ratio']:.3f} | {n} ({c['platen_cracks_at_peak']}) | {c['crack_start']['depth']:.2f} "
-            f"({c['crack_start']['where']}), {c['crack_start']['depth_at_peak']:.2f} | {c['steps']} | "
-            f"{c['wall_time_s']:.0f} |"
-        )
+    for model, law in SETS:
+        for seed in SEEDS:
+            f = data["cases"].get(f"frictional/{model}-{law}/s{seed}")
+            m = data["cases"].get(f"material/{model}-{law}/s{seed}")
+            d, (lo, hi) = direct(model, law, seed)
+            cell = lambda c: "-" if c is None else f"{c['sigma_t_ind'] / 1e6:.3f} ({c['ratio']:.3f})"
+            pair = data["pairs"].get(f"{model}-{law}/s{seed}")
+            change = "-" if pair is None else f"{100 * pair:+.2f} %"
+            lines.append(
+                f"| {model}, {law} | {seed} | {d / 1e6:.2f} ({lo / 1e6:.2f}–{hi / 1e6:.2f}) | {cell(f)} | {cell(m)} | "
+                f"{change} | {_start(f)} | {_start(m)} |"
+            )
     return "\n".join(lines)
+
+
+def journal(folder):
+    """{jobs, ok, wall_s, cpu_s}: the campaign's journal (vgcm.jobs) in `folder`, summed over its jobs."""
+    path = os.path.join(folder, "journal.jsonl")
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        recs = [json.loads(line) for line in f if line.strip()]
+    return {
+        "jobs": len(recs),
+        "ok": sum(r["status"] == "ok" for r in recs),
+        "wall_s": sum(r["wall_time_s"] for r in recs),
+        "cpu_s": sum(r["results"].get("cpu_time_s", 0) for r in recs if r["status"] == "ok"),
+    }
 
 
 def main(argv):
     folder = argv[1] if len(argv) > 1 else os.path.join(ROOT, "runs", "platen")
     data = collect(folder)
+    data["campaign"] = journal(folder)
     os.makedirs(os.path.dirname(OUT_JSON), exist_ok=True)
     with open(OUT_JSON, "w") as f:
         json.dump(data, f, indent=1, sort_keys=True)
         f.write("\n")
     montage(folder, OUT_PNG)
     print(page_tables(data))
+    j = data["campaign"]
+    if j:
+        print(
+            f"\njournal: {j['ok']} of {j['jobs']} jobs ok, {j['wall_s'] / 60:.1f} min of job wall time, "
+            f"{j['cpu_s'] / 60:.1f} min of job CPU time"
+        )
     print(f"wrote {OUT_JSON} and {OUT_PNG}")
 
 
