@@ -76,7 +76,9 @@ def test_a_new_control_plugs_in(tmp_path, monkeypatch):
     from vgcm import config, lab
 
     monkeypatch.setitem(controls.REGISTRY, "half", HalfSpeed)
-    monkeypatch.setattr(loading, "CONTROLS", loading.CONTROLS + ("half",))
+    from vgcm import parameters
+
+    monkeypatch.setattr(parameters, "CONTROLS", parameters.CONTROLS + ("half",))
     base = dict(width=0.01, height=0.02, plots=False, vtk=False, progress=0, ramp_steps=200, sample_every=5)
     out = {}
     for name, kw in (("half", dict(control="half", rate=2 * loading.RATE)), ("constant", dict(rate=loading.RATE))):

@@ -150,7 +150,7 @@ def test_elastic_modulus_trends(block):
         (dict(fe_young=0.0), r"fe_young.*> 0"),
         (dict(fe_young=-EFE), r"fe_young.*> 0"),
         (dict(fe_young=float("nan")), r"fe_young.*> 0"),
-        (dict(fe_young=None), r"fe_young.*> 0"),
+        (dict(fe_young="51.6e9"), r"fe_young.*> 0"),  # a text (None is the default)
     ],
 )
 def test_out_of_range_material_is_refused(kwargs, pattern):

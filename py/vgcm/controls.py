@@ -9,13 +9,13 @@
     control = vgcm.controls.make(load, scene)      # what vgcm.protocols does for each test
 
 The protocols call the interface only (speed, drive, starting, record, peak_from, secants), so a new
-control is a class here and a name in vgcm.loading.CONTROLS."""
+control is a class here and a name in vgcm.parameters.CONTROLS (which Loading checks)."""
 
 from .adaptive import AdaptiveControl
 from .brackets import BracketControl
 from .loading import CONTROLS, Constant
 
-#: name -> class (the names are vgcm.loading.CONTROLS, which Loading checks)
+#: name -> class (the names are vgcm.parameters.CONTROLS, which Loading checks)
 REGISTRY = {"constant": Constant, "adaptive": AdaptiveControl, "bracket": BracketControl}
 assert tuple(REGISTRY) == CONTROLS
 

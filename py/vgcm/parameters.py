@@ -252,7 +252,8 @@ _DECLARED = [
         "constant",
         "the loading control (vgcm.controls): constant rate, adaptive (fast pass, rewind, hold, "
         "slow pass) or bracket (hold tests)",
-        choice(*CONTROLS),
+        # read at each check: a new control is a class in vgcm.controls.REGISTRY and its name added to CONTROLS
+        Rule("one of " + ", ".join(map(repr, CONTROLS)), lambda v: v in CONTROLS),
         per_test={"holds": "bracket"},
         loading=True,
     ),
