@@ -11,24 +11,13 @@ import csv
 import json
 
 import pytest
+from test_circle_contacts import R, T, _row  # the row of three cells: the middle one under the platens' centre
 
 import vgcm
 from vgcm import boundary, config, lab, summary
 
-T = 0.08
-R = 0.005
 PRESS = 1e-7  # platen displacement per step while pressing [m] (O.dt = 1 with mass scaling)
 PULL = 1e-8  # across the strength: the largest tension is within k_n x PULL of it
-
-
-def _row():
-    """Three 10 x 10 mm cells in a row (circles of radius 5 mm), the middle one under the platens' centre."""
-    return vgcm.from_circles(
-        [[0.005, 0.005], [0.015, 0.005], [0.025, 0.005]],
-        [R, R, R],
-        [(0, 0), (0.03, 0), (0.03, 0.01), (0, 0.01)],
-        thickness=T,
-    )
 
 
 @pytest.fixture(scope="module")
