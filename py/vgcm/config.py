@@ -22,7 +22,7 @@ central horizontal band, rigid cells elsewhere (docs/studies/tradeoffs-reduced.m
 from . import parameters as _parameters
 from .loading import Loading
 from .material import FE_DEFAULTS, TABLE1
-from .parameters import CONFINED, MATERIAL_KEYS  # noqa: F401  (re-exported)
+from .parameters import MATERIAL_KEYS
 
 
 def __getattr__(name):

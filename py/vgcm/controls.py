@@ -13,7 +13,8 @@ control is a class here and a name in vgcm.parameters.CONTROLS (which Loading ch
 
 from .adaptive import AdaptiveControl
 from .brackets import BracketControl
-from .loading import CONTROLS, Constant
+from .loading import Constant
+from .parameters import CONTROLS
 
 #: name -> class (the names are vgcm.parameters.CONTROLS, which Loading checks)
 REGISTRY = {"constant": Constant, "adaptive": AdaptiveControl, "bracket": BracketControl}

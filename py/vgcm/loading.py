@@ -30,7 +30,11 @@ import time
 from dataclasses import asdict, dataclass, fields
 
 from . import stops
-from .parameters import BRAZILIAN_RATE, CONTROLS, LAB, RATE, SOURCE_RATE  # noqa: F401  (re-exported)
+from .parameters import BRAZILIAN_RATE as BRAZILIAN_RATE  # the rates and control names, read here too
+from .parameters import CONTROLS as CONTROLS
+from .parameters import LAB
+from .parameters import RATE as RATE
+from .parameters import SOURCE_RATE as SOURCE_RATE
 
 
 def _d(name):

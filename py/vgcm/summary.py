@@ -82,15 +82,17 @@ def _peak(res, strain, load):
         load[k:],
         drop=res.extra["peak_drop"],
         skip=0 if k else res.extra["peak_skip"],
-        cracks=None if _cracks(res) is None else _cracks(res)[k:],
+        cracks=_cracks(res, k),
     )
 
 
-def _cracks(res):
-    """The broken contact points at each sample of the curves, where the peak rule asks for a crack (a confined
-    test, vgcm.loading.Sampler.cracked_peak); else None."""
+def _cracks(res, start=0):
+    """The broken contact points at each sample of the curves from row `start`, where the peak rule asks for a
+    crack (a confined test, vgcm.loading.Sampler.cracked_peak); else None."""
+    if not res.extra.get("cracked_peak"):
+        return None
     c = res.curves
-    return c["cracks_tensile"] + c["cracks_shear"] if res.extra.get("cracked_peak") else None
+    return (c["cracks_tensile"] + c["cracks_shear"])[start:]
 
 
 def _cracks_at_peak(c, i, cause):
