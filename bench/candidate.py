@@ -51,8 +51,11 @@ def table(name, seeds, tests, settings, confined=False):
         out = f"runs/candidate-{name}/{ref.case_name(test, model, law, seed, p)}"
         conf = [repr(p)] if confined else []
         rows.append(
-            [SCRIPT[test], repr(model), repr(law), str(seed)] + conf + ["False", "False"]
-            + [repr(settings[k]) for k in keys] + [repr(out)]
+            [SCRIPT[test], repr(model), repr(law), str(seed)]
+            + conf
+            + ["False", "False"]
+            + [repr(settings[k]) for k in keys]
+            + [repr(out)]
         )
     width = [max(len(r[i]) for r in rows) for i in range(len(head))]
     text = [
@@ -60,7 +63,8 @@ def table(name, seeds, tests, settings, confined=False):
         f"#   python3 bench/candidate.py table {name} seeds={','.join(map(str, seeds))} tests={','.join(tests)} "
         + " ".join(f"{k}={settings[k]!r}" for k in keys),
         f"#   VGCM_YADE=../yade ../yade -n -x scripts/campaign.py scripts/tables/candidate-{name}"
-        + ("-biaxial" if confined else "") + ".txt executor=local "
+        + ("-biaxial" if confined else "")
+        + ".txt executor=local "
         f"workers=1 work=runs/candidate-{name}",
         f"#   python3 bench/candidate.py judge runs/candidate-{name}",
     ]
@@ -145,7 +149,11 @@ def judge(works):
             f"{v['bracket'][0] / 1e6:.2f}–{v['bracket'][1] / 1e6:.2f} | {pct(v['error'])} (±{100 * v['tolerance']:.2f} %) | "
             f"{pct(v['E'])} | {pct(v['nu'])} | {v['fallbacks']} | {'yes' if v['ok'] else 'NO'} |"
         )
-    lines += ["", "| test | cases | within targets | steps ÷ default (summed) | worst strength error |", "|---|---|---|---|---|"]
+    lines += [
+        "",
+        "| test | cases | within targets | steps ÷ default (summed) | worst strength error |",
+        "|---|---|---|---|---|",
+    ]
     for test in sorted({v["test"] for v in rows}):
         vs = [v for v in rows if v["test"] == test]
         paired = [v for v in vs if v["default_steps"]]
