@@ -23,7 +23,8 @@ import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "py"))
-from vgcm.brackets import bracket as _bracket  # noqa: E402  (standard library only)
+from vgcm import evidence  # noqa: E402  (standard library only)
+from vgcm.brackets import bracket as _bracket  # noqa: E402
 
 REFERENCE = os.path.join(ROOT, "bench", "reference")
 #: the strength of each test in its JSON, and the load column of its CSV
@@ -155,6 +156,8 @@ def collect(works):
             "cpu_time_s": data.get("cpu_time_s"),
             "wall_time_s": data.get("wall_time_s"),
         }
+        if run["control"] in evidence.CONTROL_SETTINGS:  # what a run checked against this one must share
+            run["settings"] = evidence.settings(run["control"], data["params"])
         if run["control"] != "bracket" and test in ("uniaxial", "tension", "biaxial"):
             run["elastic"] = elastic_part(os.path.join(r["out"], f"{test}.csv"))
         if run["control"] == "bracket":
@@ -328,8 +331,9 @@ ERRORS = os.path.join(ROOT, "py", "vgcm", "reference_errors.json")
 
 
 def errors(cases):
-    """{case: test, model, law, seed, confinement, bracket (low, high), width, and for each constant rate run
-    (rate -> strength, error against the bracket)}: what vgcm.evidence checks a constant-rate run against."""
+    """{case: test, model, law, seed, confinement, bracket (low, high), width, and its runs by the constant and
+    adaptive controls (control, rate, settings, strength, error against the bracket, steps)}: what
+    vgcm.evidence checks a run against."""
     out = {}
     for c in cases:
         b = c.get("bracket")
@@ -343,11 +347,18 @@ def errors(cases):
             "confinement": c["confinement"],
             "bracket": list(interval(b)),
             "width": b["width"],
-            "rates": {
-                repr(float(r["rate"])): {"strength": r["strength"], "error": r.get("error_vs_bracket")}
+            "runs": [
+                {
+                    "control": r["control"],
+                    "rate": float(r["rate"]),
+                    "settings": r.get("settings", {}),
+                    "strength": r["strength"],
+                    "error": r.get("error_vs_bracket"),
+                    "steps": r["steps"],
+                }
                 for r in c["runs"]
-                if r["status"] == "ok" and r["control"] == "constant"
-            },
+                if r["status"] == "ok" and r["control"] in evidence.CONTROL_SETTINGS
+            ],
         }
     return out
 

@@ -225,6 +225,7 @@ def small_runs(tmp_path_factory):
         ("constant", {}),
         ("adaptive", {"control": "adaptive"}),
         ("fast6", {"control": "adaptive", "fast": 6.0}),
+        ("probe3", {"control": "adaptive", "probe": 0.03}),
     ):
         p = config.defaults("uniaxial")
         p.update(
@@ -256,16 +257,31 @@ def test_small_specimen_adaptive_matches_the_constant_rate(small_runs):
 
 
 def test_probe_gives_the_secants_at_rest(small_runs):
-    """E and nu of an adaptive run are the secants to the probe's settled state, in the elastic range;
-    the fast pass's own curve gives them too (E_curve, nu_curve)."""
+    """E and nu of an adaptive run are the secants to the probe's settled state, in the elastic range
+    (vgcm.parameters.ELASTIC_RANGE of the peak, before any contact point has broken); the fast pass's own
+    curve gives them too (E_curve, nu_curve), and the second figure over 5-25 % (E_5_25, nu_5_25)."""
     from vgcm.macro import secant_moduli
+    from vgcm.parameters import ELASTIC_RANGE
 
     a = small_runs["adaptive"]
     r = a["control"]
     assert r["probe_end"] == "settled" and r["probe_row"]["speed"] == 0.0
-    assert 0.1 * r["fast_peak"][0] <= r["probe_row"]["load"] <= 0.25 * r["fast_peak"][0]
+    assert r["probe_row"]["cracks_tensile"] + r["probe_row"]["cracks_shear"] == 0
+    lo, hi = ELASTIC_RANGE
+    assert lo * a["peak_stress"] <= r["probe_row"]["load"] <= hi * a["peak_stress"]
+    assert a["modulus_range"] == [r["probe_row"]["load"] / a["peak_stress"]] * 2
     assert (a["E"], a["nu"]) == pytest.approx(secant_moduli(r["probe_origin"], r["probe_row"]))
     assert a["modulus_method"].startswith("secants") and a["E_curve"] > 0 and a["nu_curve"] > 0
+    assert a["E_5_25"] > 0 and a["nu_5_25"] > 0
+
+
+def test_the_probe_s_secants_do_not_depend_on_its_level(small_runs):
+    """The assembly is linear below the first cracks: a probe at half the load (probe 0.03 against 0.06) gives
+    the same secants (measured: E and nu equal to 4 digits)."""
+    a, b = small_runs["adaptive"], small_runs["probe3"]
+    assert b["control"]["probe_row"]["load"] == pytest.approx(0.5 * a["control"]["probe_row"]["load"], rel=0.2)
+    assert b["E"] == pytest.approx(a["E"], rel=1e-3) and b["nu"] == pytest.approx(a["nu"], rel=2e-3)
+    assert b["peak_stress"] == a["peak_stress"]  # the probe is off the path: loadTmp goes back to the fast pass
 
 
 def test_a_late_peak_falls_back(small_runs):
@@ -336,46 +352,6 @@ def test_json_carries_the_evidence(small_runs):
     c, a = small_runs["constant"], small_runs["adaptive"]
     assert c["loading"]["control"] == "constant" and c["control"] is None
     assert c["quasi_static"]["speed_at_peak"] == 1.0 and c["quasi_static"]["rate_at_peak_vs_default"] == 1.0
-    assert a["loading"]["control"] == "adaptive" and a["loading"]["fast"] == 4.0 and a["loading"]["probe"] == 0.25
+    assert a["loading"]["control"] == "adaptive" and a["loading"]["fast"] == 4.0 and a["loading"]["probe"] == 0.06
     assert a["quasi_static"]["rate_at_peak_vs_default"] == pytest.approx(a["loading"]["slow"])
     assert a["quasi_static"]["unbalanced_at_peak"] > 0
-
-
-def test_adaptive_warns_where_it_is_not_validated():
-    """Direct tension and the rigid brittle Brazilian test: measured no cheaper or wrong (docs/studies/adaptive-loading.md)."""
-    import warnings
-    from types import SimpleNamespace
-
-    from vgcm import controls
-
-    scene = SimpleNamespace()  # the checks of 'tension' and 'uniaxial' read nothing of the scene
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        for control in ("adaptive", "constant", "bracket"):
-            for test in ("tension", "uniaxial"):
-                controls.REGISTRY[control].starting(SimpleNamespace(), test, scene)
-    assert [str(w.message).split(" (")[0] for w in caught] == ["control='adaptive' is not validated for direct tension"]
-    assert caught[0].category is RuntimeWarning
-
-
-@pytest.mark.parametrize(
-    "model, law, warns", [("rigid", "brittle", True), ("rigid", "bilinear", False), ("flexible", "brittle", False)]
-)
-def test_brazilian_warns_for_the_rigid_brittle_disc_only(model, law, warns):
-    """Measured over seeds 1-3: the rigid brittle disc +47 % / -9 % off, the rigid bilinear one within 0.02 %."""
-    import warnings
-
-    from vgcm import config, protocols
-    from vgcm.loading import BRAZILIAN_RATE
-
-    p = config.parameters(
-        "brazilian", [f"model={model}", f"law={law}", "diameter=0.02", "plots=False", "vtk=False", "progress=0"]
-    )
-    asm = config.make_specimen(p, disc=True)
-    mat, _ = config.make_material(p)
-    scene = config.make_scene(asm, mat, p)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        protocols.brazilian(scene, Loading(rate=BRAZILIAN_RATE, control="adaptive", max_steps=50))
-    got = [str(w.message) for w in caught if w.category is RuntimeWarning and "not validated" in str(w.message)]
-    assert bool(got) == warns

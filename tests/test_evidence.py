@@ -27,7 +27,8 @@ def test_the_default_main_job_is_checked_on_its_own_case():
     qs = evidence.check("uniaxial", p)
     case = evidence.reference()["uniaxial-flexible-brittle-s1"]
     assert qs["reference"] == "this case" and qs["this_case"]["seed"] == 1
-    assert qs["this_case"]["error"] == case["rates"][repr(p["rate"])]["error"] > 0.04  # the default reads high
+    run = next(r for r in case["runs"] if r["control"] == "constant" and r["rate"] == p["rate"])
+    assert qs["this_case"]["error"] == run["error"] > 0.04  # the default reads high
     assert qs["this_case"]["bracket"] == case["bracket"]
     seeds = sorted(c["seed"] for c in qs["cases"])
     assert seeds == [1, 2, 3, 4]

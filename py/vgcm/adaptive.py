@@ -3,9 +3,10 @@
 
     fast pass  the face loads at fast x rate, with a snapshot (O.saveTmp) every snapshot_every steps,
                until the peak is confirmed (Loading.peak_drop)
-    probe      (E and nu wanted, Loading.probe > 0) back to the last snapshot from which the face,
-               braked over ramp_steps, stops at a load <= probe x the fast peak; the specimen rests
-               until settled; E and nu are the secants from the start of the loading to that state
+    probe      (E and nu wanted, Loading.probe > 0) back to the start; the face moves to the strain
+               probe x the fast peak / the fast pass's slope, accelerating over ramp_steps and braking over
+               ramp_steps, and the specimen rests until settled; E and nu are the secants from the start of the loading to that state (the elastic
+               moduli at rest: below the first cracks, vgcm.parameters.ELASTIC_RANGE)
     hold       back to the last snapshot from which the face stops at <= rewind x the strain at the
                fast peak; the specimen rests until settled (the cracks the fast pass left behind grow
                at constant strain)
@@ -23,7 +24,6 @@
 (the vgcm.loading.Control of this control); `drive` runs the phases on a `vgcm.loading.Sampler`."""
 
 import math
-import warnings
 from dataclasses import dataclass
 
 from . import stops
@@ -33,7 +33,7 @@ from .loading import Control, peak_skip, run_sampled
 class Adaptive:
     """The adaptive control one sample at a time (the driver is `drive`).
 
-    phase     'fast' -> 'probe' (at rest; ends once settled: 'probed') -> 'hold' (at rest; ends once
+    phase     'fast' -> 'approach' -> 'probe' (at rest; ends once settled: 'probed') -> 'hold' (at rest; ends once
               settled) -> 'slow' (until the peak is confirmed, `peak_confirmed`) -> 'after'
     factor    the speed now, as a multiple of rate; towards the phase's target it changes by at
               most max(speed at the phase's start, target) x sample_every/ramp_steps per sample,
@@ -44,7 +44,7 @@ class Adaptive:
               the hold's snapshot), fast_peak (load, strain), probe_steps, probe_end, probe_strain (where
               the probe's rest began), rewind_strain (the hold's snapshot), hold_strain (its
               stop_strain), hold_steps, hold_end (why), hold_cracks (broken points at its start and
-              end), slow_steps, after_steps, fallbacks (the failed attempts: hold_strain, steps spent,
+              end), hold_load (the load at its start and at its end, at rest), slow_steps, after_steps, fallbacks (the failed attempts: hold_strain, steps spent,
               why), late_peak (why the peak is late when no snapshot was left to fall back to, else
               None), peak_from (the first row of the curves where the peak is sought: the slow pass's),
               steps_spent (every step, discarded ones included)"""
@@ -56,6 +56,7 @@ class Adaptive:
         self.snapshots = []
         self.travel, self.last_iteration = 0.0, None  # fast pass: sum of factor x steps (rate x steps = metres)
         self.rest_start = self.stopped_at = self.quiet_since = self.cracks_last = None
+        self.left = 0.0  # approach: the travel still to go (factor x steps)
         self.after_start = None
         self.record = {
             "fast_steps": 0,
@@ -69,6 +70,7 @@ class Adaptive:
             "hold_steps": 0,
             "hold_end": None,
             "hold_cracks": None,
+            "hold_load": None,
             "slow_steps": 0,
             "after_steps": 0,
             "fallbacks": [],
@@ -78,9 +80,8 @@ class Adaptive:
 
     def target(self):
         L = self.load
-        return {"fast": L.fast, "probe": 0.0, "probed": 0.0, "hold": 0.0, "slow": L.slow, "after": L.after_peak}[
-            self.phase
-        ]
+        targets = {"fast": L.fast, "approach": self.span, "probe": 0.0, "probed": 0.0, "hold": 0.0}
+        return dict(targets, slow=L.slow, after=L.after_peak)[self.phase]
 
     def peak_confirmed(self, iteration):
         """The sampler has confirmed the peak: in the slow pass, go on at after_peak x rate."""
@@ -95,6 +96,10 @@ class Adaptive:
         L = self.load
         if self.phase == "fast" and self.last_iteration is not None:
             self.travel += self.factor * (iteration - self.last_iteration)
+        if self.phase == "approach":
+            self.left -= self.factor * (iteration - self.last_iteration)
+            if self.left <= 0.5 * self.factor**2 / self.span * L.ramp_steps:  # the braking distance from here
+                self.phase, self.rest_start = "probe", iteration
         self.last_iteration = iteration
         if self.phase in ("probe", "hold"):
             if self.factor == 0.0 and self.stopped_at is None:
@@ -150,9 +155,7 @@ class Adaptive:
         """The strain where the face stops after a rewind to `snapshot`: its strain plus the braking
         distance (from snapshot.factor to 0 over ramp_steps), at the strain per unit of travel
         (factor x steps) of the fast pass so far."""
-        moved = [s for s in self.snapshots if s.travel > 0 and s.strain > 0]
-        per_travel = moved[-1].strain / moved[-1].travel if moved else 0.0
-        return snapshot.strain + 0.5 * snapshot.factor * self.load.ramp_steps * per_travel
+        return snapshot.strain + 0.5 * snapshot.factor * self.load.ramp_steps * self._per_travel()
 
     def choose(self, limit):
         """The snapshot to rewind to: the last whose `stop_strain` (where the rest begins) is <= limit
@@ -162,18 +165,21 @@ class Adaptive:
         ok = [s for s in self.snapshots if self.stop_strain(s) <= limit]
         return ok[-1] if ok else self.snapshots[0]
 
-    def choose_probe(self, strains, loads, peak_load):
-        """The probe's snapshot: the last from which the face stops where the fast pass's curve (strains,
-        loads) was at <= probe x peak_load, and >= 0.4 x that (else None: no elastic state to rest in)."""
+    def probe_travel(self, strains, loads, peak_load):
+        """The travel (factor x steps) from the start to the strain probe x peak_load / E_fast, E_fast the slope of
+        the fast pass's curve (strains, loads) over 30-70 % of its peak (early in the fast pass the load leads
+        the strain: the specimen's inertia while the face accelerates), at the strain per unit of travel of the
+        fast pass (None: no slope)."""
         import numpy as np
 
-        top = self.load.probe * peak_load
-        best = None
-        for s in self.snapshots:
-            at = float(np.interp(self.stop_strain(s), np.abs(strains), loads))
-            if 0.4 * top <= at <= top and s.strain > 0:
-                best = s
-        return best
+        e, f = np.abs(np.asarray(strains, float)), np.asarray(loads, float)
+        top = int(np.argmax(f))
+        sel = (f[: top + 1] >= 0.3 * peak_load) & (f[: top + 1] <= 0.7 * peak_load)
+        per_travel = self._per_travel()
+        if sel.sum() < 3 or not per_travel:
+            return None
+        slope = float(np.polyfit(e[: top + 1][sel], f[: top + 1][sel], 1)[0])
+        return self.load.probe * peak_load / slope / per_travel if slope > 0 else None
 
     def rewound(self, snapshot, iteration_before, start, cracks, peak):
         """The scene is back at `snapshot` after the fast pass (iteration_before; start: the loading's first
@@ -188,10 +194,17 @@ class Adaptive:
             hold_cracks=[int(cracks), None],
         )
 
-    def probing(self, snapshot):
-        """The scene is back at `snapshot` for the probe: the rest begins."""
-        self._rest(snapshot, "probe")
-        self.record.update(probe_strain=self.stop_strain(snapshot))
+    def approaching(self, snapshot, travel):
+        """The scene is back at the start (`snapshot`) for the probe: the face moves by `travel` (factor x
+        steps) at up to travel / ramp_steps x rate, accelerating and braking over ramp_steps, then rests."""
+        self.phase, self.factor, self.span, self.left = "approach", 0.0, travel / self.load.ramp_steps, travel
+        self.last_iteration = snapshot.iteration
+        self.stopped_at, self.quiet_since, self.cracks_last = None, None, None
+        self.record.update(probe_strain=snapshot.strain + travel * self._per_travel())
+
+    def _per_travel(self):
+        moved = [s for s in self.snapshots if s.travel > 0 and s.strain > 0]
+        return moved[-1].strain / moved[-1].travel if moved else 0.0
 
     def fell_back(self, snapshot, steps, why, cracks):
         """The slow pass found its peak at the hold (`why`): the scene is back at `snapshot`, after `steps`
@@ -208,6 +221,7 @@ class Adaptive:
             hold_steps=0,
             hold_end=None,
             hold_cracks=[int(cracks), None],
+            hold_load=None,
         )
 
 
@@ -238,21 +252,6 @@ class AdaptiveControl(Control):
 
     def drive(self, sampler, restore, moduli):
         return drive(sampler, self, restore, moduli)
-
-    def starting(self, test, scene):
-        """Warn where the control was measured wrong or no cheaper (docs/studies/adaptive-loading.md)."""
-        case = None
-        if test == "tension":
-            case = "direct tension"
-        elif test == "brazilian" and not scene.flexible.any() and scene.material.law == "brittle":
-            case = "the Brazilian test of rigid cells with the brittle law"
-        if case:
-            warnings.warn(
-                f"control='adaptive' is not validated for {case} (docs/studies/adaptive-loading.md): "
-                "use control='constant' for this test",
-                RuntimeWarning,
-                stacklevel=3,
-            )
 
     @property
     def record(self):
@@ -299,7 +298,7 @@ def drive(sampler, control, restore, probe):
     """Run the adaptive loading of `sampler` (`control` an AdaptiveControl); returns (wall time [s], steps spent).
 
     The fast pass with snapshots to the confirmed peak; if `probe` (the test measures E and nu) and
-    Loading.probe > 0, O.loadTmp of the probe's snapshot and a rest, its settled row kept in the record
+    Loading.probe > 0, O.loadTmp of the start, the probe's approach and rest, its settled row kept in the record
     (probe_origin: the curves' first row); O.loadTmp of the hold's snapshot, the curves cut back to it,
     the hold, the slow pass (the peak is sought from its first row on: the loads of the fast pass and of the
     braking into the rest carry the fast pass's overstress), the fallbacks while the slow pass's peak is
@@ -337,12 +336,13 @@ def drive(sampler, control, restore, probe):
 
     if probe and load.probe > 0:
         strains = [r[sampler.strain_key] for r in fast_rows]
-        snap = ctl.choose_probe(strains, [r[sampler.key] for r in fast_rows], peak[0])
-        if snap is None:
-            ctl.record["probe_end"] = "no snapshot in the elastic range"
+        travel = ctl.probe_travel(strains, [r[sampler.key] for r in fast_rows], peak[0])
+        if travel is None:
+            ctl.record["probe_end"] = "no rising branch in the fast pass to aim the probe at"
         else:
+            snap = ctl.snapshots[0]
             rewind_to(snap, [])
-            ctl.probing(snap)
+            ctl.approaching(snap, travel)
             sampler.hook = lambda row: setattr(sampler, "stop", stops.PROBE_SETTLED) if ctl.phase == "probed" else None
             wall += run_sampled(sampler, load.sample_every, max(1, load.max_steps - spent))
             spent += O.iter - snap.iteration
@@ -356,16 +356,18 @@ def drive(sampler, control, restore, probe):
     rewind_to(snap, fast_rows[: snap.rows])
     ctl.rewound(snap, fast_end, start, sum(sampler.scene.law.crackCounts()), peak)
     while True:
-        first = [None, None]  # the rest's first load, the slow pass's first row
+        first = [None, None, None]  # the rest's first load, the slow pass's first row, the rest's last load
 
         # the hooks of this pass: first and snap bound when they are defined
         def hook(row, first=first):
             if ctl.phase == "hold":
                 first[0] = row[sampler.key] if first[0] is None else first[0]
+                first[2] = row[sampler.key]
                 if collapsed(row[sampler.key], first[0], load):
                     fall_back("the load fell during the hold")
                 return
             if ctl.phase == "slow" and first[1] is None:  # the peak is sought from the end of the rest on
+                ctl.record["hold_load"] = [first[0], first[2]]
                 if unsettled(ctl.record["hold_end"]):
                     fall_back("the hold did not settle within hold_max steps")
                     if sampler.stop:

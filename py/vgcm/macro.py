@@ -5,8 +5,9 @@ Methods (all stresses and strains compression-positive):
 
 * E, nu — least-squares lines over the pre-peak samples whose load lies between
   `lo` and `hi` of the peak load: E = d(load)/d(eps_a), nu = -d(eps_l)/d(eps_a).
-  The lab tests use 5 % to 25 % (`modulus_range`): the elastic part, below the
-  load where cracking starts (docs/lab-tests.md).  The load is sigma_a
+  The default range, 2 % to 10 % (`vgcm.parameters.ELASTIC_RANGE`, the lab tests'
+  `modulus_range`), is the elastic part, below the load where cracking starts
+  (docs/lab-tests.md); 5-25 % is every result's second figure.  The load is sigma_a
   (uniaxial), sigma_a - p (biaxial) or the tensile stress (direct tension).  A
   regression over a range, not a tangent at one point, so the sampling noise
   averages out.
@@ -36,8 +37,10 @@ import math
 
 import numpy as np
 
+from .parameters import ELASTIC_RANGE
 
-def elastic_moduli(eps_a, load, eps_l=None, lo=0.1, hi=0.5, skip=5, drop=0.05, cracks=None):
+
+def elastic_moduli(eps_a, load, eps_l=None, lo=ELASTIC_RANGE[0], hi=ELASTIC_RANGE[1], skip=5, drop=0.05, cracks=None):
     """(E, nu) by regression over the rising branch between lo and hi x the peak load (`peak`; cracks: the
     broken points at each sample, or None).  nu is None without eps_l.  Raises ValueError if fewer than 3
     samples fall in the range."""

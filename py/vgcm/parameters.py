@@ -45,6 +45,12 @@ from .rules import (
 SOURCE_RATE = 6.25e-7
 #: default loading rate of the compression and tension tests [m per step]: the source's rate / 64
 RATE = SOURCE_RATE / 64
+#: E and nu, the elastic moduli: the range of the peak load below the first cracks (8-10 % of the peak), where
+#: the lab tests regress them and the adaptive probe rests (docs/lab-tests.md, measurements)
+ELASTIC_RANGE = (0.02, 0.10)
+#: the second, named figure of every compression and tension result: the regression over 5-25 % of the peak load
+#: (it carries the first cracks' dilatancy: nu 3-8 % above the elastic one, docs/studies/reference.md)
+SECOND_RANGE = (0.05, 0.25)
 #: default loading rate of the Brazilian test [m per step] (its strength needs a slower rate than sigma_c)
 BRAZILIAN_RATE = SOURCE_RATE / 256
 
@@ -249,9 +255,10 @@ _DECLARED = [
     ),
     _p(
         "control",
-        "constant",
-        "the loading control (vgcm.controls): constant rate, adaptive (fast pass, rewind, hold, "
-        "slow pass) or bracket (hold tests)",
+        "adaptive",
+        "the loading control (vgcm.controls): adaptive (fast pass, rewind, hold, slow pass; its strengths land on "
+        "the reference's brackets in about half the constant rate's steps, docs/studies/reference.md), constant "
+        "rate, or bracket (hold tests)",
         # read at each check: a new control is a class in vgcm.controls.REGISTRY and its name added to CONTROLS
         Rule("one of " + ", ".join(map(repr, CONTROLS)), lambda v: v in CONTROLS),
         per_test={"holds": "bracket"},
@@ -268,15 +275,16 @@ _DECLARED = [
     ),
     _p(
         "fallback",
-        0.9,
+        0.8,
         "adaptive: a hold that began past the quasi-static peak goes back to <= fallback x its strain",
         real(0, 1, True, True),
         loading=True,
     ),
     _p(
         "probe",
-        0.25,
-        "adaptive: E and nu from a rest at (0.4 to 1) x probe x the fast peak; 0: from the curve",
+        0.06,
+        "adaptive: E and nu from a rest at the strain probe x the fast peak / the fast pass's slope, "
+        "reached from the start in 2 x ramp_steps; 0: from the curve",
         real(0, 1, hi_open=True),
         loading=True,
     ),
@@ -306,7 +314,7 @@ _DECLARED = [
     ),
     _p(
         "after_peak",
-        4.0,
+        8.0,
         "adaptive: past the slow pass's confirmed peak the loading goes on at after_peak x rate",
         real(0, lo_open=True),
         loading=True,
@@ -337,8 +345,9 @@ _DECLARED = [
     # the results
     _p(
         "modulus_range",
-        (0.05, 0.25),
-        "E, nu: regression over this range of the peak load (vgcm.macro)",
+        ELASTIC_RANGE,
+        "E, nu (the elastic moduli): regression over this range of the peak load (vgcm.macro), unless the "
+        "control measured them at rest (the adaptive probe)",
         Rule("(lo, hi) with 0 <= lo < hi <= 1 (fractions of the peak load)", fraction_pair_ok),
     ),
     # the specimen (vgcm.GenerationParams)

@@ -2,13 +2,15 @@
 """The macro-properties of one loading run (a vgcm.protocols.Result) as the lab tests report them, and their
 lines on stdout.
 
-    macro_summary(res, p)    steps, stop, cracks, E and nu, the strength, where the peak is, how the run was
+    macro_summary(res, p)    steps, stop, cracks, E and nu (the elastic moduli; E_5_25, nu_5_25: the second figure
+                             over 5-25 % of the peak load), the strength, where the peak is, how the run was
                              loaded (loading, control, quasi_static), the cracks and circle contacts at the peak
     describe(data)           a few lines of a lab test's JSON dict
 
 The measurements themselves are vgcm.macro's; vgcm.lab writes the files."""
 
 from . import evidence, macro, stops
+from .parameters import SECOND_RANGE
 
 
 def macro_summary(res, p):
@@ -39,12 +41,10 @@ def macro_summary(res, p):
     lat = -c["eps_l"] if tension else c["eps_l"]
     s, e = _peak(res, strain, c["load"])
     lo, hi = p["modulus_range"]
-    summary.update(
-        peak_strain=e,
-        modulus_method=f"least squares over the pre-peak samples at {100 * lo:g}-{100 * hi:g} % of the peak load",
-    )
-    try:
-        summary["E"], summary["nu"] = macro.elastic_moduli(
+    summary.update(peak_strain=e, modulus_method=_regression(lo, hi), modulus_range=[lo, hi])
+
+    def fit(lo, hi):
+        return macro.elastic_moduli(
             strain,
             c["load"],
             lat,
@@ -54,6 +54,9 @@ def macro_summary(res, p):
             drop=res.extra["peak_drop"],
             cracks=_cracks(res),
         )
+
+    try:
+        summary["E"], summary["nu"] = fit(lo, hi)
     except ValueError as err:  # keep the strengths of a long run; say why E is missing
         summary["E"], summary["nu"], summary["modulus_error"] = None, None, str(err)
     secants = res.extra.get("secants")
@@ -61,6 +64,13 @@ def macro_summary(res, p):
         origin, at_rest, method = secants
         E, nu = macro.secant_moduli(origin, at_rest, -1.0 if tension else 1.0)
         summary.update(E_curve=summary["E"], nu_curve=summary["nu"], E=E, nu=nu, modulus_method=method)
+        summary["modulus_range"] = [at_rest["load"] / s] * 2 if s else None  # the load at rest / the peak
+    lo2, hi2 = SECOND_RANGE  # the second, named figure: it carries the first cracks' dilatancy
+    try:
+        E2, nu2 = fit(lo2, hi2)
+    except ValueError:
+        E2 = nu2 = None
+    summary.update(E_5_25=E2, nu_5_25=nu2, moduli_5_25_method=_regression(lo2, hi2))
     if tension:
         summary.update(peak_stress=s, tensile_strength_direct=s)
     else:
@@ -71,6 +81,10 @@ def macro_summary(res, p):
     summary.update(_circle_contacts(c, i))
     summary.update(_cracks_at_peak(c, i, "the specimen moved as a rigid body or its faces slipped"))
     return summary
+
+
+def _regression(lo, hi):
+    return f"least squares over the pre-peak samples at {100 * lo:g}-{100 * hi:g} % of the peak load"
 
 
 def _peak(res, strain, load):
@@ -203,6 +217,10 @@ def describe(data):
         )
     if data.get("E") is not None:
         lines.append(f"  E = {data['E'] / 1e9:.2f} GPa, nu = {data['nu']:.3f} ({data['modulus_method']})")
+        if data.get("E_5_25") is not None:
+            lines.append(
+                f"  over 5-25 % of the peak load: E = {data['E_5_25'] / 1e9:.2f} GPa, nu = {data['nu_5_25']:.3f}"
+            )
     for k in ("peak_stress", "tensile_strength_direct", "tensile_strength_indirect", "sigma_c", "c"):
         if k in data:
             lines.append(f"  {k} = {m(k)}")
