@@ -119,6 +119,8 @@ def verdicts(works):
                 dict(
                     case=name,
                     test=case["test"],
+                    seed=case["seed"],
+                    default_error=default.get("error_vs_bracket") if default else None,
                     steps=r["steps"],
                     default_steps=default["steps"] if default else None,
                     strength=strength,
@@ -151,20 +153,25 @@ def judge(works):
         )
     lines += [
         "",
-        "| test | cases | within targets | steps ÷ default (summed) | worst strength error |",
-        "|---|---|---|---|---|",
+        "| test | seeds | cases | within targets | steps ÷ default (summed) | strength error: candidate | "
+        "constant default |",
+        "|---|---|---|---|---|---|---|",
     ]
+    span = lambda xs: f"{pct(min(xs))} to {pct(max(xs))}" if xs else "–"
     for test in sorted({v["test"] for v in rows}):
-        vs = [v for v in rows if v["test"] == test]
-        paired = [v for v in vs if v["default_steps"]]
-        ratio = sum(v["steps"] for v in paired) / sum(v["default_steps"] for v in paired) if paired else None
-        errs = [v["error"] for v in vs if v["error"] is not None]
-        worst = max(errs, key=abs) if errs else None
-        lines.append(
-            f"| {test} | {len(vs)} | {sum(v['ok'] for v in vs)} | {ratio:.2f} | {pct(worst)} |"
-            if ratio is not None
-            else f"| {test} | {len(vs)} | {sum(v['ok'] for v in vs)} | – | {pct(worst)} |"
-        )
+        for label, pick in (("1–3", lambda v: v["seed"] <= 3), ("4", lambda v: v["seed"] > 3)):
+            vs = [v for v in rows if v["test"] == test and pick(v)]
+            if not vs:
+                continue
+            paired = [v for v in vs if v["default_steps"]]
+            ratio = sum(v["steps"] for v in paired) / sum(v["default_steps"] for v in paired) if paired else None
+            errs = [v["error"] for v in vs if v["error"] is not None]
+            dflt = [v["default_error"] for v in vs if v["default_error"] is not None]
+            lines.append(
+                f"| {test} | {label} | {len(vs)} | {sum(v['ok'] for v in vs)} | "
+                + (f"{ratio:.2f}" if ratio is not None else "–")
+                + f" | {span(errs)} | {span(dflt)} |"
+            )
     return "\n".join(lines)
 
 

@@ -10,7 +10,7 @@ vgcm.protocols.brazilian moves the top platen down at `rate` per step and record
 sigma_t = 2P / (pi D t).
 
 Reference output (defaults, seed 1):
-    RESULT cells=90 steps=4411 sigma_t=1.2660e+07 cracks=213/19
+    RESULT cells=90 steps=8708 sigma_t=1.1652e+07 cracks=188/7
 
 Model: N. Monteiro Azevedo, M. L. Braga Farinha, M. Candeias, "VGCM2D-Flexible: a generalized particle
 contact model for rock fracture taking into account particle deformability" (LNEC)."""
@@ -30,7 +30,7 @@ from yade.wrapper import (
 )
 
 import vgcm
-from vgcm import macro, protocols
+from vgcm import protocols
 from vgcm.boundary import add_platens
 from vgcm.loading import Loading
 from vgcm.scene import cell_body
@@ -65,7 +65,8 @@ scene = vgcm.Scene(asm, mat, "flexible", 3, np.ones(len(asm.cells), bool))
 add_platens(scene, friction=p.platen_friction)  # sets the Ig2/Ip2 platen attributes above
 r = protocols.brazilian(scene, Loading(rate=3.90625e-8, ramp_steps=200, sample_every=5, progress=0))
 c = r.curves
+# the default control is adaptive: the Result seeks the peak after its rewind (docs/lab-tests.md, loading control)
 print(
-    f"RESULT cells={len(asm.cells)} steps={r.steps} sigma_t={macro.peak(c['eps_a'], c['sigma_t'])[0]:.4e} "
+    f"RESULT cells={len(asm.cells)} steps={r.steps} sigma_t={r.peak()[0]:.4e} "
     f"cracks={int(c['cracks_tensile'][-1])}/{int(c['cracks_shear'][-1])}"
 )

@@ -10,7 +10,7 @@ triangles.  Every contact uses the flexible Table-1 set (K_n = 211.56e8 kPa/m), 
 face; it needs the engine labels used here (vgcm.scene.LABELS).
 
 Reference output (defaults, seed 1):
-    RESULT cells=102 flexible=52 steps=6741 E=3.5563e+10 nu=0.2549 sigma_c=1.5814e+08
+    RESULT cells=102 flexible=52 steps=8082 E=3.5900e+10 nu=0.2095 sigma_c=1.5327e+08
 
 Models: N. Monteiro Azevedo, M. L. Braga Farinha, M. Candeias, "VGCM2D-Flexible: a generalized particle
 contact model for rock fracture taking into account particle deformability" (LNEC); N. Monteiro Azevedo,
@@ -32,7 +32,7 @@ from yade.wrapper import (
 )
 
 import vgcm
-from vgcm import macro, protocols
+from vgcm import protocols
 from vgcm.loading import Loading
 from vgcm.scene import cell_body
 
@@ -66,9 +66,10 @@ O.engines[-1].refreshMasses()
 
 scene = vgcm.Scene(asm, mat, "flexible", 3, flexible)
 r = protocols.compression(scene, load=Loading(rate=3.90625e-8, ramp_steps=200, sample_every=5, progress=0))
-c = r.curves
-E, nu = macro.elastic_moduli(c["eps_a"], c["load"], c["eps_l"], lo=0.05, hi=0.25)
+# the default control is adaptive (fast pass, rewind, hold, slow pass): the Result seeks the peak after its
+# rewind, and E and nu are the secants to the probe's state at rest (docs/lab-tests.md, loading control)
+E, nu = r.moduli()
 print(
     f"RESULT cells={len(asm.cells)} flexible={int(flexible.sum())} steps={r.steps} E={E:.4e} nu={nu:.4f} "
-    f"sigma_c={macro.peak(c['eps_a'], c['load'])[0]:.4e}"
+    f"sigma_c={r.peak()[0]:.4e}"
 )

@@ -222,7 +222,7 @@ def small_runs(tmp_path_factory):
 
     out = {}
     for name, kw in (
-        ("constant", {}),
+        ("constant", {"control": "constant"}),
         ("adaptive", {"control": "adaptive"}),
         ("fast6", {"control": "adaptive", "fast": 6.0}),
         ("probe3", {"control": "adaptive", "probe": 0.03}),
@@ -288,7 +288,7 @@ def test_a_late_peak_falls_back(small_runs):
     """At 6 x rate the fast peak overshoots: the hold at 0.9 x its strain is past the quasi-static peak,
     the specimen fails at rest or does not rise after it, and the control goes back to <= 0.9 x that hold's strain; the steps of the
     failed attempt count, and the peak is the second slow pass's (within 2.5 % of the constant rate:
-    the fast pass at 6 x rate leaves more damage than one at 4 x, docs/studies/adaptive-loading.md)."""
+    the fast pass at 6 x rate leaves more damage than one at 4 x)."""
     c, f = small_runs["constant"], small_runs["fast6"]
     r = f["control"]
     assert len(r["fallbacks"]) == 1 and r["fallbacks"][0]["why"] in (

@@ -147,7 +147,10 @@ def small_brackets(tmp_path_factory):
 
     out = {}
     for test in ("uniaxial", "tension", "brazilian"):
-        for name, kw in (("constant", {}), ("bracket", {"control": "bracket", "max_holds": 4, "hold_max": 8000})):
+        for name, kw in (
+            ("constant", {"control": "constant"}),
+            ("bracket", {"control": "bracket", "max_holds": 4, "hold_max": 8000}),
+        ):
             p = config.defaults(test)
             p.update(SMALL, OUT=str(tmp_path_factory.mktemp(f"{test}-{name}")), **kw)
             lab.run(test, p)

@@ -81,7 +81,10 @@ def test_a_new_control_plugs_in(tmp_path, monkeypatch):
     monkeypatch.setattr(parameters, "CONTROLS", parameters.CONTROLS + ("half",))
     base = dict(width=0.01, height=0.02, plots=False, vtk=False, progress=0, ramp_steps=200, sample_every=5)
     out = {}
-    for name, kw in (("half", dict(control="half", rate=2 * loading.RATE)), ("constant", dict(rate=loading.RATE))):
+    for name, kw in (
+        ("half", dict(control="half", rate=2 * loading.RATE)),
+        ("constant", dict(control="constant", rate=loading.RATE)),
+    ):
         p = config.defaults("uniaxial")
         p.update(base, OUT=str(tmp_path / name), **kw)
         lab.run("uniaxial", p)

@@ -202,9 +202,9 @@ def test_table_jobs_read_a_campaign_table():
     assert j.out == "runs/table1/flexible-bilinear/envelope" and j.script == "scripts/envelope.py"
 
 
-TABLE = """!SCRIPT model law seed width height diameter plots vtk progress rate ramp_steps sample_every OUT
-scripts/uniaxial.py 'rigid' 'bilinear' 2 0.02 0.04 0.03 False False 0 3.90625e-8 200 5 'runs/t/rb-uniaxial'
-scripts/brazilian.py 'flexible' 'brittle' 1 0.02 0.04 0.03 False False 0 1.5625e-7 200 5 'runs/t/fb-brazilian'
+TABLE = """!SCRIPT model law seed width height diameter plots vtk progress rate ramp_steps sample_every control OUT
+scripts/uniaxial.py 'rigid' 'bilinear' 2 0.02 0.04 0.03 False False 0 3.90625e-8 200 5 'constant' 'runs/t/rb-uniaxial'
+scripts/brazilian.py 'flexible' 'brittle' 1 0.02 0.04 0.03 False False 0 1.5625e-7 200 5 'constant' 'runs/t/fb-brazilian'
 """
 
 

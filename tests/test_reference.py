@@ -152,9 +152,10 @@ def test_the_elastic_part_is_small_dense_below_the_knee_and_ends_at_the_peak(tmp
 
 @pytest.mark.parametrize("case", [c for c in reference.load_cases() if any(r.get("elastic") for r in c["runs"])])
 def test_the_kept_pre_peak_curves_give_each_run_s_own_moduli(case):
-    """The regression over the run's own range (5-25 %) on its kept curve gives the E and nu it reported."""
+    """The regression over the constant runs' own range (5-25 %, the definition of the code they ran) on the kept
+    curve gives the E and nu they reported (the adaptive runs' are secants at rest)."""
     sign = -1.0 if case["test"] == "tension" else 1.0
     for r in case["runs"]:
-        if r.get("elastic") and r.get("E"):
+        if r.get("elastic") and r.get("E") and r["control"] == "constant":
             E, nu = reference._fit(r["elastic"], 0.05, 0.25, sign)
             assert E == pytest.approx(r["E"], rel=5e-3) and nu == pytest.approx(r["nu"], rel=5e-3), r["rate_label"]

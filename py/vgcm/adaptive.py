@@ -290,7 +290,7 @@ def collapsed(load_now, load_at_rest_start, load):
 
 def unsettled(hold_end):
     """The hold ended at hold_max, not settled (`Adaptive.record['hold_end']`): the cracks kept growing at
-    constant strain, so the hold began past the quasi-static peak (docs/studies/adaptive-loading.md)."""
+    constant strain, so the hold began past the quasi-static peak."""
     return bool(hold_end) and hold_end.startswith("hold_max")
 
 

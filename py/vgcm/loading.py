@@ -7,10 +7,11 @@ servo, stop rules), and the stepping loop that samples the curves.
     BRAZILIAN_RATE   SOURCE_RATE / 256: the default of the Brazilian test
 
 Loading is by prescribed velocity: `Loading.rate` metres per step (the velocity
-is rate / O.dt).  The source's rate is not quasi-static in this model, and neither are the
-defaults (docs/studies/reference.md measures by how much).  `Loading.control = 'adaptive'` spends the
-steps where the strength is decided instead (`vgcm.adaptive`); 'bracket' brackets the quasi-static
-strength by hold tests (`vgcm.brackets`).
+is rate / O.dt).  A constant rate is not quasi-static in this model, neither the source's nor the
+default (docs/studies/reference.md measures by how much).  The default control,
+`Loading.control = 'adaptive'` (`vgcm.adaptive`), spends the steps where the strength is decided
+(docs/studies/default-control.md: how close it lands to the reference); 'constant' is one pass at
+`rate`; 'bracket' brackets the quasi-static strength by hold tests (`vgcm.brackets`).
 
 The curves are sampled inside YADE's engine loop (a PyRunner every
 `Loading.sample_every` steps, `run_sampled`), which also stops the run: after
@@ -90,7 +91,7 @@ class Loading:
 
 
 Loading.__doc__ += "\n".join("    " + LAB[f.name].line() for f in fields(Loading)) + (
-    "\n\n    Why the adaptive control is built so, and what it was measured to give: docs/studies/adaptive-loading.md."
+    "\n\n    What the default (adaptive) control was measured to give: docs/studies/default-control.md."
 )
 
 

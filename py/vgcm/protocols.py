@@ -21,16 +21,25 @@ mechanics); lateral strain is negative when the specimen widens; the
 import math
 from dataclasses import dataclass
 
-from . import controls
+from . import controls, macro
 from .boundary import BOTTOM, LEFT, RIGHT, TOP, add_platens, specimen_faces
 from .loading import BRAZILIAN_RATE, RATE, Loading, Sampler, peak_skip, run_sampled
 from .macro import brazilian_strength
+from .parameters import ELASTIC_RANGE
 
 
 @dataclass
 class Result:
     """A finished test: `curves` maps a column name to an array (one row per sample);
-    `steps` loading steps, `wall_time_s`, `stop` why it ended, `extra` protocol data."""
+    `steps` loading steps, `wall_time_s`, `stop` why it ended, `extra` protocol data.
+
+        res.peak()           (strength, strain at it) by the first-peak rule (vgcm.macro.peak), sought where
+                             the control says (an adaptive run: after its rewind); strength: the test's load
+                             (uniaxial sigma_a, biaxial the deviator, tension the tensile stress, Brazilian
+                             sigma_t), strains compression-positive (tension: extension-positive)
+        res.moduli(lo, hi)   (E, nu): the elastic moduli, at rest where the control measured them (its
+                             secants), else by regression over lo-hi of the peak load (default
+                             vgcm.parameters.ELASTIC_RANGE; nu None for the Brazilian test)"""
 
     name: str
     curves: dict
@@ -38,6 +47,39 @@ class Result:
     wall_time_s: float
     stop: str
     extra: dict
+
+    def _axes(self):
+        """(strain, load, lateral strain or None) of the test, in the signs of vgcm.macro."""
+        c = self.curves
+        if self.name == "brazilian":
+            return c["eps_a"], c["sigma_t"], None
+        sign = -1.0 if self.name == "tension" else 1.0
+        return sign * c["eps_a"], c["load"], sign * c["eps_l"]
+
+    def cracks(self, start=0):
+        """The broken contact points at each sample from row `start` where the peak rule asks for a crack (a
+        confined test, vgcm.loading.Sampler.cracked_peak); else None."""
+        if not self.extra.get("cracked_peak"):
+            return None
+        return (self.curves["cracks_tensile"] + self.curves["cracks_shear"])[start:]
+
+    def peak(self):
+        strain, load, _ = self._axes()
+        k = self.extra.get("peak_from", 0)
+        skip = 0 if k else self.extra["peak_skip"]
+        return macro.peak(strain[k:], load[k:], drop=self.extra["peak_drop"], skip=skip, cracks=self.cracks(k))
+
+    def regression(self, lo=ELASTIC_RANGE[0], hi=ELASTIC_RANGE[1]):
+        """(E, nu) by least squares over lo-hi of the peak load on the curves (vgcm.macro.elastic_moduli)."""
+        strain, load, lateral = self._axes()
+        skip, drop = self.extra["peak_skip"], self.extra["peak_drop"]
+        return macro.elastic_moduli(strain, load, lateral, lo=lo, hi=hi, skip=skip, drop=drop, cracks=self.cracks())
+
+    def moduli(self, lo=ELASTIC_RANGE[0], hi=ELASTIC_RANGE[1]):
+        secants = self.extra.get("secants")
+        if secants:
+            return macro.secant_moduli(secants[0], secants[1], -1.0 if self.name == "tension" else 1.0)
+        return self.regression(lo, hi)
 
 
 def _axial_state(faces, thickness):

@@ -9,7 +9,7 @@ lines on stdout.
 
 The measurements themselves are vgcm.macro's; vgcm.lab writes the files."""
 
-from . import evidence, macro, stops
+from . import evidence, stops
 from .parameters import SECOND_RANGE
 
 
@@ -22,7 +22,7 @@ def macro_summary(res, p):
         "cracks": {"tensile": int(c["cracks_tensile"][-1]), "shear": int(c["cracks_shear"][-1])},
     }
     if res.name == "brazilian":
-        s, e = _peak(res, c["eps_a"], c["sigma_t"])
+        s, e = res.peak()
         i = _peak_row(c["eps_a"], c["sigma_t"], s, e)
         summary.update(
             peak_stress=s,
@@ -38,39 +38,24 @@ def macro_summary(res, p):
         return summary
     tension = res.name == "tension"
     strain = -c["eps_a"] if tension else c["eps_a"]
-    lat = -c["eps_l"] if tension else c["eps_l"]
-    s, e = _peak(res, strain, c["load"])
+    s, e = res.peak()
     lo, hi = p["modulus_range"]
     summary.update(peak_strain=e, modulus_method=_regression(lo, hi), modulus_range=[lo, hi])
-
-    def fit(lo, hi):
-        return macro.elastic_moduli(
-            strain,
-            c["load"],
-            lat,
-            lo=lo,
-            hi=hi,
-            skip=res.extra["peak_skip"],
-            drop=res.extra["peak_drop"],
-            cracks=_cracks(res),
-        )
-
     try:
-        summary["E"], summary["nu"] = fit(lo, hi)
+        summary["E"], summary["nu"] = res.regression(lo, hi)
     except ValueError as err:  # keep the strengths of a long run; say why E is missing
         summary["E"], summary["nu"], summary["modulus_error"] = None, None, str(err)
     secants = res.extra.get("secants")
     if secants:  # a control's state at rest: E and nu as secants (vgcm.loading.Control)
-        origin, at_rest, method = secants
-        E, nu = macro.secant_moduli(origin, at_rest, -1.0 if tension else 1.0)
+        E, nu = res.moduli()
+        at_rest, method = secants[1], secants[2]
         summary.update(E_curve=summary["E"], nu_curve=summary["nu"], E=E, nu=nu, modulus_method=method)
         summary["modulus_range"] = [at_rest["load"] / s] * 2 if s else None  # the load at rest / the peak
-    lo2, hi2 = SECOND_RANGE  # the second, named figure: it carries the first cracks' dilatancy
-    try:
-        E2, nu2 = fit(lo2, hi2)
+    try:  # the second, named figure: it carries the first cracks' dilatancy
+        E2, nu2 = res.regression(*SECOND_RANGE)
     except ValueError:
         E2 = nu2 = None
-    summary.update(E_5_25=E2, nu_5_25=nu2, moduli_5_25_method=_regression(lo2, hi2))
+    summary.update(E_5_25=E2, nu_5_25=nu2, moduli_5_25_method=_regression(*SECOND_RANGE))
     if tension:
         summary.update(peak_stress=s, tensile_strength_direct=s)
     else:
@@ -85,28 +70,6 @@ def macro_summary(res, p):
 
 def _regression(lo, hi):
     return f"least squares over the pre-peak samples at {100 * lo:g}-{100 * hi:g} % of the peak load"
-
-
-def _peak(res, strain, load):
-    """(peak load, strain at the peak) by vgcm.macro.peak, sought from the control's `peak_from` row on (after an
-    adaptive rewind the earlier rows carry the fast pass's overstress)."""
-    k = res.extra.get("peak_from", 0)
-    return macro.peak(
-        strain[k:],
-        load[k:],
-        drop=res.extra["peak_drop"],
-        skip=0 if k else res.extra["peak_skip"],
-        cracks=_cracks(res, k),
-    )
-
-
-def _cracks(res, start=0):
-    """The broken contact points at each sample of the curves from row `start`, where the peak rule asks for a
-    crack (a confined test, vgcm.loading.Sampler.cracked_peak); else None."""
-    if not res.extra.get("cracked_peak"):
-        return None
-    c = res.curves
-    return (c["cracks_tensile"] + c["cracks_shear"])[start:]
 
 
 def _cracks_at_peak(c, i, cause):
