@@ -10,7 +10,7 @@ triangles.  Every contact uses the flexible Table-1 set (K_n = 211.56e8 kPa/m), 
 face; it needs the engine labels used here (vgcm.scene.LABELS).
 
 Reference output (defaults, seed 1):
-    RESULT cells=102 flexible=52 steps=8082 E=3.5900e+10 nu=0.2095 sigma_c=1.5327e+08
+    RESULT cells=102 flexible=52 steps=8083 E=3.5900e+10 nu=0.2095 sigma_c=1.5327e+08
 
 Models: N. Monteiro Azevedo, M. L. Braga Farinha, M. Candeias, "VGCM2D-Flexible: a generalized particle
 contact model for rock fracture taking into account particle deformability" (LNEC); N. Monteiro Azevedo,

@@ -151,6 +151,28 @@ def test_hold_ends_when_settled():
     assert ctl.record["hold_cracks"] == [5, cracks]
 
 
+def test_the_probe_settles_a_loaded_start_then_moves_by_its_travel():
+    """A loaded start (after the isotropic phase): the specimen rests at the start until settled (the secants'
+    origin), then the face moves by the probe's travel, accelerating and braking over ramp_steps each, then rests:
+    the travel covered (sum of factor x steps) is the one asked, to a sample's worth of braking."""
+    ctl = adaptive()
+    L = ctl.load
+    ctl.add_snapshot(0, 0, 0.0)
+    travel = 2.0 * L.ramp_steps  # at most travel / ramp_steps = 2 x rate
+    ctl.approaching(ctl.snapshots[0], travel, settle_first=True)
+    it, moved, phases = 0, 0.0, []
+    while ctl.phase != "probed" and it < 10_000:
+        f = ctl.update(it, 7, 1e-6 if it >= 200 else 1e-2)  # unsettled for the first 200 steps
+        phases.append(ctl.phase)
+        moved += f * L.sample_every
+        it += L.sample_every
+    assert ctl.record["origin_end"] == "settled" and phases[0] == "origin"
+    first_move = phases.index("approach")
+    assert 200 <= first_move * L.sample_every <= 200 + L.sample_every  # no move before the unbalanced force settles
+    assert moved == pytest.approx(travel, rel=0.05)
+    assert ctl.record["probe_end"] == "settled" and ctl.factor == 0.0
+
+
 def test_hold_ends_at_hold_max():
     ctl = adaptive(hold_max=200)
     ctl.add_snapshot(0, 0, 0.0)

@@ -71,7 +71,7 @@ def test_an_adaptive_run_at_other_settings_is_unchecked_and_says_which():
     "record, why",
     [
         (dict(SETTLED, late_peak="the peak came within the restart ramp"), "the peak came within the restart ramp"),
-        ({"hold_end": None}, "the budget ran out before the fast pass's peak"),
+        ({"hold_end": None}, "the run ended before a hold (the fast pass confirmed no peak)"),
     ],
 )
 def test_an_adaptive_run_without_a_settled_hold_is_no_result(record, why):

@@ -43,6 +43,8 @@ def yade(script, args, cwd, env=None, timeout=600):
 @pytest.mark.parametrize("test", ["uniaxial", "tension", "biaxial", "brazilian"])
 def test_script_writes_its_json(tmp_path, test):
     extra = ["confinement=5e6", "iso_steps=500"] if test == "biaxial" else []
+    if test == "tension":  # at 4 x the small specimen's rate the adaptive fast pass peaks within the start ramp
+        extra = ["control=constant"]
     out = yade(f"{test}.py", SMALL + extra + [f"OUT={tmp_path}/o", "seed=4"], tmp_path)
     d = json.loads((tmp_path / "o" / f"{test}.json").read_text())
     assert d["params"]["seed"] == 4 and d["params"]["OUT"] == f"{tmp_path}/o"
@@ -144,10 +146,11 @@ def test_yade_batch(tmp_path):
 
 
 def test_the_reference_judges_todays_defaults():
-    """The default rates are the ones the committed reference judged (bench/reference/: each case's `default`
-    run at 1/64 of the source's rate, Brazilian 1/256), and its flexible brittle uniaxial default is today's
-    main job to the last bit (tests/reference/main.json): the reference's errors are those of this code."""
-    from vgcm import config, loading
+    """The default rates and control are the ones the committed reference judged (bench/reference/: each case's
+    run of the default control at its settings, at 1/64 of the source's rate, Brazilian 1/256), and its flexible
+    brittle uniaxial one is today's main job to the last bit (tests/reference/main.json): the reference's errors
+    are those of this code."""
+    from vgcm import config, evidence, loading
 
     assert config.parameters("brazilian", [])["rate"] == loading.BRAZILIAN_RATE == loading.SOURCE_RATE / 256
     for test in ("uniaxial", "biaxial", "tension", "envelope"):
@@ -156,7 +159,15 @@ def test_the_reference_judges_todays_defaults():
     if not case.exists():
         pytest.skip("no committed reference case uniaxial-flexible-brittle-s1")
     ref = json.loads(case.read_text())
-    default = [r for r in ref["runs"] if r["status"] == "ok" and r["rate"] == loading.RATE]
+    p = config.parameters("uniaxial", [])
+    default = [
+        r
+        for r in ref["runs"]
+        if r["status"] == "ok"
+        and r["rate"] == loading.RATE
+        and r["control"] == p["control"]
+        and r.get("settings", {}) == evidence.settings(p["control"], p)
+    ]
     main = json.loads((ROOT / "tests" / "reference" / "main.json").read_text())["figures"]
     assert len(default) == 1
     assert (default[0]["strength"], default[0]["steps"], default[0]["E"]) == (

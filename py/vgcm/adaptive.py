@@ -3,7 +3,8 @@
 
     fast pass  the face loads at fast x rate, with a snapshot (O.saveTmp) every snapshot_every steps,
                until the peak is confirmed (Loading.peak_drop)
-    probe      (E and nu wanted, Loading.probe > 0) back to the start; the face moves to the strain
+    probe      (E and nu wanted, Loading.probe > 0) back to the start (a loaded start, after the confined
+               tests' isotropic phase: first at rest there until settled, the secants' origin); the face moves to the strain
                probe x the fast peak / the fast pass's slope, accelerating over ramp_steps and braking over
                ramp_steps, and the specimen rests until settled; E and nu are the secants from the start of the loading to that state (the elastic
                moduli at rest: below the first cracks, vgcm.parameters.ELASTIC_RANGE)
@@ -33,7 +34,7 @@ from .loading import Control, peak_skip, run_sampled
 class Adaptive:
     """The adaptive control one sample at a time (the driver is `drive`).
 
-    phase     'fast' -> 'approach' -> 'probe' (at rest; ends once settled: 'probed') -> 'hold' (at rest; ends once
+    phase     'fast' -> ['origin' (at rest; a loaded start)] -> 'approach' -> 'probe' (at rest; ends once settled: 'probed') -> 'hold' (at rest; ends once
               settled) -> 'slow' (until the peak is confirmed, `peak_confirmed`) -> 'after'
     factor    the speed now, as a multiple of rate; towards the phase's target it changes by at
               most max(speed at the phase's start, target) x sample_every/ramp_steps per sample,
@@ -80,7 +81,7 @@ class Adaptive:
 
     def target(self):
         L = self.load
-        targets = {"fast": L.fast, "approach": self.span, "probe": 0.0, "probed": 0.0, "hold": 0.0}
+        targets = {"fast": L.fast, "origin": 0.0, "approach": self.span, "probe": 0.0, "probed": 0.0, "hold": 0.0}
         return dict(targets, slow=L.slow, after=L.after_peak)[self.phase]
 
     def peak_confirmed(self, iteration):
@@ -101,7 +102,7 @@ class Adaptive:
             if self.left <= 0.5 * self.factor**2 / self.span * L.ramp_steps:  # the braking distance from here
                 self.phase, self.rest_start = "probe", iteration
         self.last_iteration = iteration
-        if self.phase in ("probe", "hold"):
+        if self.phase in ("origin", "probe", "hold"):
             if self.factor == 0.0 and self.stopped_at is None:
                 self.stopped_at = self.quiet_since = iteration
             if cracks != self.cracks_last:
@@ -119,6 +120,11 @@ class Adaptive:
         return self.factor
 
     def _end_rest(self, iteration, cracks, why):
+        if self.phase == "origin":  # the loaded start has settled: the probe's approach begins
+            self.phase, self.last_iteration = "approach", iteration
+            self.stopped_at = self.quiet_since = self.cracks_last = None  # the probe's rest starts afresh
+            self.record.update(origin_end=why)
+            return
         if self.phase == "probe":  # its steps: the driver counts them (it runs on to the next sample)
             self.phase = "probed"
             self.record.update(probe_end=why)
@@ -194,10 +200,14 @@ class Adaptive:
             hold_cracks=[int(cracks), None],
         )
 
-    def approaching(self, snapshot, travel):
+    def approaching(self, snapshot, travel, settle_first=False):
         """The scene is back at the start (`snapshot`) for the probe: the face moves by `travel` (factor x
-        steps) at up to travel / ramp_steps x rate, accelerating and braking over ramp_steps, then rests."""
+        steps) at up to travel / ramp_steps x rate, accelerating and braking over ramp_steps, then rests.
+        settle_first (a loaded start: the isotropic phase of the confined tests ends before the specimen is at
+        rest): the specimen first rests at the start until settled, the probe's origin."""
         self.phase, self.factor, self.span, self.left = "approach", 0.0, travel / self.load.ramp_steps, travel
+        if settle_first:
+            self.phase, self.rest_start = "origin", snapshot.iteration
         self.last_iteration = snapshot.iteration
         self.stopped_at, self.quiet_since, self.cracks_last = None, None, None
         self.record.update(probe_strain=snapshot.strain + travel * self._per_travel())
@@ -340,15 +350,22 @@ def drive(sampler, control, restore, probe):
         if travel is None:
             ctl.record["probe_end"] = "no rising branch in the fast pass to aim the probe at"
         else:
-            snap = ctl.snapshots[0]
+            snap, origin = ctl.snapshots[0], [fast_rows[0]]
             rewind_to(snap, [])
-            ctl.approaching(snap, travel)
-            sampler.hook = lambda row: setattr(sampler, "stop", stops.PROBE_SETTLED) if ctl.phase == "probed" else None
+            ctl.approaching(snap, travel, settle_first=sampler.loaded_start)
+
+            def probe_hook(row):
+                if ctl.phase == "origin":
+                    origin[0] = row  # the last row at rest before the approach: the secants' origin
+                elif ctl.phase == "probed":
+                    sampler.stop = stops.PROBE_SETTLED
+
+            sampler.hook = probe_hook
             wall += run_sampled(sampler, load.sample_every, max(1, load.max_steps - spent))
             spent += O.iter - snap.iteration
             ctl.record.update(
                 probe_steps=int(O.iter - snap.iteration),
-                probe_origin=dict(fast_rows[0]),
+                probe_origin=dict(origin[0]),
                 probe_row=dict(sampler.rows[-1]) if sampler.rows else None,
             )
     limit = load.rewind * abs(peak[1])

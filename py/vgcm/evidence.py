@@ -15,7 +15,7 @@ constant-rate run says why it is unchecked.  An adaptive run is checked the same
 adaptive runs (its control's settings, CONTROL_SETTINGS, as theirs) and carries its own hold: a settled hold is
 a stable level, its relaxed load a lower bound of the strength.  A run of the bracket control carries its own
 bracket.  A run that could not establish its evidence (a bracket without a stable hold; an adaptive run whose
-holds did not settle down to its first snapshot, or that spent its budget before the peak) says so
+holds did not settle down to its first snapshot, or whose fast pass confirmed no peak) says so
 (`established` False: vgcm.jobs counts the run as failed).
 
 Standard library only (the table is read on first use)."""
@@ -159,7 +159,9 @@ def adaptive(test, p, record, confinement=0.0):
     out["phases"] = {k: r.get(k) for k in ("fast_steps", "probe_steps", "hold_steps", "slow_steps", "after_steps")}
     check = against_reference(test, p, confinement, "adaptive")
     out.update({k: v for k, v in check.items() if k != "method"})
-    why = r.get("late_peak") or ("" if r.get("hold_end") else "the budget ran out before the fast pass's peak")
+    why = r.get("late_peak") or (
+        "" if r.get("hold_end") else "the run ended before a hold (the fast pass confirmed no peak)"
+    )
     out["established"] = not why
     if why:  # the reason it is no result (a reference check's own why, if any, is moot then)
         out["why"] = why

@@ -199,9 +199,13 @@ class Sampler:
                 vgcm.series.Series): each sees every row after the hook, and the end (`finish`)
     cracked_peak  True: the peak rule confirms a peak only once a contact point has broken (a confined
                 specimen's faces wobble after the isotropic phase: a dip with no crack is no peak;
-                vgcm.macro.FirstPeak)"""
+                vgcm.macro.FirstPeak)
+    loaded_start  True: the loading starts from a loaded state not yet at rest (after the confined tests'
+                isotropic phase); a control that measures from the start lets it settle first"""
 
-    def __init__(self, name, load, measure, key, strain_key, scene, observers=(), cracked_peak=False):
+    def __init__(
+        self, name, load, measure, key, strain_key, scene, observers=(), cracked_peak=False, loaded_start=False
+    ):
         from yade.wrapper import Omega
 
         from .macro import FirstPeak
@@ -217,7 +221,7 @@ class Sampler:
         self.scene = scene
         self.rows, self.stop, self.start = [], "", self.O.iter
         self.peak = FirstPeak(load.peak_drop, peak_skip(load))
-        self.cracked_peak = cracked_peak
+        self.cracked_peak, self.loaded_start = cracked_peak, loaded_start
         self.hook = None
         self.observers = tuple(observers)
         self.t0 = self.tlast = time.time()

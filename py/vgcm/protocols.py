@@ -171,7 +171,9 @@ def compression(scene, confinement=0.0, tension=False, load=None, observers=()):
         if pressure > 0:
             faces.set_pressure({RIGHT: pressure, LEFT: pressure})
 
-    sampler = Sampler(name, load, measure, "load", "eps_a", scene, observers, cracked_peak=pressure > 0)
+    sampler = Sampler(
+        name, load, measure, "load", "eps_a", scene, observers, cracked_peak=pressure > 0, loaded_start=pressure > 0
+    )
     wall, steps = control.drive(sampler, restore, True)
     sampler.finish(load.max_steps)
     c = sampler.curves()
