@@ -260,7 +260,9 @@ def table(cases):
             lines.append(f"| {c['case']} | not run | | | | | |")
             continue
         n = lambda o, b=b: sum(h["outcome"] == o for h in b["holds"])
-        runs = [r for r in c["runs"] if r["status"] == "ok"]
+        runs = [
+            r for r in c["runs"] if r["status"] == "ok" and r["control"] == "constant"
+        ]  # adaptive: bench/candidate.py
         default = [
             r
             for r in runs
@@ -402,7 +404,9 @@ def moduli_by_rate(cases):
             continue
         sign = -1.0 if c["test"] == "tension" else 1.0
         curves = [(c["base"]["rate_label"], c["base"]["curves"])]
-        curves += [(r["rate_label"], r["elastic"]) for r in c["runs"] if r.get("elastic")]
+        curves += [
+            (r["rate_label"], r["elastic"]) for r in c["runs"] if r.get("elastic") and r["control"] == "constant"
+        ]
         curves.sort(key=lambda rc: -float(rc[0].split("/")[1]))  # slowest first
         cells = []
         for lo, hi in DEFINITIONS:

@@ -213,10 +213,11 @@ def line(qs, strength=None):
     rng = qs.get("error_range")
     seeds = f"seeds {', '.join(str(c['seed']) for c in qs['cases'])}: {pct(rng[0])} .. {pct(rng[1])}" if rng else ""
     mine = qs.get("this_case")
+    page = "default-control.md" if "hold" in qs else "reference.md"  # an adaptive run's errors are judged there
     if mine:
         lo, hi = mine["bracket"]
         return (
             f"  quasi-static bracket of this case {lo / 1e6:.2f}-{hi / 1e6:.2f} MPa; {qs['method']} reads "
-            f"{pct(mine['error'])} off it ({seeds}; docs/studies/reference.md){hold}"
+            f"{pct(mine['error'])} off it ({seeds}; docs/studies/{page}){hold}"
         )
     return f"  quasi-static: {qs['method']}, on the reference cases of this test and set {seeds}{hold}"
