@@ -143,7 +143,9 @@ def collect(works):
         data = json.load(open(os.path.join(r["out"], f"{test}.json")))
         key, col = STRENGTH[test]
         run = {
-            "control": p.get("control", "constant"),
+            "control": data["params"].get(
+                "control", p.get("control", "constant")
+            ),  # the run's own (a table may omit it)
             "rate": data["params"]["rate"],
             "rate_label": _rate_label(data["params"]["rate"], test),
             "status": "ok",

@@ -176,7 +176,9 @@ def test_the_reference_judges_todays_defaults():
         main["E"],
     )
     lo, hi = ref["bracket"]["interval"]
-    assert default[0]["error_vs_bracket"] == pytest.approx((main["peak_stress"] - hi) / hi, rel=1e-12)
+    v = main["peak_stress"]
+    error = (v - hi) / hi if v > hi else (v - lo) / lo if v < lo else 0.0
+    assert default[0]["error_vs_bracket"] == pytest.approx(error, rel=1e-12, abs=1e-15)
 
 
 def test_hold_tests_stable_below_and_failed_near_the_peak(tmp_path):

@@ -95,7 +95,7 @@ def against_reference(test, p, confinement=0.0, control="constant"):
     if differ:
         return dict(out, reference="unchecked", why=f"{', '.join(differ)} not at the default of the reference runs")
     mine_settings = settings(control, p)
-    cases, other_settings = [], set()
+    cases, nearest = [], None  # nearest: the fewest settings by which a reference run of this control differs
     for name, c in sorted(reference().items()):
         if not (
             c["test"] == test
@@ -108,14 +108,15 @@ def against_reference(test, p, confinement=0.0, control="constant"):
             if r["control"] != control or r["rate"] != rate:
                 continue
             if r.get("settings", {}) != mine_settings:
-                other_settings.update(k for k in mine_settings if r.get("settings", {}).get(k) != mine_settings[k])
+                off = sorted(k for k in mine_settings if r.get("settings", {}).get(k) != mine_settings[k])
+                nearest = off if nearest is None or len(off) < len(nearest) else nearest
                 continue
             cases.append((name, c, r))
             break
     if not cases:
         why = "no reference case of this test, set and confinement at this rate"
-        if other_settings:
-            why = f"{', '.join(sorted(other_settings))} not at the settings of the reference runs"
+        if nearest:
+            why = f"{', '.join(nearest)} not at the settings of the reference runs"
         return dict(out, reference="unchecked", why=why)
     listed = [
         {"case": name, "seed": c["seed"], "bracket": c["bracket"], "error": r["error"], "steps": r.get("steps")}
