@@ -30,9 +30,9 @@ def adaptive(**kw):
     return Adaptive(Loading(**kw))
 
 
-def test_default_is_the_constant_rate():
+def test_default_is_the_adaptive_control():
     load = Loading()
-    assert load.control == "constant" and load.servo == 0
+    assert load.control == "adaptive" and load.servo == 0
     assert loading.CONTROLS == ("constant", "adaptive", "bracket")
 
 

@@ -386,7 +386,7 @@ def test_rate_100x_slower_applies_the_displacement(block):
     mat = vgcm.material()
     scene = vgcm.build(block, mat)
     rate = loading.RATE / 100
-    ld = loading.Loading(progress=0, rate=rate, max_steps=3000)
+    ld = loading.Loading(progress=0, rate=rate, max_steps=3000, control="constant")
     r = protocols.compression(scene, load=ld)
     c = r.curves
     d = c["eps_a"] * r.extra["height0"]

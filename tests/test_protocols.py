@@ -32,7 +32,10 @@ def test_uniaxial_elastic_response_of_a_stiff_specimen_is_the_mesh(block):
     # an elastic run has no peak: only the strain limit may stop it (peak_drop 0.5: a start-up wobble of
     # the heavy scaled masses is no peak)
     r = protocols.compression(
-        scene, load=loading.Loading(progress=0, max_strain=1.5e-3, rate=5e-9, ramp_steps=200, peak_drop=0.5)
+        scene,
+        load=loading.Loading(
+            progress=0, max_strain=1.5e-3, rate=5e-9, ramp_steps=200, peak_drop=0.5, control="constant"
+        ),
     )
     c = r.curves
     assert r.stop.startswith("strain limit")
@@ -56,7 +59,9 @@ def test_biaxial_holds_the_lateral_pressure(block, model):
     r = protocols.compression(
         scene,
         confinement=p,
-        load=loading.Loading(progress=0, max_strain=1e-3, iso_steps=1000, rate=1e-7, ramp_steps=200),
+        load=loading.Loading(
+            progress=0, max_strain=1e-3, iso_steps=1000, rate=1e-7, ramp_steps=200, control="constant"
+        ),
     )
     c = r.curves
     assert r.extra["iso_steps"] >= 1000
@@ -72,7 +77,9 @@ def test_tension_breaks_in_tension(block):
     mat = vgcm.material()
     scene = vgcm.build(block, mat, model="flexible")
     r = protocols.compression(
-        scene, tension=True, load=loading.Loading(progress=0, max_strain=5e-3, rate=1e-7, ramp_steps=200)
+        scene,
+        tension=True,
+        load=loading.Loading(progress=0, max_strain=5e-3, rate=1e-7, ramp_steps=200, control="constant"),
     )
     c = r.curves
     s = -c["sigma_a"]

@@ -93,7 +93,11 @@ def test_writer_takes_2d_and_3d_cells(tmp_path):
     assert len(empty["points"]) == 0 and len(empty["point_data"]["a"]) == 0
 
 
-@pytest.mark.parametrize("args", [[], ["model='rigid'", "law='bilinear'"]], ids=["flexible-brittle", "rigid-bilinear"])
+@pytest.mark.parametrize(
+    "args",
+    [["control='constant'"], ["model='rigid'", "law='bilinear'", "control='constant'"]],
+    ids=["flexible-brittle", "rigid-bilinear"],
+)
 def test_series_of_a_uniaxial_test(tmp_path, args):
     """Arrays and lengths, times = the curves' steps at every 20th row and the end, last frame = final state,
     the bottom face held (y of all its nodes, x of its anchor), the cracks' records consistent."""

@@ -53,7 +53,14 @@ def test_servo_follows_its_rule(block):
     mat = vgcm.material(**vgcm.TABLE1["flexible-brittle"])
     scene = vgcm.build(block, mat)
     load = loading.Loading(
-        progress=0, rate=1e-7, ramp_steps=200, sample_every=5, max_strain=1e-3, servo=1e-3, max_steps=20000
+        progress=0,
+        rate=1e-7,
+        ramp_steps=200,
+        sample_every=5,
+        max_strain=1e-3,
+        servo=1e-3,
+        max_steps=20000,
+        control="constant",
     )
     c = protocols.compression(scene, load=load).curves
     d = load.sample_every / load.ramp_steps

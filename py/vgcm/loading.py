@@ -237,7 +237,7 @@ class Sampler:
         v, eps = row[self.key], row[self.strain_key]
         if not np.isfinite(v):
             self.stop = stops.NON_FINITE
-            self.O.pause()
+            stop_after_this_step(self.O)
             return
         cracks = row["cracks_tensile"] + row["cracks_shear"] if self.cracked_peak else None
         first = self.peak.add(v, abs(eps), cracks)  # (load, |strain|) at the peak, once confirmed
@@ -264,7 +264,7 @@ class Sampler:
                 flush=True,
             )
         if self.stop:
-            self.O.pause()
+            stop_after_this_step(self.O)
 
     def finish(self, max_steps):
         """The stop reason once the loading has ended: the rule that fired, else the step budget; the observers'
@@ -298,6 +298,15 @@ class Observer:
 
 
 _ACTIVE = None  # the sampler the PyRunner calls
+
+
+def stop_after_this_step(O):
+    """Stop O's loop once the step under way has ended (from an engine: the sampler, a phase's runner).
+    O.stopAtIter, not O.pause(): YADE ends the loop after the whole step then (the iteration counter and the
+    time advanced), while O.pause() clears the running flag at once, so that O.wait() may return, and the
+    caller read O.iter or O.saveTmp/O.loadTmp the scene, while the engine thread is still finishing the step
+    (at times one step short: the step counts of a rewinding control then differ between two runs)."""
+    O.stopAtIter = O.iter + 1
 
 
 def run_sampled(sampler, every, max_steps):

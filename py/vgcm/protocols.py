@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 from . import controls, macro
 from .boundary import BOTTOM, LEFT, RIGHT, TOP, add_platens, specimen_faces
-from .loading import BRAZILIAN_RATE, RATE, Loading, Sampler, peak_skip, run_sampled
+from .loading import BRAZILIAN_RATE, RATE, Loading, Sampler, peak_skip, run_sampled, stop_after_this_step
 from .macro import brazilian_strength
 from .parameters import ELASTIC_RANGE
 
@@ -215,7 +215,7 @@ class _Isotropic:
         self.sigma = -f.reaction(BOTTOM)[1] / (width * self.t)
         if frac >= 1 and abs(self.sigma - p) <= self.load.iso_tolerance * p:
             self.stop = "isotropic state reached"
-            self.O.pause()
+            stop_after_this_step(self.O)
 
 
 def brazilian(scene, load=None, observers=()):
