@@ -42,6 +42,17 @@ def small():
     return vgcm.generate(width=0.02, height=0.03, seed=7)
 
 
+@pytest.fixture
+def no_specimen(monkeypatch):
+    """vgcm.config.make_specimen refuses to run: a test that bad input is refused before any work."""
+    from vgcm import config
+
+    def forbidden(*a, **k):
+        raise AssertionError("the specimen was made before the parameters were checked")
+
+    monkeypatch.setattr(config, "make_specimen", forbidden)
+
+
 def pytest_configure(config):
     config.addinivalue_line("markers", "slow: a long run (minutes); deselect with -m 'not slow'")
     config.addinivalue_line(

@@ -196,14 +196,6 @@ def test_add_platens_needs_new_contacts(row):
         boundary.add_platens(scene)
 
 
-@pytest.fixture
-def no_specimen(monkeypatch):
-    def forbidden(*a, **k):
-        raise AssertionError("the specimen was made before the parameters were checked")
-
-    monkeypatch.setattr(config, "make_specimen", forbidden)
-
-
 @pytest.mark.parametrize(
     "test, argv, name",
     [

@@ -208,14 +208,6 @@ def test_add_platens_refuses_bad_laws(row, kwargs, name):
     assert len(Omega().bodies) == 3 and scene.platens is None
 
 
-@pytest.fixture
-def no_specimen(monkeypatch):
-    def forbidden(*a, **k):
-        raise AssertionError("the specimen was made before the parameters were checked")
-
-    monkeypatch.setattr(config, "make_specimen", forbidden)
-
-
 @pytest.mark.parametrize(
     "argv, name",
     [

@@ -16,22 +16,9 @@ KPA = 1e3
 #: what the other Table-1 sets change in the flexible-brittle one (K_n in Pa/m: 109.83e8 kPa/m)
 RIGID = dict(kn=109.83e8 * KPA)
 BILINEAR = dict(mu=0.50, sigma_t=11.5e6, tau=33.25e6, gfn=66.1, gfs=2078.7, law="bilinear")
-#: the keywords of material() and the VgcmMat attributes they set
-CXX = dict(
-    kn="kn",
-    eta="eta",
-    mu="mu",
-    sigma_t="sigmaT",
-    tau="tau",
-    gfn="gfn",
-    gfs="gfs",
-    law="law",
-    damage="damage",
-    fe_young="feYoung",
-    fe_poisson="fePoisson",
-    density="density",
-    thickness="thickness",
-)
+#: the keywords of material() and the VgcmMat attributes they set (vgcm.parameters declares them; `law` is also
+#: a lab-test parameter, VgcmMat.law)
+CXX = dict({k: parameters.LAB[k].cxx.split(".", 1)[1] for k in parameters.MATERIAL_KEYS}, law="law")
 
 
 class _FromPlugin(Mapping):
