@@ -48,7 +48,8 @@ def table(name, seeds, tests, settings, confined=False):
     for test, model, law, seed, p in cases(seeds, tests):
         if (test == "biaxial") != confined:
             continue
-        out = f"runs/candidate-{name}/{ref.case_name(test, model, law, seed, p)}"
+        case = ref.case_name(test, model, law, seed, p, settings.get("platen_law", "frictional"))
+        out = f"runs/candidate-{name}/{case}"
         conf = [repr(p)] if confined else []
         rows.append(
             [SCRIPT[test], repr(model), repr(law), str(seed)]
@@ -94,12 +95,16 @@ def verdicts(works):
     known = {c["case"]: c for c in ref.load_cases()}
     out = []
     for work in works:
-        for name in sorted(os.listdir(work)):
-            case = known.get(name)
+        for folder in sorted(os.listdir(work)):
+            case = known.get(folder)
             if case is None:
                 continue
-            r = _result(os.path.join(work, name), case["test"])
+            r = _result(os.path.join(work, folder), case["test"])
             if r is None:
+                continue
+            name = ref.case_of(r, folder)  # the parameters name the case (a Brazilian run's platen law)
+            case = known.get(name)
+            if case is None:
                 continue
             lo, hi = ref.interval(case["bracket"])
             default = next(

@@ -39,8 +39,26 @@ MAX_ROWS = 250
 SOURCE_RATE = 6.25e-7
 
 
-def case_name(test, model, law, seed, confinement=0.0):
-    return f"{test}-{model}-{law}-s{seed}" + (f"-p{confinement / 1e6:g}MPa" if confinement else "")
+def case_name(test, model, law, seed, confinement=0.0, platen_law="frictional"):
+    """The case's name: test-model-law-s<seed>, -p<MPa>MPa for a confined test, -material-platens for a Brazilian
+    test with platen_law 'material'."""
+    name = f"{test}-{model}-{law}-s{seed}" + (f"-p{confinement / 1e6:g}MPa" if confinement else "")
+    return name + ("-material-platens" if test == "brazilian" and platen_law == "material" else "")
+
+
+def platen_law_of(test, params):
+    """The platen law of a Brazilian run from its parameters ('frictional' before the option existed); None for
+    the other tests."""
+    return (params or {}).get("platen_law", "frictional") if test == "brazilian" else None
+
+
+def case_of(data, fallback):
+    """The name of the case a lab run's JSON belongs to, from its parameters; `fallback` when it has none."""
+    p, test = data.get("params") or {}, data.get("test")
+    if not test or not all(k in p for k in ("model", "law", "seed")):
+        return fallback
+    conf = float(p.get("confinement", 0.0)) if test == "biaxial" else 0.0
+    return case_name(test, p["model"], p["law"], p["seed"], conf, platen_law_of(test, p))
 
 
 def error_vs(value, lower, upper):
@@ -115,7 +133,12 @@ def collect(works):
         p = {k: _literal(v) for k, v in r["params"].items()}
         test = r["test"]
         conf = float(p.get("confinement", 0.0)) if test == "biaxial" else 0.0
-        name = case_name(test, p.get("model", "flexible"), p.get("law", "brittle"), r["seed"], conf)
+        result = os.path.join(r["out"], f"{test}.json")
+        if test == "brazilian" and os.path.exists(result):  # the law the run had, whatever the table says
+            with open(result) as f:
+                p = dict(p, platen_law=platen_law_of(test, json.load(f).get("params")))
+        platen = platen_law_of(test, p)
+        name = case_name(test, p.get("model", "flexible"), p.get("law", "brittle"), r["seed"], conf, platen)
         c = cases.setdefault(
             name,
             {
@@ -127,7 +150,8 @@ def collect(works):
                 "seed": r["seed"],
                 "confinement": conf,
                 "runs": [],
-            },
+            }
+            | ({"platen_law": platen} if platen else {}),
         )
         c["_versions"].add(r["_version"])
         if r["status"] != "ok":
@@ -349,6 +373,7 @@ def errors(cases):
             "law": c["law"],
             "seed": c["seed"],
             "confinement": c["confinement"],
+            **({"platen_law": c.get("platen_law", "frictional")} if c["test"] == "brazilian" else {}),
             "bracket": list(interval(b)),
             "width": b["width"],
             "runs": [

@@ -57,3 +57,30 @@ def test_the_verdict_of_a_run(tmp_path, monkeypatch):
     (run / "uniaxial.json").write_text(json.dumps(data))
     (v,) = candidate.verdicts([str(tmp_path / "work")])
     assert v["ok"] and "| uniaxial | 1–3 | 1 | 1 | 0.40 |" in candidate.judge([str(tmp_path / "work")])
+
+
+def test_a_run_is_judged_on_the_case_its_parameters_name(tmp_path, monkeypatch):
+    """A Brazilian run with material platens is judged on the material-platen case, whatever its folder says."""
+    cases = [
+        {
+            "case": name,
+            "test": "brazilian",
+            "seed": 1,
+            "bracket": {"lower": lo, "upper": lo * 1.002, "width": 0.002},
+            "runs": [],
+        }
+        for name, lo in (("brazilian-rigid-brittle-s1", 6.24e6), ("brazilian-rigid-brittle-s1-material-platens", 6.5e6))
+    ]
+    monkeypatch.setattr(reference, "load_cases", lambda folder=None: cases)
+    table = candidate.table("m", (1,), ("brazilian",), {"platen_law": "material"})
+    assert "'runs/candidate-m/brazilian-rigid-brittle-s1-material-platens'" in table
+    run = tmp_path / "work" / "brazilian-rigid-brittle-s1"
+    run.mkdir(parents=True)
+    params = {"model": "rigid", "law": "brittle", "seed": 1, "platen_law": "material"}
+    (run / "brazilian.json").write_text(
+        json.dumps(
+            {"test": "brazilian", "params": params, "steps": 10, "tensile_strength_indirect": 6.5e6, "control": {}}
+        )
+    )
+    (v,) = candidate.verdicts([str(tmp_path / "work")])
+    assert v["case"] == "brazilian-rigid-brittle-s1-material-platens" and v["error"] == 0.0

@@ -95,13 +95,30 @@ def test_another_seed_or_confinement_reads_the_set_s_cases():
         (dict(width=0.04), "width not at the default"),
         (dict(damping=0.5), "damping not at the default"),
         (dict(kn=1e13), "kn not at the default"),
-        (dict(rate=1e-9), "no reference case of this test, set and confinement at this rate"),
+        (dict(rate=1e-9), "no reference case of this test, set, confinement at this rate"),
     ],
 )
 def test_a_run_off_the_reference_says_it_is_unchecked_and_why(change, why):
     qs = evidence.check("uniaxial", dict(config.defaults("uniaxial"), control="constant", **change))
     assert qs["reference"] == "unchecked" and why in qs["why"]
     assert "unchecked" in evidence.line(qs)
+
+
+def test_a_brazilian_run_reads_the_cases_of_its_own_platen_law():
+    """The platen law changes the disc's strength: a run is checked on the reference cases of its own law only."""
+    p = dict(config.defaults("brazilian"), control="constant")
+    cases = {
+        n: c
+        for n, c in evidence.reference().items()
+        if c["test"] == "brazilian" and c["model"] == p["model"] and c["law"] == p["law"]
+    }
+    for law in ("frictional", "material"):
+        mine = [n for n, c in cases.items() if c["platen_law"] == law]
+        qs = evidence.check("brazilian", dict(p, platen_law=law))
+        if not mine:
+            assert qs["reference"] == "unchecked" and "platen law" in qs["why"]
+            continue
+        assert qs["reference"] == "this case" and {c["case"] for c in qs["cases"]} == set(mine)
 
 
 def test_a_bracket_that_could_not_be_made_is_no_result():

@@ -108,6 +108,41 @@ def test_collect_takes_the_bracket_of_the_slowest_base(tmp_path, monkeypatch):
     assert "| tension-flexible-brittle-s1 | 8.50–8.60 |" in reference.table(reference.load_cases(tmp_path / "ref"))
 
 
+def test_a_brazilian_case_is_named_by_its_platen_law(tmp_path, monkeypatch):
+    """A Brazilian run's case is that of the platen law the run had (its JSON's parameters; 'frictional' before
+    the option existed), whatever its table says; the compact table carries the law."""
+    monkeypatch.setattr(reference, "REFERENCE", str(tmp_path / "ref"))
+    work = tmp_path / "w"
+    run = {"steps": 100, "peak_strain": 2e-3, "cracks": {"tensile": 1, "shear": 0}}
+    recs = [
+        _job(
+            work,
+            "m",
+            "brazilian",
+            {"rate": 2.44140625e-9},
+            dict(run, params={"rate": 2.44140625e-9, "platen_law": "material"}, tensile_strength_indirect=6.3e6),
+        ),
+        _job(
+            work,
+            "f",
+            "brazilian",
+            {"rate": 2.44140625e-9},
+            dict(run, params={"rate": 2.44140625e-9}, tensile_strength_indirect=6.0e6),
+        ),
+    ]
+    (work / "journal.jsonl").write_text("\n".join(json.dumps(r) for r in recs) + "\n")
+    cases = reference.collect([(str(work), "v1")])
+    assert sorted(cases) == ["brazilian-flexible-brittle-s1", "brazilian-flexible-brittle-s1-material-platens"]
+    assert cases["brazilian-flexible-brittle-s1-material-platens"]["platen_law"] == "material"
+    assert [r["strength"] for r in cases["brazilian-flexible-brittle-s1"]["runs"]] == [6.0e6]
+    assert (
+        reference.case_name("uniaxial", "rigid", "bilinear", 2, platen_law="material") == "uniaxial-rigid-bilinear-s2"
+    )
+    data = {"test": "brazilian", "params": {"model": "rigid", "law": "bilinear", "seed": 3, "platen_law": "material"}}
+    assert reference.case_of(data, "x") == "brazilian-rigid-bilinear-s3-material-platens"
+    assert reference.case_of({"test": "brazilian"}, "x") == "x"
+
+
 def test_the_committed_reference_is_consistent():
     """Each committed bracket is the one its holds give (vgcm.brackets.bracket), within its base run's peak."""
     cases = reference.load_cases()

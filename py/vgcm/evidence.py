@@ -95,6 +95,7 @@ def against_reference(test, p, confinement=0.0, control="constant"):
     if differ:
         return dict(out, reference="unchecked", why=f"{', '.join(differ)} not at the default of the reference runs")
     mine_settings = settings(control, p)
+    platen = p.get("platen_law", parameters.default("platen_law")) if test == "brazilian" else None
     cases, nearest = [], None  # nearest: the fewest settings by which a reference run of this control differs
     for name, c in sorted(reference().items()):
         if not (
@@ -102,6 +103,7 @@ def against_reference(test, p, confinement=0.0, control="constant"):
             and c["model"] == p["model"]
             and c["law"] == p["law"]
             and abs(c["confinement"] - confinement) <= 1e-9 * max(1.0, confinement)
+            and c.get("platen_law") == platen
         ):
             continue
         for r in c["runs"]:
@@ -114,7 +116,7 @@ def against_reference(test, p, confinement=0.0, control="constant"):
             cases.append((name, c, r))
             break
     if not cases:
-        why = "no reference case of this test, set and confinement at this rate"
+        why = f"no reference case of this test, set, confinement{' and platen law' if platen else ''} at this rate"
         if nearest:
             why = f"{', '.join(nearest)} not at the settings of the reference runs"
         return dict(out, reference="unchecked", why=why)
