@@ -1,22 +1,29 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
-"""The validation page (docs/validation.md): the model's results at the Table-1 parameters, from two finished
-campaigns, against the source's qualitative findings (formulation §10).  The prose is templates/validation.md;
-this module and validation_data make the measured parts.  Needs numpy and scipy (vgcm.macro), not YADE.
+"""The validation page (docs/validation.md) and its summary file (docs/validation.json): the model's results at the
+Table-1 parameters, from two finished campaigns at the default control and rates, against the source's
+qualitative findings (formulation §10).  The prose is templates/validation.md; this module and validation_data
+make the measured parts.  Needs numpy and scipy (vgcm.macro), not YADE.
 
-    yade -n -x studies/scripts/validation.py [runs=runs] [out=docs/validation.md]
+    yade -n -x studies/scripts/validation.py runs=RUNS out=docs/validation.md code=CODE physics=ID
+        [brazilian_runs=ROOT] [brazilian_code=CODE]
 
 The runs and what is measured on them: studies.validation_data; here the verdicts on the findings, the
-tables and the page."""
+tables, the page and the summary file."""
 
+import json
 import os
+import re
 import statistics
 
 from .templates import fill
-from .validation_data import (  # noqa: F401  (the measured part, also used by the tests through this module)
+from .validation_data import (  # the measured part
     BIAXIAL_MPA,
     CAMPAIGNS,
+    CONFINEMENTS_MPA,
     E_FLAT,
     ENVELOPE_MPA,
+    FIT_FIGURES,
+    FIT_RANGES,
     FRACTION,
     PLASTIC,
     QUANTITIES,
@@ -28,18 +35,30 @@ from .validation_data import (  # noqa: F401  (the measured part, also used by t
     SUDDEN,
     SWEEP_PAGE,
     TESTS,
-    Validation,
+    after_peak_values,
     as_plastic,
     collect,
     envelope_bounds,
-    envelope_fits,
+    envelope_level,
     envelope_points,
+    established,
+    evidence_table,
+    expected,
+    fit_stats,
+    loading_text,
+    moduli_text,
     parse_sweeps,
     plastic_vs_current,
+    platens_text,
     post_peak,
     post_peak_increment,
     quantity,
+    range_label,
+    run_record,
+    seed_fits,
+    set_runs,
     slope_change,
+    statistics_record,
     stats,
     wall_times,
 )
@@ -95,6 +114,15 @@ def folder_of(model, law):
     return next(f for m, lw, f in SETS if (m, lw) == (model, law))
 
 
+def after_peak_note(v, tests, laws=("brittle", "bilinear")):
+    """' (the post-peak branch at 8 × the rate)' of the adaptive runs of these tests (their params.after_peak),
+    '' without one."""
+    after = sorted(
+        {r.params.get("after_peak") for r in set_runs(v, tests, laws) if r.params.get("control") == "adaptive"}
+    )
+    return f" (the post-peak branch at {', '.join(f'{x:g} ×' for x in after)} the rate)" if after else ""
+
+
 def finding_slopes(v):
     parts, ev = [], []
     for law in ("brittle", "bilinear"):
@@ -102,7 +130,11 @@ def finding_slopes(v):
         ok = None if not (fl[2] and ri[2]) else abs(fl[0]) <= SINGLE_SLOPE < abs(ri[0])
         parts.append((f"{law} law", ok))
         ev.append(f"{law}: rigid {_pct(ri)}, flexible {_pct(fl)}")
-    return parts, "E(25–60 %) / E(5–25 %) − 1 of the uniaxial curves: " + "; ".join(ev)
+    runs = [r for r in set_runs(v, ("uniaxial",)) if r.slopes and None not in r.slopes]
+    fast = sorted({r.params.get("fast") for r in runs if r.slopes_fast})
+    at = f", at {', '.join(f'{x:g} ×' for x in fast)} the rate" if fast else ""
+    where = f" ({sum(1 for r in runs if r.slopes_fast)} of {len(runs)} on the fast pass{at})" if runs else ""
+    return parts, f"E(25–60 %) / E(5–25 %) − 1 of the uniaxial curves below the peak{where}: " + "; ".join(ev)
 
 
 def finding_flexible_ductile(v):
@@ -131,22 +163,17 @@ def finding_tensile(v, law):
 
 
 def finding_envelope(v):
-    fl, ri = folder_of("flexible", "bilinear"), folder_of("rigid", "bilinear")
+    """σ_1 at each confinement, mean over the seeds, flexible vs rigid (bilinear law); a run without a confirmed
+    peak counts at its largest load (the mean is then a lower bound)."""
     parts, ev = [], []
-    for name, label in (("sigma_c", "σ_c"), ("sigma_1", f"σ_1 at {BIAXIAL_MPA} MPa")):
-        a, b = stats(quantity(v, fl, name)), stats(quantity(v, ri, name))
-        parts.append((label, None if not (a[2] and b[2]) else a[0] > b[0]))
-        ev.append(f"{label} {_mpa(a[0], 1)} ({a[2]}) vs {_mpa(b[0], 1)} ({b[2]})")
-    pf, pr = dict(envelope_points(v, "flexible", "bilinear", fl)), dict(envelope_points(v, "rigid", "bilinear", ri))
-    bf, br = envelope_bounds(v, "flexible", "bilinear", fl), envelope_bounds(v, "rigid", "bilinear", ri)
-    for mpa in ENVELOPE_MPA:
-        x = mpa * 1e6
-        a, b = (pf.get(x, bf.get(x)), x in bf), (pr.get(x, br.get(x)), x in br)
-        parts.append((f"{mpa} MPa", greater(a, b)))
-        ev.append(
-            f"σ_1 at {mpa} MPa (seed 1) {'≥ ' if a[1] else ''}{_mpa(a[0], 1)} vs {'≥ ' if b[1] else ''}{_mpa(b[0], 1)}"
+    for mpa in CONFINEMENTS_MPA:
+        a, b = (
+            envelope_level(v, m, "bilinear", folder_of(m, "bilinear"), mpa, bounds=True) for m in ("flexible", "rigid")
         )
-    return parts, "bilinear law, flexible vs rigid, mean over the seeds (n) [MPa]: " + "; ".join(ev)
+        parts.append((f"{mpa:g} MPa", greater((a[0], a[3] > 0), (b[0], b[3] > 0))))
+        txt = [("≥ " if x[3] else "") + f"{_mpa(x[0], 1)} ({x[2]})" for x in (a, b)]
+        ev.append(f"{mpa:g} MPa {txt[0]} vs {txt[1]}")
+    return parts, "σ_1 of the bilinear law, flexible vs rigid, mean over the seeds (n) [MPa]: " + "; ".join(ev)
 
 
 def finding_sudden(v):
@@ -172,7 +199,7 @@ def finding_slower(v):
             parts.append((f"{model} {test}", greater(bi, br)))
             txt = [("—" if x is None else ("≥ " if lb else "") + f"{1e3 * x:.3f}") for x, lb in (bi, br)]
             ev.append(f"{model} {test} {txt[0]} vs {txt[1]}")
-    return parts, "strain from the peak to 0.7 × peak [10⁻³], bilinear vs brittle law: " + "; ".join(ev)
+    return parts, f"strain from the peak to {FRACTION:g} × peak [10⁻³], bilinear vs brittle law: " + "; ".join(ev)
 
 
 def _series(rows, prefix):
@@ -220,8 +247,10 @@ def finding_sweep_nu(rows):
 
 
 def findings(v, sweep_rows=None):
-    """[(finding, verdict, evidence)] of formulation §10, in its order."""
+    """[(finding, verdict, evidence)] of formulation §10, in its order; a verdict judged on the post-peak branch
+    says at which rate it was loaded."""
     sweep_note = f" (in the elastic sweeps of [{SWEEP_PAGE}]({SWEEP_PAGE}), not these runs)"
+    compression = ("uniaxial", "biaxial", "tension")
     out = []
     for text, (parts, ev), note in (
         (
@@ -232,7 +261,7 @@ def findings(v, sweep_rows=None):
         (
             "Brittle law: the flexible model is less brittle after the peak than the rigid one",
             finding_flexible_ductile(v),
-            "",
+            after_peak_note(v, TESTS, ("brittle",)),
         ),
         ("Brittle law: σ_t,ind < σ_t,dir (both models)", finding_tensile(v, "brittle"), ""),
         ("Bilinear law: σ_t,ind ≥ σ_t,dir (both models; rock-like)", finding_tensile(v, "bilinear"), ""),
@@ -247,8 +276,16 @@ def findings(v, sweep_rows=None):
             finding_envelope(v),
             "",
         ),
-        ("Bilinear law: still a sudden drop after the peak (compression, biaxial, tension)", finding_sudden(v), ""),
-        ("Bilinear law: slows the rupture down (vs the brittle law)", finding_slower(v), ""),
+        (
+            "Bilinear law: still a sudden drop after the peak (compression, biaxial, tension)",
+            finding_sudden(v),
+            after_peak_note(v, compression, ("bilinear",)),
+        ),
+        (
+            "Bilinear law: slows the rupture down (vs the brittle law)",
+            finding_slower(v),
+            after_peak_note(v, compression),
+        ),
     ):
         vd = verdict(parts)
         out.append((text, vd + (note if vd != "not checked here" else ""), ev))
@@ -265,15 +302,11 @@ def findings(v, sweep_rows=None):
 # --- the page ------------------------------------------------------------------------------------------------
 
 
-def _stat_text(s, scale, dec):
-    m, sd, n = s
+def _stat_text(s, scale, dec, unit=""):
+    m, sd, n = s[:3]
     if not n:
         return "— (0)"
-    return f"{m / scale:.{dec}f}" + (f" ± {sd / scale:.{dec}f}" if sd is not None else "") + f" ({n})"
-
-
-def _fit_text(f, key, scale, dec):
-    return f"{f[key] / scale:.{dec}f}" if isinstance(f, dict) else "—"
+    return f"{m / scale:.{dec}f}{unit}" + (f" ± {sd / scale:.{dec}f}{unit}" if sd is not None else "") + f" ({n})"
 
 
 def set_label(model, law):
@@ -289,46 +322,79 @@ def properties_table(v):
     return "\n".join(lines)
 
 
-def envelope_table(v):
+def envelope_levels_table(v):
     lines = [
-        "| set | σ_1 at σ_3 = "
-        + "/".join(f"{x:g}" for x in sorted((0, BIAXIAL_MPA) + ENVELOPE_MPA))
-        + " MPa (seed 1) [MPa] | "
-        "free fit: c [MPa] | φ [°] | σ_c' [MPa] | anchored at σ_c: c [MPa] | φ [°] | m_HB (σ_c fixed) |",
-        "|---|---|---|---|---|---|---|---|",
+        "| set | " + " | ".join(f"σ_3 = {x:g} MPa" for x in CONFINEMENTS_MPA) + " |",
+        "|---|" + "---|" * len(CONFINEMENTS_MPA),
     ]
+    for model, law, folder in SETS:
+        cells = [_stat_text(envelope_level(v, model, law, folder, x), 1e6, 1) for x in CONFINEMENTS_MPA]
+        lines.append(f"| {set_label(model, law)} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+#: the columns of the fits' table: (scale, decimals, head) of each of FIT_FIGURES
+ENVELOPE_COLUMNS = (
+    (1e6, 1, "free fit: c [MPa]"),
+    (1, 1, "φ [°]"),
+    (1e6, 1, "σ_c' [MPa]"),
+    (1e6, 1, "anchored at σ_c: c [MPa]"),
+    (1, 1, "φ [°]"),
+    (1, 1, "m_HB (σ_c fixed)"),
+)
+
+
+def envelope_fits_table(v):
+    lines = ["| set | σ_3 | " + " | ".join(c[2] for c in ENVELOPE_COLUMNS) + " |", "|---|---|" + "---|" * 6]
+    for model, law, folder in SETS:
+        fits = seed_fits(v, model, law, folder)
+        for rng in FIT_RANGES:
+            rl = range_label(rng)
+            cells = [
+                _stat_text(fit_stats(fits, rl, kind, key), sc, dec)
+                for (kind, key), (sc, dec, _) in zip(FIT_FIGURES, ENVELOPE_COLUMNS)
+            ]
+            lines.append(f"| {set_label(model, law)} | {rl} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def envelope_notes(v):
+    """Per set and seed: the confinements fitted, the ones left out (lower bounds; missing or no strength) and the
+    fits that failed, with why."""
     notes = []
     for model, law, folder in SETS:
-        pts, low = dict(envelope_points(v, model, law, folder)), envelope_bounds(v, model, law, folder)
-        s1 = "/".join(
-            f"≥ {_mpa(low[x * 1e6], 0)}" if x * 1e6 in low else _mpa(pts.get(x * 1e6), 0)
-            for x in sorted((0, BIAXIAL_MPA) + ENVELOPE_MPA)
-        )
-        fits = envelope_fits(sorted(pts.items()))
-        fr, an, hb = fits["free"], fits["anchored"], fits["hb"]
-        lines.append(
-            f"| {set_label(model, law)} | {s1} | {_fit_text(fr, 'c', 1e6, 1)} | {_fit_text(fr, 'phi_deg', 1, 1)} | "
-            f"{_fit_text(fr, 'intercept', 1e6, 1)} | {_fit_text(an, 'c', 1e6, 1)} | {_fit_text(an, 'phi_deg', 1, 1)} | "
-            f"{_fit_text(hb, 'hb_m', 1, 1)} |"
-        )
-        used = ", ".join(f"{x / 1e6:g}" for x in sorted(pts)) or "none"
-        why = "; ".join(
-            f"{k}: {f}" for k, f in (("free", fr), ("anchored", an), ("Hoek-Brown", hb)) if isinstance(f, str)
-        )
-        left = (
-            (
-                "; left out (no 5 % drop before the strain limit, ≥: its largest load): σ_3 = "
-                + ", ".join(f"{x / 1e6:g}" for x in sorted(low))
-                + " MPa"
-            )
-            if low
-            else ""
-        )
-        notes.append(
-            f"* {set_label(model, law)}: σ_3 = {used} MPa ({len(pts)} peaks){left}"
-            + (f"; no fit — {why}" if why else "")
-        )
-    return "\n".join(lines) + "\n\nConfinements used:\n\n" + "\n".join(notes)
+        fits, parts = seed_fits(v, model, law, folder), []
+        for seed in SEEDS:
+            pts, low = dict(envelope_points(v, model, law, folder, seed)), envelope_bounds(v, model, law, folder, seed)
+            if not pts and not low:
+                parts.append(f"s{seed}: no run")
+                continue
+            none = [x for x in CONFINEMENTS_MPA if x * 1e6 not in pts and x * 1e6 not in low]
+            text = f"s{seed}: " + (", ".join(f"{x / 1e6:g}" for x in sorted(pts)) + " MPa" if pts else "no peak")
+            if low:
+                bounds = ", ".join(f"{x / 1e6:g} MPa (≥ {_mpa(y, 0)})" for x, y in sorted(low.items()))
+                text += f"; left out (no confirmed peak; ≥ its largest load): {bounds}"
+            if none:
+                text += f"; missing or no strength: {', '.join(f'{x:g}' for x in none)} MPa"
+            failed = {}  # (fit, why) -> the ranges
+            for rl, by_kind in fits.get(seed, {}).items():
+                for kind, f in by_kind.items():
+                    if isinstance(f, str):
+                        failed.setdefault((kind, f), []).append(rl)
+            why = "; ".join(f"{kind} over {', '.join(rls)}: {f}" for (kind, f), rls in failed.items())
+            parts.append(text + (f" (no fit: {why})" if why else ""))
+        notes.append(f"* {set_label(model, law)}: " + "; ".join(parts))
+    return "\n".join(notes)
+
+
+def convexity_text(v):
+    """The free fit's φ over each range, mean over the seeds (n), per set."""
+    out = []
+    for model, law, folder in SETS:
+        fits = seed_fits(v, model, law, folder)
+        phis = [(range_label(r), fit_stats(fits, range_label(r), "free", "phi_deg")) for r in sorted(FIT_RANGES)]
+        out.append(f"{set_label(model, law)} " + ", ".join(f"{_stat_text(s, 1, 1, '°')} over {rl}" for rl, s in phis))
+    return "; ".join(out)
 
 
 def post_peak_table(v):
@@ -352,6 +418,20 @@ def slopes_table(v):
     return "\n".join(lines)
 
 
+def slopes_text(v):
+    """Where the slopes lie in the uniaxial curves (the fast pass: before control.peak_from) and how far the curve's
+    E(5–25 %) is from the runs' own E_5_25."""
+    runs = [r for r in set_runs(v, ("uniaxial",)) if r.slopes and None not in r.slopes]
+    if not runs:
+        return "No uniaxial curve gave both slopes."
+    diff = [abs(r.slopes[0] / r.result["E_5_25"] - 1) for r in runs if r.result.get("E_5_25")]
+    text = (
+        f"Both ranges lie in the fast pass (the rows before `control.peak_from`) in {sum(1 for r in runs if r.slopes_fast)} "
+        f"of the {len(runs)} uniaxial curves"
+    )
+    return text + (f"; their E(5–25 %) is within {100 * max(diff):.2f} % of the runs' `E_5_25`." if diff else ".")
+
+
 def findings_table(rows):
     lines = ["| finding (formulation §10) | verdict | evidence |", "|---|---|---|"]
     lines += [f"| {f} | **{vd}** | {ev} |" for f, vd, ev in rows]
@@ -370,28 +450,6 @@ def readings_table(v):
     return "\n".join(lines)
 
 
-def runs_table(v):
-    lines = ["| campaign | folder | " + " | ".join(TESTS) + " |", "|---|---|" + "---|" * len(TESTS)]
-    for _, _, folder in SETS + PLASTIC:
-        cells = [" ".join(str(s) for s in sorted(r.seed for r in v.select(folder, t))) or "—" for t in TESTS]
-        lines.append(f"| damage-readings | {folder} | " + " | ".join(cells) + " |")
-    for model, law, _ in SETS:
-        got = sorted(r.result["confinement"] / 1e6 for r in v.select(f"{model}-{law}", campaign="validation-envelopes"))
-        lines.append(
-            f"| validation-envelopes | {model}-{law} | | "
-            + (f"s1 at {', '.join(f'{x:g}' for x in got)} MPa" if got else "—")
-            + " | | |"
-        )
-    return "\n".join(lines)
-
-
-def wall_text(v):
-    out = []
-    for (_campaign, table), (t, n, n_jobs) in zip(CAMPAIGNS, wall_times(v).values()):
-        out.append(f"* `{table}`: {n} of {n_jobs} jobs finished, wall time {t / 3600:.2f} h summed over the jobs")
-    return "\n".join(out)
-
-
 def readings_findings(v, sweep_rows):
     """Which §10 verdicts change with the 'plastic' reading in place of 'current' (markdown)."""
     cur, pla = findings(v, sweep_rows), findings(as_plastic(v), sweep_rows)
@@ -405,28 +463,104 @@ def readings_findings(v, sweep_rows):
     )
 
 
-def document(v, page="docs/validation.md"):
-    """The page's text (templates/validation.md filled in) of a Validation; page: where it goes (for the sweep page)."""
+def excluded_text(v):
+    runs = v.excluded()
+    return "\n".join(f"* `{r.path}`: {r.not_strength}" for r in runs) if runs else "none"
+
+
+def _seeds(runs):
+    """'1 2 3' of the strengths, '(2: no strength)' of the others."""
+    ok = " ".join(str(r.seed) for r in sorted(runs, key=lambda r: r.seed) if not r.not_strength)
+    bad = " ".join(str(r.seed) for r in sorted(runs, key=lambda r: r.seed) if r.not_strength)
+    return (ok + (f" ({bad}: no strength)" if bad else "")).strip() or "—"
+
+
+def runs_table(v):
+    lines = ["| campaign | folder | " + " | ".join(TESTS) + " |", "|---|---|" + "---|" * len(TESTS)]
+    for _, _, folder in SETS + PLASTIC:
+        cells = [_seeds(v.select(folder, t, every=True)) for t in TESTS]
+        lines.append(f"| damage-readings | {folder} | " + " | ".join(cells) + " |")
+    for model, law, _ in SETS:
+        runs = v.select(f"{model}-{law}", campaign="validation-envelopes", every=True)
+        by_mpa = [(mpa, [r for r in runs if r.result["confinement"] == mpa * 1e6]) for mpa in ENVELOPE_MPA]
+        cell = "; ".join(f"{mpa} MPa: {_seeds(rs)}" for mpa, rs in by_mpa if rs) or "—"
+        lines.append(f"| validation-envelopes | {model}-{law} | | {cell} | | |")
+    return "\n".join(lines)
+
+
+def wall_text(v):
+    out = []
+    for (campaign, table), (t, n, n_jobs, steps, n_b) in zip(CAMPAIGNS, wall_times(v).values()):
+        other = (
+            f" ({n_b} of them under `{v.brazilian_root}`)" if v.brazilian_root and campaign == "damage-readings" else ""
+        )
+        out.append(
+            f"* `{table}`: {n} of {n_jobs} jobs finished{other}, wall time {t / 3600:.2f} h and "
+            f"{steps / 1e6:.2f} × 10⁶ steps summed over the jobs"
+        )
+    return "\n".join(out)
+
+
+def stamp(code, physics, brazilian_code=None):
+    """The page's stamp line (tools/stale-pages.sh): the code of the runs, the Brazilian runs' when they came from
+    a later code (then a sentence on the others)."""
+    line = f"Runs: code {brazilian_code or code}, physics {physics}."
+    if brazilian_code:
+        line += (
+            f"\nThe uniaxial, biaxial and direct-tension runs came from code {code}; the physics of those tests is the "
+            "same in both (their pinned results are identical)."
+        )
+    return line
+
+
+def summary_path(page):
+    return os.path.splitext(page)[0] + ".json"
+
+
+def document(v, page="docs/validation.md", code="", physics="", brazilian_code=None):
+    """The page's text (templates/validation.md filled in) of a Validation; page: where it goes (for the sweep page
+    and the summary file's name)."""
     sweep_rows = parse_sweeps(os.path.join(os.path.dirname(page), SWEEP_PAGE))
-    missing = "\n".join(f"* `{p}`" for p in v.missing) if v.missing else "none"
+    command = f"build/bin/yade -n -x studies/scripts/validation.py runs={v.root}"
+    command += f" brazilian_runs={v.brazilian_root}" if v.brazilian_root else ""
+    command += f" out={page} code={code} physics={physics}"
+    command += f" brazilian_code={brazilian_code}" if brazilian_code else ""
+    n_est, n_runs = established(v)
     fields = dict(
+        stamp=stamp(code, physics, brazilian_code),
         root=v.root,
+        brazilian_root=v.brazilian_root or v.root,
         page=page,
+        command=command,
+        summary=os.path.basename(summary_path(page)),
+        loading=loading_text(v),
+        platens=platens_text(v),
+        moduli=moduli_text(v),
         properties=properties_table(v),
-        envelope=envelope_table(v),
+        envelope_levels=envelope_levels_table(v),
+        envelope_fits=envelope_fits_table(v),
+        envelope_notes=envelope_notes(v),
+        convexity=convexity_text(v),
+        after_peak=after_peak_values(v),
         post_peak=post_peak_table(v),
         slopes=slopes_table(v),
+        slopes_where=slopes_text(v),
         findings=findings_table(findings(v, sweep_rows)),
         readings=readings_table(v),
         readings_findings=readings_findings(v, sweep_rows),
+        evidence=evidence_table(v),
+        n_established=n_est,
+        excluded=excluded_text(v),
+        n_excluded=len(v.excluded()),
         runs=runs_table(v),
         wall=wall_text(v),
-        missing=missing,
+        missing="\n".join(f"* `{p}`" for p in v.missing) if v.missing else "none",
         n_missing=len(v.missing),
-        n_runs=len(v.runs),
+        n_runs=n_runs,
         seeds=", ".join(str(s) for s in SEEDS),
         biaxial_mpa=BIAXIAL_MPA,
         envelope_mpa="/".join(str(x) for x in ENVELOPE_MPA),
+        confinements="/".join(str(x) for x in CONFINEMENTS_MPA),
         fraction=f"{FRACTION:g}",
         sudden=f"{SUDDEN:g}",
         single_slope=f"{100 * SINGLE_SLOPE:g}",
@@ -438,24 +572,62 @@ def document(v, page="docs/validation.md"):
     return fill("validation.md", fields)
 
 
+def summary(v, page="docs/validation.md", code="", physics="", brazilian_code=None):
+    """The summary file's dict: every run used with the figures the page shows, the missing ones, each seed's
+    envelope fits and the statistics, the findings (SI units: Pa, strain, s; φ in degrees)."""
+    sweep_rows = parse_sweeps(os.path.join(os.path.dirname(page), SWEEP_PAGE))
+    roots = {job[0]: job[8] for job in expected(v.root, v.brazilian_root)}
+    where = {"runs": v.root, "brazilian_runs": v.brazilian_root or v.root}
+    return {
+        "page": os.path.basename(page),
+        "generator": "studies/scripts/validation.py",
+        "code": code,
+        "physics": physics,
+        "brazilian_code": brazilian_code,
+        "roots": where,
+        "units": "SI (Pa, strain, s); phi_deg in degrees; paths relative to their root",
+        "runs": [run_record(v, r) for r in v.runs],
+        "missing": [{"root": roots[p], "path": os.path.relpath(p, where[roots[p]])} for p in v.missing],
+        "statistics": statistics_record(v),
+        "findings": [{"finding": f, "verdict": vd, "evidence": ev} for f, vd, ev in findings(v, sweep_rows)],
+    }
+
+
+ARGS = {"runs": "runs", "out": "docs/validation.md", "code": None, "physics": None}
+OPTIONAL = {"brazilian_runs": None, "brazilian_code": None}
+
+
 def parse_args(argv):
-    """{'runs': ..., 'out': ...} from key=value arguments."""
-    args = {"runs": "runs", "out": "docs/validation.md"}
+    """{'runs', 'out', 'code', 'physics', 'brazilian_runs', 'brazilian_code'} from key=value arguments; code and
+    physics (a 12-digit tools/physics-id.sh id) are required."""
+    args = dict(ARGS, **OPTIONAL)
     for a in argv:
         key, eq, value = a.partition("=")
         if not eq or key not in args:
-            raise SystemExit(f"unknown argument {a!r}: give runs=FOLDER and/or out=PAGE.md")
+            raise SystemExit(f"unknown argument {a!r}: give {'=, '.join(args)}=")
         args[key] = value
+    check_stamp(args["code"], args["physics"])
     return args
 
 
-def write_page(runs="runs", out="docs/validation.md"):
-    """Collect the runs under `runs`, write the page to `out`; returns (out, text)."""
-    v = collect(runs)
+def check_stamp(code, physics):
+    """SystemExit unless code is given and physics is a 12-digit id (the stamp tools/stale-pages.sh reads)."""
+    if not code or not re.fullmatch(r"[0-9a-f]{12}", physics or ""):
+        raise SystemExit("give code=<git describe of the runs' code> and physics=<its 12-digit tools/physics-id.sh>")
+
+
+def write_page(runs="runs", out="docs/validation.md", code="", physics="", brazilian_runs=None, brazilian_code=None):
+    """Collect the runs under `runs` (the Brazilian ones under brazilian_runs, None: runs), write the page to `out`
+    and the summary file next to it (`summary_path`); returns (out, text)."""
+    check_stamp(code, physics)
+    v = collect(runs, brazilian_runs)
     if not v.runs:
         raise SystemExit(f"no run of the validation campaigns under {runs}")
-    text = document(v, out)
+    text = document(v, out, code, physics, brazilian_code)
     os.makedirs(os.path.dirname(out) or ".", exist_ok=True)
     with open(out, "w", encoding="utf-8") as f:
         f.write(text)
+    with open(summary_path(out), "w", encoding="utf-8") as f:
+        json.dump(summary(v, out, code, physics, brazilian_code), f, indent=1, ensure_ascii=False)
+        f.write("\n")
     return out, text
