@@ -377,3 +377,27 @@ def test_json_carries_the_evidence(small_runs):
     assert a["loading"]["control"] == "adaptive" and a["loading"]["fast"] == 4.0 and a["loading"]["probe"] == 0.06
     assert a["quasi_static"]["rate_at_peak_vs_default"] == pytest.approx(a["loading"]["slow"])
     assert a["quasi_static"]["unbalanced_at_peak"] > 0
+
+
+def test_the_steps_left_follow_the_phases_lengths():
+    """The progress line's estimate: none in the fast pass; at the hold's start its rest (ramp_steps +
+    settle_steps), the slow pass (at slow x rate) from the hold's strain to the fast peak's, and the rest to
+    post_peak_strain x the peak strain at after_peak x rate, at the fast pass's strain per unit of travel; once the
+    peak is confirmed, from its strain."""
+    ctl = adaptive(after_peak=8.0, post_peak_strain=1.5)
+    L = ctl.load
+    ctl.add_snapshot(0, 0, 0.0)
+    ctl.travel = 1000.0  # factor x steps: 1e-3 of strain, 1e-6 a unit of travel
+    ctl.add_snapshot(250, 25, 1e-3)
+    assert ctl.steps_left(250, 1e-3, None) is None  # the fast pass: its peak is not known yet
+    ctl.factor = 4.0
+    ctl.rewound(ctl.snapshots[0], 300, 0, 0, (1.0, 1e-3))
+    ctl.record["hold_strain"] = 0.8e-3  # a snapshot there (the test's shortcut)
+    after = 0.5e-3 / (8.0 * 1e-6)  # from the fast peak's strain to 1.5 x it
+    rest = L.ramp_steps + L.settle_steps
+    assert ctl.steps_left(0, 0.8e-3, None) == (int(rest + 0.2e-3 / (0.5 * 1e-6) + after), "hold")
+    assert ctl.steps_left(10**4, 0.8e-3, None)[0] == int(L.sample_every + 0.2e-3 / 0.5e-6 + after)  # a long hold
+    ctl.phase = "slow"
+    assert ctl.steps_left(500, 0.9e-3, None) == (int(0.1e-3 / 0.5e-6 + after), "slow pass")
+    ctl.peak_confirmed(700)
+    assert ctl.steps_left(800, 1.1e-3, (1.0, 0.96e-3)) == (int((1.44e-3 - 1.1e-3) / 8e-6), "after the peak")

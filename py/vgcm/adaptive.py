@@ -140,6 +140,34 @@ class Adaptive:
         self.phase, self.factor, self.span = phase, snapshot.factor, snapshot.factor
         self.rest_start, self.stopped_at, self.quiet_since, self.cracks_last = snapshot.iteration, None, None, None
 
+    def steps_left(self, iteration, strain, peak):
+        """(steps, phase): an estimate of the steps still to run from the phases' lengths, or None in the fast
+        pass (its peak is not known yet).  strain: |strain| now; peak: (load, |strain|) of the slow pass's
+        confirmed peak, or None.  Each rest (origin, probe, hold) takes ramp_steps + settle_steps (a rest that
+        has taken longer: one more sample); the slow pass runs, at slow x rate, from the hold's strain to the
+        fast pass's peak strain; after the peak the loading goes on at after_peak x rate to post_peak_strain x
+        the peak strain; at the fast pass's strain per unit of travel.  The slow pass's peak comes at 0.13-2.25
+        of the way from the hold's strain to the fast peak's (docs/lab-tests.md), a load-drop stop ends a run
+        sooner and a fallback adds a hold and a slow pass: the estimate is firm once the peak is confirmed."""
+        L, per, fast_peak = self.load, self._per_travel(), self.record["fast_peak"]
+        if self.phase == "fast" or not per or not fast_peak:
+            return None
+        rest = min(L.ramp_steps + L.settle_steps, L.hold_max)
+        left = max(L.sample_every, rest - (iteration - self.rest_start)) if self.rest_start is not None else rest
+        top = fast_peak[1]
+        slow = lambda e: max(0.0, top - e) / (L.slow * per)
+        after = lambda e, at: max(0.0, L.post_peak_strain * at - e) / (L.after_peak * per)
+        if self.phase == "after":
+            return int(after(strain, peak[1] if peak is not None else top)), "after the peak"
+        if self.phase == "slow":
+            return int(slow(strain) + after(top, top)), "slow pass"
+        if self.phase == "hold":
+            return int(left + slow(self.record["hold_strain"]) + after(top, top)), "hold"
+        # the probe (origin, approach, probe, probed), then a hold at about rewind x the fast peak's strain
+        approach = max(0.0, self.left) / self.span if self.phase in ("origin", "approach") and self.span else 0.0
+        rests = {"origin": left + rest, "approach": rest, "probe": left}.get(self.phase, 0)
+        return int(approach + rests + rest + slow(L.rewind * top) + after(top, top)), "probe"
+
     # snapshots of the fast pass ------------------------------------------------
     def wants_snapshot(self, iteration):
         return self.phase == "fast" and (
@@ -335,6 +363,8 @@ def drive(sampler, control, restore, probe):
         ctl.record.update(fast_steps=int(spent), steps_spent=int(spent))
         return wall, spent
     peak, fast_rows, fast_end = sampler.peak.found, sampler.rows, O.iter
+    ctl.record["fast_peak"] = [float(peak[0]), float(peak[1])]
+    sampler.left = lambda row, first: ctl.steps_left(O.iter, abs(row[sampler.strain_key]), first)
     PeakRule = type(sampler.peak)
     Never = PeakRule(load.peak_drop, 10**12)  # at rest no peak is sought
 
@@ -418,7 +448,7 @@ def drive(sampler, control, restore, probe):
         why, snap = sampler.stop.detail, ctl.choose(limit)
         rewind_to(snap, fast_rows[: snap.rows])
         ctl.fell_back(snap, used, why, sum(sampler.scene.law.crackCounts()))
-    sampler.hook = None
+    sampler.hook = sampler.left = None
     spent += O.iter - snap.iteration
     after = O.iter - ctl.after_start if ctl.after_start is not None else 0
     ctl.record.update(

@@ -222,14 +222,16 @@ class Sampler:
         self.rows, self.stop, self.start = [], "", self.O.iter
         self.peak = FirstPeak(load.peak_drop, peak_skip(load))
         self.cracked_peak, self.loaded_start = cracked_peak, loaded_start
-        self.hook = None
+        self.hook = self.left = None
         self.observers = tuple(observers)
         self.t0 = self.tlast = time.time()
+        self.executed = 0  # steps run so far (a control that rewinds runs some twice)
 
     def __call__(self):
         import numpy as np
 
         row = self.measure()
+        self.executed += self.load.sample_every
         row["step"] = self.O.iter - self.start
         row["cracks_tensile"], row["cracks_shear"] = self.scene.law.crackCounts()
         row["circle_contacts"], row["circle_contacts_compressed"] = self.scene.law.circleContacts()
@@ -255,16 +257,26 @@ class Sampler:
                 self.stop = stops.strain_limit(L.max_strain, first is not None)
         if self.load.progress and (time.time() - self.tlast >= self.load.progress or self.stop):
             self.tlast = time.time()
-            elapsed = max(time.time() - self.t0, 1e-9)
-            eta = eta_bound(self.load, abs(eps), abs(eps) / elapsed, first, row["step"], row["step"] / elapsed)
             print(
                 f"[{self.name}] step {row['step']:7d}  strain {eps:.4e}  load {v / 1e6:9.3f} MPa  "
                 f"(peak {self.peak.max / 1e6:.3f})  cracks {row['cracks_tensile']} tensile, {row['cracks_shear']} shear  "
-                f"ETA <= {eta:.0f} s" + ("" if first else " (before the peak: to max_strain or the step budget)"),
+                + self.eta(row, abs(eps), first),
                 flush=True,
             )
         if self.stop:
             stop_after_this_step(self.O)
+
+    def eta(self, row, strain, first):
+        """The progress line's time left: the control's estimate from its phases' lengths (`left`: callable of
+        the row and the confirmed peak -> (steps, phase) or None) at the run's mean speed in steps per second,
+        else the bound `eta_bound`."""
+        elapsed = max(time.time() - self.t0, 1e-9)
+        left = self.left(row, first) if self.left is not None else None
+        if left is not None:
+            steps = min(left[0], max(0, self.load.max_steps - self.executed))
+            return f"ETA ~{steps * elapsed / max(self.executed, 1):.0f} s ({left[1]}: ~{steps} steps left)"
+        eta = eta_bound(self.load, strain, strain / elapsed, first, row["step"], row["step"] / elapsed)
+        return f"ETA <= {eta:.0f} s" + ("" if first else " (before the peak: to max_strain or the step budget)")
 
     def finish(self, max_steps):
         """The stop reason once the loading has ended: the rule that fired, else the step budget; the observers'
