@@ -24,21 +24,26 @@ OUT_JSON = os.path.join(ROOT, "docs", "studies", "brazilian-platens.json")
 OUT_PNG = os.path.join(ROOT, "docs", "img", "brazilian-platen-law.png")
 
 
+def _reference(test, model, law, seed):
+    sys.path.insert(0, os.path.join(ROOT, "bench"))
+    import reference
+
+    with open(os.path.join(ROOT, "bench", "reference", f"{test}-{model}-{law}-s{seed}.json")) as f:
+        return reference.default_run(json.load(f)), reference
+
+
 def direct(model, law, seed):
-    """(sigma_t,dir at the default rate, (lower, upper) of its quasi-static bracket) [Pa] from bench/reference."""
-    path = sorted(glob.glob(os.path.join(ROOT, "bench", "reference", f"tension-{model}-{law}-s{seed}*.json")))[0]
-    with open(path) as f:
-        d = json.load(f)
-    default = next(r["strength"] for r in d["runs"] if r["rate_label"] == "1/64" and r["status"] == "ok")
-    return default, (d["bracket"]["lower"], d["bracket"]["upper"])
+    """(sigma_t,dir by today's default control, (low, high) of its quasi-static bracket) [Pa] from bench/reference."""
+    run, reference = _reference("tension", model, law, seed)
+    with open(os.path.join(ROOT, "bench", "reference", f"tension-{model}-{law}-s{seed}.json")) as f:
+        lo, hi = reference.interval(json.load(f)["bracket"])
+    return run["strength"], (lo, hi)
 
 
 def brazilian_reference(model, law, seed):
-    """sigma_t,ind of the default-rate (1/256) run of bench/reference [Pa]: the frictional law's, the same code
-    path (a frictional case of the campaign reproduces it to the last bit)."""
-    with open(os.path.join(ROOT, "bench", "reference", f"brazilian-{model}-{law}-s{seed}.json")) as f:
-        d = json.load(f)
-    return next(r["strength"] for r in d["runs"] if r["rate_label"] == "1/256" and r["status"] == "ok")
+    """sigma_t,ind of the frictional default-control run of bench/reference [Pa] (a frictional case of the campaign
+    reproduces it to the last bit)."""
+    return _reference("brazilian", model, law, seed)[0]["strength"]
 
 
 def case(folder, platen, model, law, seed):

@@ -61,6 +61,26 @@ def case_of(data, fallback):
     return case_name(test, p["model"], p["law"], p["seed"], conf, platen_law_of(test, p))
 
 
+def default_run(case):
+    """The case's run by today's default control and settings (vgcm.parameters: the test's control, rate and the
+    control's settings, evidence.CONTROL_SETTINGS), or None."""
+    from vgcm import parameters
+
+    test = case["test"]
+    control = parameters.default("control", test)
+    d = {k: parameters.default(k, test) for k in ("rate",) + evidence.CONTROL_SETTINGS.get(control, ())}
+    mine = evidence.settings(control, d)
+    for r in case["runs"]:
+        if (
+            r.get("status", "ok") == "ok"
+            and r["control"] == control
+            and float(r["rate"]) == d["rate"]
+            and r.get("settings", {}) == mine
+        ):
+            return r
+    return None
+
+
 def error_vs(value, lower, upper):
     """The relative distance of value from the bracket [lower, upper]: 0 inside, > 0 above, < 0 below."""
     if lower is None or value is None:

@@ -194,3 +194,17 @@ def test_the_kept_pre_peak_curves_give_each_run_s_own_moduli(case):
         if r.get("elastic") and r.get("E") and r["control"] == "constant":
             E, nu = reference._fit(r["elastic"], 0.05, 0.25, sign)
             assert E == pytest.approx(r["E"], rel=5e-3) and nu == pytest.approx(r["nu"], rel=5e-3), r["rate_label"]
+
+
+def test_the_default_run_of_a_case_is_today_s_default_control():
+    """bench/reference.default_run: the run by the test's default control, rate and settings (the main job's case:
+    the adaptive run of 49 363 steps, evidence.py's own check)."""
+    from vgcm import evidence
+
+    case = next(c for c in reference.load_cases() if c["case"] == "uniaxial-flexible-brittle-s1")
+    run = reference.default_run(case)
+    assert run["control"] == "adaptive" and run["steps"] == 49363
+    assert run["settings"] == next(
+        r["settings"] for r in evidence.reference()[case["case"]]["runs"] if r["steps"] == 49363
+    )
+    assert reference.default_run(dict(case, runs=[r for r in case["runs"] if r is not run])) is None
