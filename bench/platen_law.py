@@ -10,7 +10,6 @@ A case is <folder>/<platen law>/<model>-<law>/s<seed>/brazilian.json (a missing 
 docs/studies/brazilian-platens.json (every case and the means over the seeds) and docs/img/brazilian-platen-law.png
 (the seed-1 patterns: a row per platen law, a column per set) and prints the page's tables."""
 
-import glob
 import json
 import os
 import statistics

@@ -1,16 +1,17 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """A Brazilian test of a flexible disc between two rigid platens, on an engine list written here.
 
-    build/bin/yade -n -x examples/brazilian.py [diameter=0.03 platen_friction=None]
+    build/bin/yade -n -x examples/brazilian.py [diameter=0.03 platen_law='material' platen_friction=None]
 
 vgcm.boundary.add_platens appends the two platens (rigid VgcmCells of a very large generating circle)
-after the disc's cells; their contacts with the disc are the model's cohesionless one-point circle
-contacts, which VgcmCollider creates as the disc flattens, so the collider must be in the engine list.
+after the disc's cells; their contacts with the disc are one-point circle contacts with the material's own
+law, bonded when they form (Ip2's platenLaw 'material'; 'frictional': cohesionless), which VgcmCollider
+creates as the disc flattens, so the collider must be in the engine list.
 vgcm.protocols.brazilian moves the top platen down at `rate` per step and records
 sigma_t = 2P / (pi D t).
 
 Reference output (defaults, seed 1):
-    RESULT cells=90 steps=8708 sigma_t=1.1652e+07 cracks=188/7
+    RESULT cells=90 steps=8413 sigma_t=1.0987e+07 cracks=184/5
 
 Model: N. Monteiro Azevedo, M. L. Braga Farinha, M. Candeias, "VGCM2D-Flexible: a generalized particle
 contact model for rock fracture taking into account particle deformability" (LNEC)."""
@@ -35,7 +36,7 @@ from vgcm.boundary import add_platens
 from vgcm.loading import Loading
 from vgcm.scene import cell_body
 
-utils.readParamsFromTable(diameter=0.03, seed=1, platen_friction=None, noTableOk=True)
+utils.readParamsFromTable(diameter=0.03, seed=1, platen_law="material", platen_friction=None, noTableOk=True)
 from yade.params import table as p  # noqa: E402
 
 O = Omega()
@@ -50,7 +51,9 @@ O.engines = [
     VgcmCollider([Bo1_VgcmCell_Aabb()], margin=0.02 * float(asm.cells["radius"].min()), label="vgcmCollider"),
     InteractionLoop(
         [Ig2_VgcmCell_VgcmCell_VgcmGeom(points=3, circleWidth=2.0)],  # platenWidth: the platen contacts' width
-        [Ip2_VgcmMat_VgcmMat_VgcmPhys()],  # platenFriction: -1 = the material's mu_c
+        [
+            Ip2_VgcmMat_VgcmMat_VgcmPhys()
+        ],  # platenLaw 'material' (bonded, the material's law) or 'frictional'; platenFriction
         [Law2_VgcmGeom_VgcmPhys_CohesiveFrictional(label="vgcmLaw")],
         label="vgcmLoop",
     ),
@@ -62,7 +65,7 @@ O.dt = 1.0
 O.engines[-1].refreshMasses()
 
 scene = vgcm.Scene(asm, mat, "flexible", 3, np.ones(len(asm.cells), bool))
-add_platens(scene, friction=p.platen_friction)  # sets the Ig2/Ip2 platen attributes above
+add_platens(scene, friction=p.platen_friction, law=p.platen_law)  # sets the Ig2/Ip2 platen attributes above
 r = protocols.brazilian(scene, Loading(rate=3.90625e-8, ramp_steps=200, sample_every=5, progress=0))
 c = r.curves
 # the default control is adaptive: the Result seeks the peak after its rewind (docs/lab-tests.md, loading control)

@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
-"""The rate-convergence table of a quasi-static check (docs/studies/quasi-static.md): per test and loading rate,
+"""The rate-convergence table of a batch run at several rates: per test and loading rate,
 the strength over the seeds (the dicts of the runs' OUT/<test>.json).  Standard library only.
 
-    python3 studies/scripts/rate_table.py runs/quasistatic-seeds [key=KEY]   -> runs/quasistatic-seeds/rates.md
+    python3 studies/scripts/rate_table.py runs/BATCH [key=KEY]   -> runs/BATCH/rates.md
 
 The summary table of any batch is the library's (vgcm.results, scripts/summarize.py)."""
 

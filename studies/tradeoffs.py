@@ -51,7 +51,7 @@ SETUPS = {
     ),
 }
 #: the rate knob: factors on each test's default rate (RATES); 1/4: uniaxial 1/256, Brazilian 1/1024 of the source's,
-#: two halvings below the defaults that passed the quasi-static check (docs/studies/quasi-static.md)
+#: two halvings below the defaults (halving them still moves the strengths: docs/studies/reference.md, "Halving the rate")
 RATE_FACTORS = (4.0, 1.0, 0.5, 0.25)
 #: knob -> (parameters it sets, its values, the accuracy reference of the recommendations)
 #: reference: a value of the knob, 'baseline', or 'slowest-rate' (the baseline at the slowest rate of the table:

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """The measured part of the validation page (studies.validation): the runs of the two campaigns, read and
 checked against their paths, their curve measures (post-peak ratio, pre-peak slopes), the seed statistics, the
-envelope points and each seed's fits, the two readings' differences, the sweep table of studies/table1-campaign.md,
+envelope points and each seed's fits, the two readings' differences, the sweep table of studies/elastic-sweeps.md,
 the wall times, the runs' loading, moduli and evidence described, and the records of the summary file.  Needs numpy
 and scipy (vgcm.macro), not YADE.
 
@@ -73,7 +73,7 @@ SUDDEN = 0.25
 SLOPE_RANGES = ((0.05, 0.25), (0.25, 0.60))
 SINGLE_SLOPE = 0.05
 #: the elastic sweeps' page (relative to the page's folder) and the change of E that counts as none (nu_fe sweep)
-SWEEP_PAGE = "studies/table1-campaign.md"
+SWEEP_PAGE = "studies/elastic-sweeps.md"
 E_FLAT = 0.05
 
 

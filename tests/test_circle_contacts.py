@@ -100,7 +100,7 @@ def _pressed_and_slid(asm, width, friction, press=20, slide=300):
     scene = vgcm.build(asm, mat, model="rigid")
     for c in range(len(asm.cells)):
         O.bodies[c].state.blockedDOFs = "xyzXYZ"
-    top, bottom = boundary.add_platens(scene, width=width, friction=friction)
+    top, bottom = boundary.add_platens(scene, width=width, friction=friction, law="frictional")
     assert O.bodies[top].shape.platen and not O.bodies[0].shape.platen
     O.bodies[top].state.vel = (0, -1e-7, 0)
     O.run(press, True)
@@ -253,7 +253,9 @@ def test_brazilian_records_the_platen_options_and_the_circle_contacts_at_the_pea
     of the peak; the platen contacts are the options' (k_n = K_n x R x t, mu = 0)."""
     from yade.wrapper import Omega
 
-    data, rows, js = _lab(tmp_path, "brazilian", platen_width=1.0, platen_friction=0.0, max_steps=3000)
+    data, rows, js = _lab(
+        tmp_path, "brazilian", platen_width=1.0, platen_friction=0.0, platen_law="frictional", max_steps=3000
+    )
     assert js["params"]["platen_width"] == 1.0 and js["params"]["platen_friction"] == 0.0
     assert js["params"]["circle_width"] == 2.0 and js["params"]["new_contacts"] is True
     peak = max(range(len(rows)), key=lambda i: float(rows[i]["sigma_t"]))

@@ -53,3 +53,28 @@ def test_this_repository_s_reference_page_is_stamped():
     r = _run()
     line = next(ln for ln in r.stdout.splitlines() if ln.split()[1] == "docs/studies/reference.md")
     assert line.startswith(("current", "stale")) and "code 09b6ecc" in line
+
+
+def test_a_pin_added_since_leaves_a_page_current_a_pin_changed_makes_it_stale(tmp_path):
+    """A page stamped with a commit of the repository: stale once a pin of that commit changes, not when a pin is
+    added (it covers new behaviour, no result of the page changed)."""
+    git = lambda *a: subprocess.run(["git", "-C", str(tmp_path), *a], capture_output=True, text=True, check=True)
+    git("init", "-q")
+    git("config", "user.email", "t@t")
+    git("config", "user.name", "t")
+    ref = tmp_path / "tests" / "reference"
+    ref.mkdir(parents=True)
+    (ref / "a.json").write_text('{"E": 1}\n')
+    git("add", ".")
+    git("commit", "-qm", "a")
+    head = git("rev-parse", "--short=7", "HEAD").stdout.strip()
+    studies = tmp_path / "docs" / "studies"
+    studies.mkdir(parents=True)
+    (studies / "p.md").write_text(f"# P\n\nRuns: code {head}, physics {_id(tmp_path)}.\n")
+    (ref / "b.json").write_text('{"E": 5}\n')
+    git("add", ".")
+    git("commit", "-qm", "b")
+    assert _run(str(tmp_path)).stdout.startswith("current    docs/studies/p.md")
+    (ref / "a.json").write_text('{"E": 2}\n')
+    out = _run(str(tmp_path)).stdout
+    assert out.startswith("stale      docs/studies/p.md") and "pins changed since: a" in out

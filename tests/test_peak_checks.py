@@ -16,7 +16,8 @@ DISC = ["diameter=0.03", "plots=False", "vtk=False"]
 @pytest.mark.parametrize("friction", [0.0, None])
 def test_frictionless_platens_turn_a_small_disc(tmp_path, friction):
     out = tmp_path / "b"
-    text = yade("brazilian.py", DISC + [f"platen_friction={friction}", f"OUT={out}"], tmp_path)
+    law = ["platen_law='frictional'"] if friction is not None else []  # a platen friction is the frictional law's
+    text = yade("brazilian.py", DISC + law + [f"platen_friction={friction}", f"OUT={out}"], tmp_path)
     d = json.loads((out / "brazilian.json").read_text())
     n = d["cracks_at_peak"]["tensile"] + d["cracks_at_peak"]["shear"]
     if friction == 0.0:

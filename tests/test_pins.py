@@ -70,9 +70,11 @@ CASES = {
     "small-uniaxial": ("uniaxial", SMALL, 1),
     "small-uniaxial-rigid-bilinear": ("uniaxial", SMALL + ["model='rigid'", "law='bilinear'"], 1),
     "small-uniaxial-adaptive": ("uniaxial", SMALL + ["control='adaptive'"], 1),
+    "small-uniaxial-constant": ("uniaxial", SMALL + ["control='constant'"], 1),
     "small-biaxial": ("biaxial", SMALL + ["confinement=5e6", "iso_steps=500"], 1),
     "small-tension": ("tension", SMALL, 1),
     "small-brazilian": ("brazilian", SMALL, 1),
+    "small-brazilian-frictional": ("brazilian", SMALL + ["platen_law='frictional'"], 1),
     "small-envelope": ("envelope", SMALL + ["model='rigid'", "confinements=(0, 5e6)", "iso_steps=500"], 1),
     "small-holds": ("holds", SMALL + ["levels=(2.4e-3, 2.8e-3)", "hold=4000"], 1),
 }

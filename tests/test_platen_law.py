@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """The law of the Brazilian platen contacts (formulation §8): Ip2_VgcmMat_VgcmMat_VgcmPhys.platenLaw,
-vgcm.boundary.add_platens(law=...), the script parameter platen_law.  'frictional' (the default): cohesionless;
-'material': one point with the material's own law, bonded when it forms.
+vgcm.boundary.add_platens(law=...), the script parameter platen_law.  'material' (the default): one point with the
+material's own law, bonded when it forms; 'frictional': cohesionless.
 
 Three rigid cells held in place under the top platen, the platen moved by a prescribed displacement each step: the
 middle cell sits right under the platen's centre, so its contact normal is (0, 1) and the relative displacement of
@@ -123,7 +123,7 @@ def test_material_platen_contact_keeps_friction_after_breaking(row):
 
 
 def test_frictional_platen_contact_carries_no_tension_and_ends(row):
-    """The default law: the same path never pulls (F^N >= 0), no crack is logged, and the contact ends once the
+    """The cohesionless law: the same path never pulls (F^N >= 0), no crack is logged, and the contact ends once the
     circles part."""
     scene, top = _platens(row, "rigid-brittle", "frictional")
     steps = _drive(top, [(0, -PRESS)] * 20 + [(0, 1e-7)] * 40)
@@ -188,7 +188,7 @@ def test_ip2_refuses_bad_platen_laws(make, name):
 
     with pytest.raises(ValueError, match=name):
         make(wrapper)
-    assert wrapper.Ip2_VgcmMat_VgcmMat_VgcmPhys().platenLaw == "frictional"
+    assert wrapper.Ip2_VgcmMat_VgcmMat_VgcmPhys().platenLaw == "material"
 
 
 @pytest.mark.parametrize(
@@ -214,6 +214,7 @@ def test_add_platens_refuses_bad_laws(row, kwargs, name):
         (["platen_law='bonded'"], "platen_law must be one of 'frictional', 'material'"),
         (["platen_law=1"], "platen_law must be one of 'frictional', 'material'"),
         (["platen_law='material'", "platen_friction=0.3"], "platen_friction must be None with platen_law='material'"),
+        (["platen_friction=0.3"], "platen_law='frictional' takes a platen friction"),
     ],
 )
 @pytest.mark.filterwarnings("ignore:Overwriting yade.params.table")
@@ -223,8 +224,9 @@ def test_lab_refuses_bad_platen_laws_before_any_work(tmp_path, no_specimen, argv
         lab.run("brazilian", p)
 
 
-def test_the_default_is_frictional():
-    assert config.defaults("brazilian")["platen_law"] == "frictional"
+def test_the_default_is_the_material_s_law():
+    """The source's reading (formulation §8), one default for the plugin and the scripts."""
+    assert config.defaults("brazilian")["platen_law"] == "material"
     assert "platen_law" not in config.defaults("uniaxial")
 
 

@@ -126,10 +126,13 @@ def test_elastic_brazilian_centre_stress(disc):
     assert sxx > 0  # tension
 
 
-def test_platen_contacts_are_one_point_and_cohesionless(disc):
+@pytest.mark.parametrize("law", ["frictional", "material"])
+def test_platen_contacts_are_one_point_bonded_by_the_law(disc, law):
+    """One point each, as the disc flattens more of them; bonded with the material's law (the default), cohesionless
+    with the frictional one."""
     mat = vgcm.material()
     scene = vgcm.build(disc, mat, model="flexible")
-    plat = boundary.add_platens(scene)
+    plat = boundary.add_platens(scene, law=law)
     from yade.wrapper import Omega
 
     O = Omega()
@@ -138,7 +141,7 @@ def test_platen_contacts_are_one_point_and_cohesionless(disc):
     on = [I for I in O.interactions if I.isReal and (I.id1 in plat or I.id2 in plat)]
     assert len(on) >= 2
     for I in on:
-        assert len(I.geom.points) == 1 and not I.phys.cohesive and not I.geom.laguerre
+        assert len(I.geom.points) == 1 and I.phys.cohesive == (law == "material") and not I.geom.laguerre
     # more contacts as the disc flattens
     n0 = len(on)
     O.run(2000, True)

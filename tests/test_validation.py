@@ -397,7 +397,7 @@ def test_verdict_and_bounds():
 
 
 def test_sweep_findings_from_the_study_page(tmp_path):
-    page = tmp_path / "table1-campaign.md"
+    page = tmp_path / "elastic-sweeps.md"
     rows = [
         ("flexible-kn0.25", "flexible", 8.61, 0.234),
         ("flexible-kn1", "flexible", 24.50, 0.236),

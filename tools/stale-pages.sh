@@ -4,8 +4,9 @@
 #   Runs: code <git describe>, physics <id>.
 # (the code its runs came from, and tools/physics-id.sh of that code).  Lists every page of docs/studies/,
 # docs/validation.md and every other stamped page of docs/ as current, stale or unstamped (runs of unknown code).  Stale: a pinned result
-# (tests/reference/) changed between that code and the working tree (named; when the code is no commit of this
-# repository, its physics id differs from today's).
+# (tests/reference/) changed or removed between that code and the working tree (named; a pin added since covers
+# new behaviour and changes no result; when the code is no commit of this repository, its physics id differs
+# from today's).
 #   tools/stale-pages.sh [--check] [REPO]     --check: exit status 1 when a page is stale or unstamped
 set -euo pipefail
 check=0
@@ -25,7 +26,7 @@ for f in "$root"/docs/studies/*.md "$root"/docs/*.md; do
   code=$(printf '%s' "$stamp" | sed -E 's/^Runs: code ([^,]+),.*/\1/')
   commit=${code%-dirty}
   if git -C "$root" cat-file -e "$commit^{commit}" 2>/dev/null; then   # which pins changed since that code
-    changed=$(git -C "$root" diff --name-only "$commit" -- tests/reference | sed 's#.*/##; s#\.json$##' | paste -sd, -)
+    changed=$(git -C "$root" diff --name-only --diff-filter=a "$commit" -- tests/reference | sed 's#.*/##; s#\.json$##' | paste -sd, -)
   elif [ "$id" = "$now" ]; then changed=""; else changed="(physics $id, now $now)"; fi
   if [ -z "$changed" ]; then echo "current    $rel  (code $code)"; else echo "stale      $rel  (code $code; pins changed since: $changed)"; bad=1; fi
 done

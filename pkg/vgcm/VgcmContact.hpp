@@ -6,9 +6,9 @@
 // (x, theta of the body) or flexible (the triangle that owns the contact edge,
 // with linear shape functions, F12-F13).  Laguerre neighbours get a cohesive
 // contact with 1 (PCM), 2, 3 or 5 Lobatto points; cells that meet later (as
-// circles) get a cohesionless frictional PCM contact, and so does a cell that
-// meets a Brazilian platen unless Ip2's platenLaw is 'material' (then a bonded
-// PCM contact with the material's law).
+// circles) get a cohesionless frictional PCM contact; a cell that meets a
+// Brazilian platen gets a bonded PCM contact with the material's law (Ip2's
+// platenLaw 'material', the default) or a cohesionless one ('frictional').
 //
 // Model: N. Monteiro Azevedo, M. L. Braga Farinha, M. Candeias, "VGCM2D-Flexible: a generalized particle
 // contact model for rock fracture taking into account particle deformability" (LNEC) [flexible cells];
@@ -248,12 +248,12 @@ public:
 			"value is refused (std::invalid_argument naming it) whenever a contact is created. The bodies are reached through the "
 			"scene (the functor gets the materials only). With :yref:`platenLaw<Ip2_VgcmMat_VgcmMat_VgcmPhys.platenLaw>` "
 			"``'material'`` it must be -1 (the material's law has its own friction)."))
-		((std::string,platenLaw,"frictional",Attr::triggerPostLoad,"The law of the contacts with a platen (:yref:`VgcmCell.platen`, the Brazilian "
+		((std::string,platenLaw,"material",Attr::triggerPostLoad,"The law of the contacts with a platen (:yref:`VgcmCell.platen`, the Brazilian "
 			"test; formulation §8), one point of area $A = \\bar W t$ with $\\bar W$ = :yref:`platenWidth<Ig2_VgcmCell_VgcmCell_VgcmGeom.platenWidth>` "
-			"x the cell's radius in either law. ``'frictional'`` (default): cohesionless from the start, as any circle contact: "
+			"x the cell's radius in either law. ``'frictional'``: cohesionless from the start, as any circle contact: "
 			"$k_n = K_n A$, $k_s = \\eta k_n$, no tensile strength nor cohesion, friction "
 			":yref:`platenFriction<Ip2_VgcmMat_VgcmMat_VgcmPhys.platenFriction>`; it ends when the circles part. "
-			"``'material'``: the material's own law at that point (:yref:`VgcmMat`: tensile strength $\\sigma_{n,t} A$ (F29), "
+			"``'material'`` (default, the source's reading): the material's own law at that point (:yref:`VgcmMat`: tensile strength $\\sigma_{n,t} A$ (F29), "
 			"cohesion $\\tau A$ and friction $\\mu_c$ (F30), with the bilinear law its softening and damage), created bonded "
 			"whenever the circles first overlap and never erased afterwards (as a Laguerre contact: a broken one keeps its crack "
 			"opening, F16, and carries compression and friction once closed, so it cannot bond again). Any other value is refused "

@@ -220,7 +220,7 @@ def add_platens(scene, radius_factor=1e4, width=None, friction=None, law=None):
     law       the law of the platen contacts: 'frictional' (cohesionless, friction only) or 'material' (bonded
               when they form, the material's own law: tensile strength, cohesion, friction, the bilinear
               softening; friction must then be None); None: the default of
-              Ip2_VgcmMat_VgcmMat_VgcmPhys.platenLaw ('frictional'); the script parameter platen_law"""
+              Ip2_VgcmMat_VgcmMat_VgcmPhys.platenLaw ('material'); the script parameter platen_law"""
     from yade.wrapper import Body, Omega, State, VgcmCell
 
     if not radius_factor >= 100:
@@ -275,8 +275,9 @@ def add_platens(scene, radius_factor=1e4, width=None, friction=None, law=None):
         b.state.blockedDOFs = "xyzXYZ"
         ids.append(O.bodies.append(b))
     ig2[0].platenWidth = width
-    ip2[0].platenFriction = -1.0 if friction is None else friction
+    ip2[0].platenFriction = -1.0  # each assignment is checked against the other attribute: the law first
     ip2[0].platenLaw = law
+    ip2[0].platenFriction = -1.0 if friction is None else friction
     scene.platens = tuple(ids)
     return scene.platens
 
@@ -287,6 +288,6 @@ def check_platen_law(law, friction):
     if law == "material" and friction is not None:
         raise ValueError(
             f"platen_friction must be None with platen_law='material' (the material's law has its own friction, "
-            f"mu_c), got {friction!r}"
+            f"mu_c), got {friction!r}: platen_law='frictional' takes a platen friction"
         )
     return law
