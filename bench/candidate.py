@@ -104,7 +104,7 @@ def verdicts(works):
                 continue
             name = ref.case_of(r, folder)  # the parameters name the case (a Brazilian run's platen law)
             case = known.get(name)
-            if case is None:
+            if case is None or not case.get("bracket"):  # not (yet) bracketed
                 continue
             lo, hi = ref.interval(case["bracket"])
             default = next(

@@ -113,7 +113,11 @@ def test_a_brazilian_run_reads_the_cases_of_its_own_platen_law():
         if c["test"] == "brazilian" and c["model"] == p["model"] and c["law"] == p["law"]
     }
     for law in ("frictional", "material"):
-        mine = [n for n, c in cases.items() if c["platen_law"] == law]
+        mine = [
+            n
+            for n, c in cases.items()
+            if c["platen_law"] == law and any(r["control"] == "constant" and r["rate"] == p["rate"] for r in c["runs"])
+        ]
         qs = evidence.check("brazilian", dict(p, platen_law=law))
         if not mine:
             assert qs["reference"] == "unchecked" and "platen law" in qs["why"]
