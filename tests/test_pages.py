@@ -78,3 +78,17 @@ def test_a_pin_added_since_leaves_a_page_current_a_pin_changed_makes_it_stale(tm
     (ref / "a.json").write_text('{"E": 2}\n')
     out = _run(str(tmp_path)).stdout
     assert out.startswith("stale      docs/studies/p.md") and "pins changed since: a" in out
+
+
+def test_a_page_with_several_stamps_is_current_only_if_each_is(tmp_path):
+    """One stamp per section whose runs came from another code; "physics unknown": runs older than the pins."""
+    (tmp_path / "tests" / "reference").mkdir(parents=True)
+    shutil.copy(ROOT / "tests" / "reference" / "main.json", tmp_path / "tests" / "reference")
+    now = _id(tmp_path)
+    studies = tmp_path / "docs" / "studies"
+    studies.mkdir(parents=True)
+    (studies / "a.md").write_text(f"# A\n\nRuns: code v1, physics {now}.\n\n## B\n\nRuns: code v2, physics {now}.\n")
+    (studies / "b.md").write_text(f"# B\n\nRuns: code v1, physics {now}.\n\n## C\n\nRuns: code v0, physics unknown.\n")
+    out = _run(str(tmp_path)).stdout.splitlines()
+    assert "current    docs/studies/a.md  (code v1 + v2)" in out
+    assert "stale      docs/studies/b.md  (code v0; pins changed since: (runs older than the pins))" in out
