@@ -18,6 +18,15 @@ def _id(root):
     ).stdout.strip()
 
 
+def _tree(tmp_path):
+    """A repository of one pin (the main job's) and an empty docs/studies: (its physics id, docs/studies)."""
+    (tmp_path / "tests" / "reference").mkdir(parents=True)
+    shutil.copy(ROOT / "tests" / "reference" / "main.json", tmp_path / "tests" / "reference")
+    studies = tmp_path / "docs" / "studies"
+    studies.mkdir(parents=True)
+    return _id(tmp_path), studies
+
+
 def test_the_physics_id_follows_the_pins_only(tmp_path):
     (tmp_path / "tests" / "reference").mkdir(parents=True)
     (tmp_path / "tests" / "reference" / "a.json").write_text('{"E": 1}\n')
@@ -31,11 +40,7 @@ def test_the_physics_id_follows_the_pins_only(tmp_path):
 
 
 def test_pages_are_current_stale_or_unstamped(tmp_path):
-    (tmp_path / "tests" / "reference").mkdir(parents=True)
-    shutil.copy(ROOT / "tests" / "reference" / "main.json", tmp_path / "tests" / "reference")
-    now = _id(tmp_path)
-    studies = tmp_path / "docs" / "studies"
-    studies.mkdir(parents=True)
+    now, studies = _tree(tmp_path)
     (studies / "a.md").write_text(f"# A\n\nRuns: code v1-2-gabc, physics {now}.\n")
     (studies / "b.md").write_text("# B\n\nRuns: code v0-9-gdef, physics 0123456789ab.\n")
     (studies / "c.md").write_text("# C\n\nno stamp\n")
@@ -82,11 +87,7 @@ def test_a_pin_added_since_leaves_a_page_current_a_pin_changed_makes_it_stale(tm
 
 def test_a_page_with_several_stamps_is_current_only_if_each_is(tmp_path):
     """One stamp per section whose runs came from another code; "physics unknown": runs older than the pins."""
-    (tmp_path / "tests" / "reference").mkdir(parents=True)
-    shutil.copy(ROOT / "tests" / "reference" / "main.json", tmp_path / "tests" / "reference")
-    now = _id(tmp_path)
-    studies = tmp_path / "docs" / "studies"
-    studies.mkdir(parents=True)
+    now, studies = _tree(tmp_path)
     (studies / "a.md").write_text(f"# A\n\nRuns: code v1, physics {now}.\n\n## B\n\nRuns: code v2, physics {now}.\n")
     (studies / "b.md").write_text(f"# B\n\nRuns: code v1, physics {now}.\n\n## C\n\nRuns: code v0, physics unknown.\n")
     out = _run(str(tmp_path)).stdout.splitlines()
