@@ -23,26 +23,25 @@ OUT_JSON = os.path.join(ROOT, "docs", "studies", "brazilian-platens.json")
 OUT_PNG = os.path.join(ROOT, "docs", "img", "brazilian-platen-law.png")
 
 
-def _reference(test, model, law, seed):
-    sys.path.insert(0, os.path.join(ROOT, "bench"))
-    import reference
+sys.path.insert(0, os.path.join(ROOT, "bench"))
+import reference  # noqa: E402  (bench/reference.py)
 
+
+def _case(test, model, law, seed):
     with open(os.path.join(ROOT, "bench", "reference", f"{test}-{model}-{law}-s{seed}.json")) as f:
-        return reference.default_run(json.load(f)), reference
+        return json.load(f)
 
 
 def direct(model, law, seed):
     """(sigma_t,dir by today's default control, (low, high) of its quasi-static bracket) [Pa] from bench/reference."""
-    run, reference = _reference("tension", model, law, seed)
-    with open(os.path.join(ROOT, "bench", "reference", f"tension-{model}-{law}-s{seed}.json")) as f:
-        lo, hi = reference.interval(json.load(f)["bracket"])
-    return run["strength"], (lo, hi)
+    c = _case("tension", model, law, seed)
+    return reference.default_run(c)["strength"], reference.interval(c["bracket"])
 
 
 def brazilian_reference(model, law, seed):
     """sigma_t,ind of the frictional default-control run of bench/reference [Pa] (a frictional case of the campaign
     reproduces it to the last bit)."""
-    return _reference("brazilian", model, law, seed)[0]["strength"]
+    return reference.default_run(_case("brazilian", model, law, seed))["strength"]
 
 
 def case(folder, platen, model, law, seed):
